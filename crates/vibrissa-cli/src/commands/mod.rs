@@ -1,0 +1,4 @@
+//! One module per subcommand: flags, the library call, the output.
+
+pub mod statics;
+pub mod whisker;

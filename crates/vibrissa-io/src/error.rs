@@ -1,0 +1,58 @@
+//! Errors of the file layer: each names the file and what is wrong with it.
+
+use std::path::PathBuf;
+
+/// A failure to read or write a file.
+#[derive(Debug, thiserror::Error)]
+pub enum IoError {
+    /// The operating system refused (missing file, permission, full disk).
+    #[error("{path}: {source}")]
+    Os {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// The file exists but its content is not what was expected.
+    #[error("{path}: {detail}")]
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, in words.
+        detail: String,
+    },
+    /// A value in the file (or a derived parameter) is out of range.
+    #[error("{path}: {source}")]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// The library's description of the bad value.
+        source: vibrissa::Error,
+    },
+    /// The extension does not name a supported format.
+    #[error("{path}: unsupported file type, expected {expected}")]
+    Extension {
+        /// The file.
+        path: PathBuf,
+        /// The supported extensions.
+        expected: &'static str,
+    },
+}
+
+impl IoError {
+    /// True when the problem is the user's input (a malformed or out-of-range file, a bad file name),
+    /// which the CLI reports with exit status 2.
+    pub fn is_invalid_input(&self) -> bool {
+        match self {
+            IoError::Os { source, .. } => source.kind() == std::io::ErrorKind::NotFound,
+            IoError::Format { .. } | IoError::Invalid { .. } | IoError::Extension { .. } => true,
+        }
+    }
+
+    pub(crate) fn os(path: &std::path::Path, source: std::io::Error) -> Self {
+        IoError::Os {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+}

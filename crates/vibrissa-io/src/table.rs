@@ -1,0 +1,139 @@
+//! Tables of named columns (names carry units: `time_s`, `torque_Nm`) written as CSV, NPY or NPZ.
+//!
+//! - `.csv`: a header line with the column names, then one row per sample, numbers in Rust's shortest
+//!   round-trip form (NaN is written as `NaN`).
+//! - `.npy`: one 2-D float64 array, rows × columns, columns in the order of the CSV header.
+//! - `.npz`: one 1-D float64 array per column, named after it.
+
+use crate::atomic::write_atomic;
+use crate::error::IoError;
+use std::path::Path;
+
+/// Columns of equal length, each with a name that carries its unit.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Table {
+    /// (name, values) in output order.
+    pub columns: Vec<(String, Vec<f64>)>,
+}
+
+impl Table {
+    /// An empty table.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Appends a column (builder style).
+    pub fn with(mut self, name: &str, values: Vec<f64>) -> Self {
+        self.columns.push((name.to_string(), values));
+        self
+    }
+
+    /// Number of rows (the length of the first column).
+    pub fn rows(&self) -> usize {
+        self.columns.first().map_or(0, |c| c.1.len())
+    }
+
+    /// The column called `name`.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.columns
+            .iter()
+            .find(|c| c.0 == name)
+            .map(|c| c.1.as_slice())
+    }
+}
+
+/// Writes `table` to `path`, in the format its extension names (`.csv`, `.npy`, `.npz`), atomically.
+pub fn write_table(path: &Path, table: &Table) -> Result<(), IoError> {
+    let n = table.rows();
+    if let Some((name, c)) = table.columns.iter().find(|c| c.1.len() != n) {
+        return Err(IoError::Format {
+            path: path.to_path_buf(),
+            detail: format!("column {name} has {} rows, expected {n}", c.len()),
+        });
+    }
+    match extension(path).as_deref() {
+        Some("csv") => write_atomic(path, |w| {
+            let names: Vec<&str> = table.columns.iter().map(|c| c.0.as_str()).collect();
+            writeln!(w, "{}", names.join(","))?;
+            let mut line = String::new();
+            for i in 0..n {
+                line.clear();
+                for (j, (_, c)) in table.columns.iter().enumerate() {
+                    if j > 0 {
+                        line.push(',');
+                    }
+                    line.push_str(&format_number(c[i]));
+                }
+                writeln!(w, "{line}")?;
+            }
+            Ok(())
+        }),
+        Some("npy") => {
+            let m = table.columns.len();
+            let mut flat = Vec::with_capacity(n * m);
+            for i in 0..n {
+                flat.extend(table.columns.iter().map(|c| c.1[i]));
+            }
+            let arr = ndarray::Array2::from_shape_vec((n, m), flat).expect("shape matches");
+            write_atomic(path, |w| {
+                ndarray_npy::WriteNpyExt::write_npy(&arr, w).map_err(std::io::Error::other)
+            })
+        }
+        Some("npz") => write_atomic(path, |w| {
+            let mut buf = std::io::Cursor::new(Vec::new());
+            {
+                let mut npz = ndarray_npy::NpzWriter::new(&mut buf);
+                for (name, c) in &table.columns {
+                    let arr = ndarray::Array1::from(c.clone());
+                    npz.add_array(name.as_str(), &arr)
+                        .map_err(std::io::Error::other)?;
+                }
+                npz.finish().map_err(std::io::Error::other)?;
+            }
+            w.write_all(buf.get_ref())
+        }),
+        _ => Err(IoError::Extension {
+            path: path.to_path_buf(),
+            expected: ".csv, .npy or .npz",
+        }),
+    }
+}
+
+/// The lower-cased extension of a path.
+pub fn extension(path: &Path) -> Option<String> {
+    path.extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+}
+
+/// A number in the shortest form that reads back to the same f64.
+pub fn format_number(x: f64) -> String {
+    if x.is_nan() {
+        "NaN".to_string()
+    } else {
+        format!("{x:?}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_round_trips_numbers() {
+        let dir = std::env::temp_dir().join(format!("vibrissa-table-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("t.csv");
+        let t = Table::new()
+            .with("time_s", vec![0.0, 1e-5])
+            .with("torque_Nm", vec![1.0 / 3.0, f64::NAN]);
+        write_table(&p, &t).unwrap();
+        let text = std::fs::read_to_string(&p).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], "time_s,torque_Nm");
+        let v: f64 = lines[1].split(',').nth(1).unwrap().parse().unwrap();
+        assert_eq!(v, 1.0 / 3.0);
+        assert_eq!(lines[2], "1e-5,NaN");
+        assert!(write_table(&dir.join("t.xls"), &t).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
