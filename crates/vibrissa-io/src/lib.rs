@@ -12,4 +12,4 @@ pub mod whisker_toml;
 
 pub use atomic::{write_atomic, write_bytes_atomic};
 pub use error::IoError;
-pub use table::{Table, write_table};
+pub use table::{Table, read_csv, write_table};

@@ -99,6 +99,70 @@ pub fn write_table(path: &Path, table: &Table) -> Result<(), IoError> {
     }
 }
 
+/// Reads a CSV file with a header line of column names into a [`Table`] of numbers.
+/// Empty fields and `NaN` read as NaN; any other non-number is an error naming the row and column.
+pub fn read_csv(path: &Path) -> Result<Table, IoError> {
+    let file = std::fs::File::open(path).map_err(|e| IoError::os(path, e))?;
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(std::io::BufReader::new(file));
+    let fmt = |detail: String| IoError::Format {
+        path: path.to_path_buf(),
+        detail,
+    };
+    let names: Vec<String> = reader
+        .headers()
+        .map_err(|e| fmt(e.to_string()))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    if names.is_empty() || names.iter().all(|n| n.is_empty()) {
+        return Err(fmt("no header line of column names".into()));
+    }
+    let mut columns: Vec<(String, Vec<f64>)> = names.into_iter().map(|n| (n, Vec::new())).collect();
+    for (row, record) in reader.records().enumerate() {
+        let record = record.map_err(|e| fmt(e.to_string()))?;
+        for (j, field) in record.iter().enumerate() {
+            let Some(col) = columns.get_mut(j) else {
+                return Err(fmt(format!(
+                    "row {} has more fields than the header",
+                    row + 2
+                )));
+            };
+            let v = if field.is_empty() || field.eq_ignore_ascii_case("nan") {
+                f64::NAN
+            } else {
+                field.parse::<f64>().map_err(|_| {
+                    fmt(format!(
+                        "row {}, column {}: '{field}' is not a number",
+                        row + 2,
+                        col.0
+                    ))
+                })?
+            };
+            col.1.push(v);
+        }
+    }
+    Ok(Table { columns })
+}
+
+impl Table {
+    /// The column called `name`, or an error naming the file and the columns it has.
+    pub fn require(&self, name: &str, origin: &Path) -> Result<&[f64], IoError> {
+        self.column(name).ok_or_else(|| IoError::Format {
+            path: origin.to_path_buf(),
+            detail: format!(
+                "no column '{name}' (columns: {})",
+                self.columns
+                    .iter()
+                    .map(|c| c.0.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        })
+    }
+}
+
 /// The lower-cased extension of a path.
 pub fn extension(path: &Path) -> Option<String> {
     path.extension()
@@ -134,6 +198,15 @@ mod tests {
         assert_eq!(v, 1.0 / 3.0);
         assert_eq!(lines[2], "1e-5,NaN");
         assert!(write_table(&dir.join("t.xls"), &t).is_err());
+        let back = read_csv(&p).unwrap();
+        assert_eq!(back.column("time_s").unwrap(), &[0.0, 1e-5]);
+        assert!(back.column("torque_Nm").unwrap()[1].is_nan());
+        assert!(
+            back.require("angle_rad", &p)
+                .unwrap_err()
+                .to_string()
+                .contains("time_s, torque_Nm")
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
