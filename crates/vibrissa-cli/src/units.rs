@@ -90,6 +90,10 @@ fn units_of(dim: Dim) -> &'static str {
 /// Parses `text` as a number of dimension `dim`, returning it in SI units.
 pub fn parse(text: &str, dim: Dim) -> Result<f64, String> {
     let t = text.trim();
+    // NaN and infinities parse (so that validation, not the parser, names the parameter and its range).
+    if let Ok(v) = t.parse::<f64>() {
+        return Ok(v);
+    }
     let split = t
         .char_indices()
         .find(|&(i, c)| {
@@ -104,10 +108,8 @@ pub fn parse(text: &str, dim: Dim) -> Result<f64, String> {
         })
         .map_or(t.len(), |(i, _)| i);
     let (num, unit) = t.split_at(split);
-    let value: f64 = match num.parse() {
-        Ok(v) => v,
-        Err(_) if matches!(t.to_ascii_lowercase().as_str(), "nan" | "inf" | "-inf") => f64::NAN,
-        Err(_) => return Err(format!("'{text}' is not a number")),
+    let Ok(value) = num.parse::<f64>() else {
+        return Err(format!("'{text}' is not a number"));
     };
     if unit.trim().is_empty() {
         return Ok(value);
