@@ -6,6 +6,8 @@
 //! - [`whisker`]: the truncated elastic cone and every quantity derived from it (§2.3, Table 1).
 //! - [`statics`]: quasi-static profiles and base torques of the shock experiments (Eq. 4, Table 2, Eq. 12–13).
 //! - [`modes`]: exact conical eigenmodes of Eq. 5 for any contact and any number of modes (§2.3).
+//! - [`oscillator`]: the damped modal oscillator integrated exactly (Eq. 7 and its forced form).
+//! - [`shock`]: shock response of fixed and rotating whiskers (Eq. 6–7).
 //! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4).
 //!
 //! The library computes on values in memory: it never prints, reads files or exits.
@@ -21,7 +23,9 @@
 
 pub mod error;
 pub mod modes;
+pub mod oscillator;
 pub mod quadrature;
+pub mod shock;
 pub mod signal;
 pub mod statics;
 pub mod whisker;

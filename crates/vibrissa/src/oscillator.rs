@@ -1,0 +1,117 @@
+//! The damped modal oscillator q̈ + 2ζωq̇ + ω²q = F sin(Ωt + ψ), integrated exactly: its Green's
+//! function (Eq. 7), the steady state, and the free transient from any initial state.
+//!
+//! Every modal time signal of the paper (shocks, Eq. 6; whisking, Eq. 11) is a sum of these, so the
+//! time integrals are closed forms rather than quadratures.
+
+/// One damped mode: natural angular frequency ω (rad/s) and damping ratio ζ in [0, 1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Oscillator {
+    /// ω (rad/s).
+    pub omega: f64,
+    /// ζ.
+    pub zeta: f64,
+}
+
+/// A sinusoidal forcing F sin(Ωt + ψ).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sine {
+    /// Amplitude F.
+    pub amplitude: f64,
+    /// Angular frequency Ω (rad/s).
+    pub omega: f64,
+    /// Phase ψ (rad).
+    pub phase: f64,
+}
+
+impl Sine {
+    /// No forcing.
+    pub const ZERO: Sine = Sine { amplitude: 0.0, omega: 0.0, phase: 0.0 };
+}
+
+impl Oscillator {
+    /// Damped angular frequency ω√(1 − ζ²).
+    pub fn omega_d(&self) -> f64 {
+        self.omega * (1.0 - self.zeta * self.zeta).sqrt()
+    }
+
+    /// Green's function of Eq. 7, G(t) = e^{−ζωt} sin(ω_d t)/ω_d (t ≥ 0): the response to a unit
+    /// velocity impulse at t = 0.
+    pub fn green(&self, t: f64) -> f64 {
+        let wd = self.omega_d();
+        (-self.zeta * self.omega * t).exp() * (wd * t).sin() / wd
+    }
+
+    /// dG/dt = e^{−ζωt}[cos(ω_d t) − ζω sin(ω_d t)/ω_d].
+    pub fn green_rate(&self, t: f64) -> f64 {
+        let wd = self.omega_d();
+        (-self.zeta * self.omega * t).exp() * ((wd * t).cos() - self.zeta * self.omega * (wd * t).sin() / wd)
+    }
+
+    /// The steady-state response to `f` at time t, and its rate: Im[F H e^{i(Ωt+ψ)}] with
+    /// H = 1/(ω² − Ω² + 2iζωΩ).
+    pub fn steady(&self, f: &Sine, t: f64) -> (f64, f64) {
+        if f.amplitude == 0.0 {
+            return (0.0, 0.0);
+        }
+        let re = self.omega * self.omega - f.omega * f.omega;
+        let im = 2.0 * self.zeta * self.omega * f.omega;
+        let den = re * re + im * im;
+        let (hr, hi) = (re / den, -im / den);
+        let th = f.omega * t + f.phase;
+        let (s, c) = th.sin_cos();
+        (f.amplitude * (hr * s + hi * c), f.amplitude * f.omega * (hr * c - hi * s))
+    }
+
+    /// The state (q, q̇) at t0 + τ from the state (q0, v0) at t0 under forcing `f`, exactly:
+    /// steady state plus the free transient that matches the initial state.
+    pub fn advance(&self, f: &Sine, t0: f64, q0: f64, v0: f64, tau: f64) -> (f64, f64) {
+        let (p0, pv0) = self.steady(f, t0);
+        let (r, v) = (q0 - p0, v0 - pv0);
+        let a = self.zeta * self.omega;
+        let wd = self.omega_d();
+        let (s, c) = (wd * tau).sin_cos();
+        let e = (-a * tau).exp();
+        let qh = e * (r * c + (v + a * r) / wd * s);
+        let vh = e * (v * c - (a * v + self.omega * self.omega * r) / wd * s);
+        let (p1, pv1) = self.steady(f, t0 + tau);
+        (p1 + qh, pv1 + vh)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Classical RK4 on the oscillator ODE: the independent check of the closed forms.
+    fn rk4(o: &Oscillator, f: &Sine, t0: f64, q0: f64, v0: f64, tau: f64, n: usize) -> (f64, f64) {
+        let acc = |t: f64, q: f64, v: f64| {
+            f.amplitude * (f.omega * t + f.phase).sin() - 2.0 * o.zeta * o.omega * v - o.omega * o.omega * q
+        };
+        let h = tau / n as f64;
+        let (mut t, mut q, mut v) = (t0, q0, v0);
+        for _ in 0..n {
+            let (k1q, k1v) = (v, acc(t, q, v));
+            let (k2q, k2v) = (v + 0.5 * h * k1v, acc(t + 0.5 * h, q + 0.5 * h * k1q, v + 0.5 * h * k1v));
+            let (k3q, k3v) = (v + 0.5 * h * k2v, acc(t + 0.5 * h, q + 0.5 * h * k2q, v + 0.5 * h * k2v));
+            let (k4q, k4v) = (v + h * k3v, acc(t + h, q + h * k3q, v + h * k3v));
+            q += h / 6.0 * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
+            v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+            t += h;
+        }
+        (q, v)
+    }
+
+    #[test]
+    fn closed_forms_match_direct_integration() {
+        let o = Oscillator { omega: 2.0 * std::f64::consts::PI * 300.0, zeta: 0.041 };
+        let f = Sine { amplitude: 3.0e4, omega: 2.0 * std::f64::consts::PI * 15.0, phase: 0.3 };
+        let (q, v) = o.advance(&f, 0.01, 1e-3, -0.5, 0.05);
+        let (qr, vr) = rk4(&o, &f, 0.01, 1e-3, -0.5, 0.05, 200_000);
+        assert!((q - qr).abs() < 1e-9 * qr.abs().max(1e-3), "{q} vs {qr}");
+        assert!((v - vr).abs() < 1e-8 * vr.abs().max(1.0), "{v} vs {vr}");
+        // Green's function: the response to q̇(0) = 1 from rest, and its derivative.
+        let (g, gv) = o.advance(&Sine::ZERO, 0.0, 0.0, 1.0, 0.0123);
+        assert!((g - o.green(0.0123)).abs() < 1e-15 && (gv - o.green_rate(0.0123)).abs() < 1e-12);
+    }
+}

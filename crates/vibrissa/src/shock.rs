@@ -1,0 +1,279 @@
+//! Shock response of a whisker hit at s = ε (§2.3.1, Eq. 3, 6, 7): the quasi-static profile of
+//! Table 2 plus the clamped–pinned modes excited by the velocity jump at the contact.
+//!
+//! U(s,t) = A·t·Φ(s) + Σᵢ qᵢ(t) Vᵢ(s) for t ≥ 0, with qᵢ(t) = −A·cᵢ·Gᵢ(t) (Eq. 6), cᵢ = ∫ₑ¹ s² Ū Vᵢ ds
+//! and Gᵢ the damped Green's function of Eq. 7, where
+//! - fixed whisker: Φ = [`QuasiStaticShape::fixed`], A = V, Ū = Φ (the whisker is at rest before);
+//! - rotating whisker: Φ = [`QuasiStaticShape::rotating`], A = Lγ, and either Ū = Φ + (1 − s)
+//!   ([`RotationStart::Moving`], the default: the whisker is in rigid rotation U = −Lγt(1 − s) when it
+//!   meets the object, so the velocity jump is the difference of the two profiles), or Ū = Φ
+//!   ([`RotationStart::AtRest`], Eq. 6 read literally: a whisker at rest whose base starts turning at t = 0).
+//!
+//! The base torque is M = EI(1)/L²·∂²U/∂s²(1) (Eq. 2). Signs follow docs/model.md: the contact pushes the
+//! whisker towards +U and the quasi-static torque is positive.
+
+use crate::error::{Error, Result};
+use crate::modes::{Boundary, ModeSet};
+use crate::oscillator::Oscillator;
+use crate::statics::QuasiStaticShape;
+use crate::whisker::Whisker;
+
+/// How the rotating whisker moves before it meets the object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RotationStart {
+    /// In rigid rotation at γ (the physical experiment).
+    #[default]
+    Moving,
+    /// At rest; the base starts turning at t = 0 (Eq. 6 read literally).
+    AtRest,
+}
+
+/// The two shock experiments of Fig. 1C.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ShockKind {
+    /// Fixed base; the object moves at `velocity` (m/s) and hits the whisker at s = ε.
+    Fixed {
+        /// Object velocity V (m/s), > 0.
+        velocity: f64,
+    },
+    /// The base turns at `angular_velocity` (rad/s) against a fixed object at s = ε.
+    Rotating {
+        /// γ = dφ/dt (rad/s), > 0.
+        angular_velocity: f64,
+        /// State before the contact.
+        start: RotationStart,
+    },
+}
+
+/// A computed shock response.
+#[derive(Debug, Clone)]
+pub struct Shock {
+    whisker: Whisker,
+    contact: f64,
+    kind: ShockKind,
+    amplitude: f64,
+    shape: QuasiStaticShape,
+    modes: ModeSet,
+    osc: Vec<Oscillator>,
+    coef: Vec<f64>,
+}
+
+/// A shock response sampled on a uniform time grid (t = 0 is the shock).
+#[derive(Debug, Clone, Default)]
+pub struct ShockSeries {
+    /// Sample times (s).
+    pub time: Vec<f64>,
+    /// Total base torque M (N·m).
+    pub torque: Vec<f64>,
+    /// Quasi-static part M_qs (N·m).
+    pub torque_qs: Vec<f64>,
+    /// Dynamic part M − M_qs (N·m).
+    pub torque_dyn: Vec<f64>,
+    /// Base curvature C = M/EI (1/m).
+    pub curvature: Vec<f64>,
+    /// Exact dM/dt of the truncated modal sum (N·m/s).
+    pub torque_rate_exact: Vec<f64>,
+}
+
+impl Shock {
+    /// The response of `whisker` (its ζ is the modal damping) to a shock at ε with `count` modes.
+    pub fn new(whisker: &Whisker, contact: f64, kind: ShockKind, count: usize) -> Result<Self> {
+        let eps = whisker.check_contact(contact)?;
+        let (amplitude, shape, lever) = match kind {
+            ShockKind::Fixed { velocity } => {
+                if !(velocity.is_finite() && velocity > 0.0) {
+                    return Err(Error::invalid("velocity", velocity, "finite and > 0 m/s"));
+                }
+                (velocity, QuasiStaticShape::fixed(eps), false)
+            }
+            ShockKind::Rotating { angular_velocity, start } => {
+                if !(angular_velocity.is_finite() && angular_velocity > 0.0) {
+                    return Err(Error::invalid("angular_velocity", angular_velocity, "finite and > 0 rad/s"));
+                }
+                let a = whisker.length() * angular_velocity;
+                (a, QuasiStaticShape::rotating(eps), start == RotationStart::Moving)
+            }
+        };
+        let modes = ModeSet::new(Boundary::ClampedPinned { contact: eps }, count)?;
+        let osc = modes
+            .modes()
+            .iter()
+            .map(|m| Oscillator { omega: whisker.angular_frequency(m.mu()), zeta: whisker.damping_ratio() })
+            .collect();
+        let coef = modes
+            .modes()
+            .iter()
+            .map(|m| Ok(m.project_quasi_static(&shape)? + if lever { m.integral_s2_lever() } else { 0.0 }))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Shock { whisker: *whisker, contact: eps, kind, amplitude, shape, modes, osc, coef })
+    }
+
+    /// The contact coordinate ε.
+    pub fn contact(&self) -> f64 {
+        self.contact
+    }
+    /// The experiment.
+    pub fn kind(&self) -> ShockKind {
+        self.kind
+    }
+    /// The clamped–pinned modes used.
+    pub fn modes(&self) -> &ModeSet {
+        &self.modes
+    }
+    /// The modal amplitudes per unit A: q_i(t) = −A·cᵢ·Gᵢ(t).
+    pub fn coefficients(&self) -> &[f64] {
+        &self.coef
+    }
+
+    /// dM_qs/dt (N·m/s): the quasi-static torque rate of Table 2 times V (or γ).
+    pub fn torque_rate_qs(&self) -> f64 {
+        self.whisker.torque_per_d2u() * self.amplitude * self.shape.d2(1.0)
+    }
+
+    /// Quasi-static base torque M_qs(t) (0 before the shock).
+    pub fn torque_qs(&self, t: f64) -> f64 {
+        if t <= 0.0 { 0.0 } else { self.torque_rate_qs() * t }
+    }
+
+    /// Dynamic part of the base torque, EI/L²·Σ qᵢ(t)Vᵢ''(1).
+    pub fn torque_dyn(&self, t: f64) -> f64 {
+        if t <= 0.0 {
+            return 0.0;
+        }
+        let sum: f64 = self.modes.modes().iter().zip(&self.osc).zip(&self.coef).map(|((m, o), c)| c * o.green(t) * m.d2_base()).sum();
+        -self.whisker.torque_per_d2u() * self.amplitude * sum
+    }
+
+    /// Total base torque M(t) = M_qs + M_dyn (N·m).
+    pub fn torque(&self, t: f64) -> f64 {
+        self.torque_qs(t) + self.torque_dyn(t)
+    }
+
+    /// Exact time derivative of the truncated modal torque (N·m/s). Its extremes grow with the mode count
+    /// (docs/model.md): use a sampled derivative to compare with measurements.
+    pub fn torque_rate_exact(&self, t: f64) -> f64 {
+        if t < 0.0 {
+            return 0.0;
+        }
+        let sum: f64 =
+            self.modes.modes().iter().zip(&self.osc).zip(&self.coef).map(|((m, o), c)| c * o.green_rate(t) * m.d2_base()).sum();
+        self.torque_rate_qs() - self.whisker.torque_per_d2u() * self.amplitude * sum
+    }
+
+    /// Base curvature C(t) = M(t)/EI(1) (1/m).
+    pub fn curvature(&self, t: f64) -> f64 {
+        self.torque(t) / self.whisker.bending_stiffness_base()
+    }
+
+    /// Displacement U(s, t) (m) at s in [ε, 1].
+    pub fn profile(&self, s: f64, t: f64) -> Result<f64> {
+        if t <= 0.0 {
+            return Ok(0.0);
+        }
+        let mut u = self.amplitude * t * self.shape.value(s);
+        for ((m, o), c) in self.modes.modes().iter().zip(&self.osc).zip(&self.coef) {
+            u -= self.amplitude * c * o.green(t) * m.value(s)?;
+        }
+        Ok(u)
+    }
+
+    /// Samples at `rate` (Hz) for `duration` (s); the first sample is at t = −offset/rate, so `offset` in
+    /// [0, 1) places the shock between two frames as a camera would.
+    pub fn sample(&self, rate: f64, duration: f64, offset: f64) -> Result<ShockSeries> {
+        if !(rate.is_finite() && rate > 0.0) {
+            return Err(Error::invalid("rate", rate, "finite and > 0 Hz"));
+        }
+        if !(duration.is_finite() && duration > 0.0 && duration * rate <= 5.0e7) {
+            return Err(Error::invalid("duration", duration, "finite, > 0 and at most 5e7 samples"));
+        }
+        if !(offset.is_finite() && (0.0..1.0).contains(&offset)) {
+            return Err(Error::invalid("offset", offset, "in [0, 1) frame"));
+        }
+        let n = (duration * rate).round() as usize + 1;
+        let mut out = ShockSeries::default();
+        let ei = self.whisker.bending_stiffness_base();
+        for j in 0..n {
+            let t = (j as f64 - offset) / rate;
+            let (qs, dy) = (self.torque_qs(t), self.torque_dyn(t));
+            out.time.push(t);
+            out.torque.push(qs + dy);
+            out.torque_qs.push(qs);
+            out.torque_dyn.push(dy);
+            out.curvature.push((qs + dy) / ei);
+            out.torque_rate_exact.push(self.torque_rate_exact(t));
+        }
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn initial_velocity_jump_is_reproduced_by_the_modal_sum() {
+        // At t = 0⁺ the whisker is straight and U̇ = AΦ − A Σ cᵢVᵢ must equal the velocity of the state
+        // before the shock (0 for the fixed whisker, the rigid rotation for the moving rotating one), in
+        // the L²(s² ds) sense: the residual norm decreases as modes are added.
+        let w = Whisker::artificial();
+        for kind in [
+            ShockKind::Fixed { velocity: 0.689 },
+            ShockKind::Rotating { angular_velocity: 2.0, start: RotationStart::Moving },
+            ShockKind::Rotating { angular_velocity: 2.0, start: RotationStart::AtRest },
+        ] {
+            let mut residuals = Vec::new();
+            for n in [10, 40, 160] {
+                let sh = Shock::new(&w, 0.44, kind, n).unwrap();
+                let (x, wq) = crate::quadrature::gauss_legendre(200);
+                let a = sh.amplitude;
+                let before = |s: f64| match kind {
+                    ShockKind::Rotating { start: RotationStart::Moving, .. } => -a * (1.0 - s),
+                    _ => 0.0,
+                };
+                let mut r2 = 0.0;
+                for (xi, wi) in x.iter().zip(&wq) {
+                    let s = 0.44 + 0.56 * (xi + 1.0) / 2.0;
+                    let mut v = a * sh.shape.value(s);
+                    for (m, c) in sh.modes.modes().iter().zip(&sh.coef) {
+                        v -= a * c * m.value(s).unwrap();
+                    }
+                    r2 += wi * 0.28 * s * s * (v - before(s)).powi(2);
+                }
+                residuals.push(r2.sqrt() / a);
+            }
+            // The fixed shape is 1 at ε where every mode vanishes, so the expansion converges in L² like
+            // N^{-1/2} (a boundary mismatch); require at least N^{-0.4} per factor 4 in N.
+            let factor = 4f64.powf(0.4);
+            assert!(residuals[0] > factor * residuals[1] && residuals[1] > factor * residuals[2], "{kind:?}: {residuals:?}");
+            assert!(residuals[2] < 0.02, "{kind:?}: {residuals:?}");
+        }
+    }
+
+    #[test]
+    fn linear_in_velocity_and_positive_quasi_static_torque() {
+        let w = Whisker::artificial();
+        let a = Shock::new(&w, 0.44, ShockKind::Fixed { velocity: 0.5 }, 30).unwrap();
+        let b = Shock::new(&w, 0.44, ShockKind::Fixed { velocity: 1.0 }, 30).unwrap();
+        for t in [1e-4, 4.5e-4, 2e-3, 7e-3] {
+            assert!((b.torque(t) - 2.0 * a.torque(t)).abs() < 1e-12 * b.torque(t).abs().max(1e-12));
+        }
+        assert!(a.torque_rate_qs() > 0.0);
+        let expect = crate::statics::torque_rate_fixed(&w, 0.44).unwrap() * 0.5;
+        assert!((a.torque_rate_qs() / expect - 1.0).abs() < 1e-12);
+        // Damped: long after the shock the torque returns to the quasi-static one.
+        let late = 2.0 / (w.damping_ratio() * w.angular_frequency(a.modes().mus()[0]));
+        assert!((a.torque(late) / a.torque_qs(late) - 1.0).abs() < 0.02);
+    }
+
+    #[test]
+    fn torque_converges_with_mode_count() {
+        // The modal series of the base torque converges: 40 and 160 modes agree closely at t > 0.
+        let w = Whisker::artificial();
+        let a = Shock::new(&w, 0.44, ShockKind::Fixed { velocity: 0.689 }, 40).unwrap();
+        let b = Shock::new(&w, 0.44, ShockKind::Fixed { velocity: 0.689 }, 160).unwrap();
+        let scale = b.torque_qs(5e-3);
+        for t in [2e-4, 5e-4, 1e-3, 3e-3, 5e-3] {
+            assert!((a.torque(t) - b.torque(t)).abs() < 1e-3 * scale, "t={t}: {} vs {}", a.torque(t), b.torque(t));
+        }
+    }
+}
