@@ -28,6 +28,8 @@ enum Command {
     Statics(commands::statics::Args),
     /// Exact conical eigenmodes (Eq. 5): eigenvalues, frequencies, shapes.
     Modes(commands::modes::Args),
+    /// Free whisking in air (Eq. 8-11): base torque and the threshold sigma_w.
+    Whisk(commands::whisk::Args),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +38,7 @@ fn main() -> ExitCode {
         Command::Whisker(a) => commands::whisker::run(a),
         Command::Statics(a) => commands::statics::run(a),
         Command::Modes(a) => commands::modes::run(a),
+        Command::Whisk(a) => commands::whisk::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

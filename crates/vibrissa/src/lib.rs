@@ -8,6 +8,8 @@
 //! - [`modes`]: exact conical eigenmodes of Eq. 5 for any contact and any number of modes (§2.3).
 //! - [`oscillator`]: the damped modal oscillator integrated exactly (Eq. 7 and its forced form).
 //! - [`shock`]: shock response of fixed and rotating whiskers (Eq. 6–7).
+//! - [`whisking`]: free whisking in air (Eq. 8–11) and σ_w.
+//! - [`contact`]: whisking against a point object with successive contacts and releases (§3.4).
 //! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4).
 //!
 //! The library computes on values in memory: it never prints, reads files or exits.
@@ -21,6 +23,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod contact;
 pub mod error;
 pub mod modes;
 pub mod oscillator;
@@ -29,6 +32,7 @@ pub mod shock;
 pub mod signal;
 pub mod statics;
 pub mod whisker;
+pub mod whisking;
 
 pub use error::{Error, Result};
 pub use whisker::{Tip, Whisker};

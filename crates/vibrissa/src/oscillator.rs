@@ -26,7 +26,11 @@ pub struct Sine {
 
 impl Sine {
     /// No forcing.
-    pub const ZERO: Sine = Sine { amplitude: 0.0, omega: 0.0, phase: 0.0 };
+    pub const ZERO: Sine = Sine {
+        amplitude: 0.0,
+        omega: 0.0,
+        phase: 0.0,
+    };
 }
 
 impl Oscillator {
@@ -45,7 +49,8 @@ impl Oscillator {
     /// dG/dt = e^{−ζωt}[cos(ω_d t) − ζω sin(ω_d t)/ω_d].
     pub fn green_rate(&self, t: f64) -> f64 {
         let wd = self.omega_d();
-        (-self.zeta * self.omega * t).exp() * ((wd * t).cos() - self.zeta * self.omega * (wd * t).sin() / wd)
+        (-self.zeta * self.omega * t).exp()
+            * ((wd * t).cos() - self.zeta * self.omega * (wd * t).sin() / wd)
     }
 
     /// The steady-state response to `f` at time t, and its rate: Im[F H e^{i(Ωt+ψ)}] with
@@ -60,7 +65,10 @@ impl Oscillator {
         let (hr, hi) = (re / den, -im / den);
         let th = f.omega * t + f.phase;
         let (s, c) = th.sin_cos();
-        (f.amplitude * (hr * s + hi * c), f.amplitude * f.omega * (hr * c - hi * s))
+        (
+            f.amplitude * (hr * s + hi * c),
+            f.amplitude * f.omega * (hr * c - hi * s),
+        )
     }
 
     /// The state (q, q̇) at t0 + τ from the state (q0, v0) at t0 under forcing `f`, exactly:
@@ -86,14 +94,22 @@ mod tests {
     /// Classical RK4 on the oscillator ODE: the independent check of the closed forms.
     fn rk4(o: &Oscillator, f: &Sine, t0: f64, q0: f64, v0: f64, tau: f64, n: usize) -> (f64, f64) {
         let acc = |t: f64, q: f64, v: f64| {
-            f.amplitude * (f.omega * t + f.phase).sin() - 2.0 * o.zeta * o.omega * v - o.omega * o.omega * q
+            f.amplitude * (f.omega * t + f.phase).sin()
+                - 2.0 * o.zeta * o.omega * v
+                - o.omega * o.omega * q
         };
         let h = tau / n as f64;
         let (mut t, mut q, mut v) = (t0, q0, v0);
         for _ in 0..n {
             let (k1q, k1v) = (v, acc(t, q, v));
-            let (k2q, k2v) = (v + 0.5 * h * k1v, acc(t + 0.5 * h, q + 0.5 * h * k1q, v + 0.5 * h * k1v));
-            let (k3q, k3v) = (v + 0.5 * h * k2v, acc(t + 0.5 * h, q + 0.5 * h * k2q, v + 0.5 * h * k2v));
+            let (k2q, k2v) = (
+                v + 0.5 * h * k1v,
+                acc(t + 0.5 * h, q + 0.5 * h * k1q, v + 0.5 * h * k1v),
+            );
+            let (k3q, k3v) = (
+                v + 0.5 * h * k2v,
+                acc(t + 0.5 * h, q + 0.5 * h * k2q, v + 0.5 * h * k2v),
+            );
             let (k4q, k4v) = (v + h * k3v, acc(t + h, q + h * k3q, v + h * k3v));
             q += h / 6.0 * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
             v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
@@ -104,8 +120,15 @@ mod tests {
 
     #[test]
     fn closed_forms_match_direct_integration() {
-        let o = Oscillator { omega: 2.0 * std::f64::consts::PI * 300.0, zeta: 0.041 };
-        let f = Sine { amplitude: 3.0e4, omega: 2.0 * std::f64::consts::PI * 15.0, phase: 0.3 };
+        let o = Oscillator {
+            omega: 2.0 * std::f64::consts::PI * 300.0,
+            zeta: 0.041,
+        };
+        let f = Sine {
+            amplitude: 3.0e4,
+            omega: 2.0 * std::f64::consts::PI * 15.0,
+            phase: 0.3,
+        };
         let (q, v) = o.advance(&f, 0.01, 1e-3, -0.5, 0.05);
         let (qr, vr) = rk4(&o, &f, 0.01, 1e-3, -0.5, 0.05, 200_000);
         assert!((q - qr).abs() < 1e-9 * qr.abs().max(1e-3), "{q} vs {qr}");

@@ -86,26 +86,52 @@ impl Shock {
                 }
                 (velocity, QuasiStaticShape::fixed(eps), false)
             }
-            ShockKind::Rotating { angular_velocity, start } => {
+            ShockKind::Rotating {
+                angular_velocity,
+                start,
+            } => {
                 if !(angular_velocity.is_finite() && angular_velocity > 0.0) {
-                    return Err(Error::invalid("angular_velocity", angular_velocity, "finite and > 0 rad/s"));
+                    return Err(Error::invalid(
+                        "angular_velocity",
+                        angular_velocity,
+                        "finite and > 0 rad/s",
+                    ));
                 }
                 let a = whisker.length() * angular_velocity;
-                (a, QuasiStaticShape::rotating(eps), start == RotationStart::Moving)
+                (
+                    a,
+                    QuasiStaticShape::rotating(eps),
+                    start == RotationStart::Moving,
+                )
             }
         };
         let modes = ModeSet::new(Boundary::ClampedPinned { contact: eps }, count)?;
         let osc = modes
             .modes()
             .iter()
-            .map(|m| Oscillator { omega: whisker.angular_frequency(m.mu()), zeta: whisker.damping_ratio() })
+            .map(|m| Oscillator {
+                omega: whisker.angular_frequency(m.mu()),
+                zeta: whisker.damping_ratio(),
+            })
             .collect();
         let coef = modes
             .modes()
             .iter()
-            .map(|m| Ok(m.project_quasi_static(&shape)? + if lever { m.integral_s2_lever() } else { 0.0 }))
+            .map(|m| {
+                Ok(m.project_quasi_static(&shape)?
+                    + if lever { m.integral_s2_lever() } else { 0.0 })
+            })
             .collect::<Result<Vec<_>>>()?;
-        Ok(Shock { whisker: *whisker, contact: eps, kind, amplitude, shape, modes, osc, coef })
+        Ok(Shock {
+            whisker: *whisker,
+            contact: eps,
+            kind,
+            amplitude,
+            shape,
+            modes,
+            osc,
+            coef,
+        })
     }
 
     /// The contact coordinate ε.
@@ -132,7 +158,11 @@ impl Shock {
 
     /// Quasi-static base torque M_qs(t) (0 before the shock).
     pub fn torque_qs(&self, t: f64) -> f64 {
-        if t <= 0.0 { 0.0 } else { self.torque_rate_qs() * t }
+        if t <= 0.0 {
+            0.0
+        } else {
+            self.torque_rate_qs() * t
+        }
     }
 
     /// Dynamic part of the base torque, EI/L²·Σ qᵢ(t)Vᵢ''(1).
@@ -140,7 +170,14 @@ impl Shock {
         if t <= 0.0 {
             return 0.0;
         }
-        let sum: f64 = self.modes.modes().iter().zip(&self.osc).zip(&self.coef).map(|((m, o), c)| c * o.green(t) * m.d2_base()).sum();
+        let sum: f64 = self
+            .modes
+            .modes()
+            .iter()
+            .zip(&self.osc)
+            .zip(&self.coef)
+            .map(|((m, o), c)| c * o.green(t) * m.d2_base())
+            .sum();
         -self.whisker.torque_per_d2u() * self.amplitude * sum
     }
 
@@ -155,8 +192,14 @@ impl Shock {
         if t < 0.0 {
             return 0.0;
         }
-        let sum: f64 =
-            self.modes.modes().iter().zip(&self.osc).zip(&self.coef).map(|((m, o), c)| c * o.green_rate(t) * m.d2_base()).sum();
+        let sum: f64 = self
+            .modes
+            .modes()
+            .iter()
+            .zip(&self.osc)
+            .zip(&self.coef)
+            .map(|((m, o), c)| c * o.green_rate(t) * m.d2_base())
+            .sum();
         self.torque_rate_qs() - self.whisker.torque_per_d2u() * self.amplitude * sum
     }
 
@@ -184,7 +227,11 @@ impl Shock {
             return Err(Error::invalid("rate", rate, "finite and > 0 Hz"));
         }
         if !(duration.is_finite() && duration > 0.0 && duration * rate <= 5.0e7) {
-            return Err(Error::invalid("duration", duration, "finite, > 0 and at most 5e7 samples"));
+            return Err(Error::invalid(
+                "duration",
+                duration,
+                "finite, > 0 and at most 5e7 samples",
+            ));
         }
         if !(offset.is_finite() && (0.0..1.0).contains(&offset)) {
             return Err(Error::invalid("offset", offset, "in [0, 1) frame"));
@@ -218,8 +265,14 @@ mod tests {
         let w = Whisker::artificial();
         for kind in [
             ShockKind::Fixed { velocity: 0.689 },
-            ShockKind::Rotating { angular_velocity: 2.0, start: RotationStart::Moving },
-            ShockKind::Rotating { angular_velocity: 2.0, start: RotationStart::AtRest },
+            ShockKind::Rotating {
+                angular_velocity: 2.0,
+                start: RotationStart::Moving,
+            },
+            ShockKind::Rotating {
+                angular_velocity: 2.0,
+                start: RotationStart::AtRest,
+            },
         ] {
             let mut residuals = Vec::new();
             for n in [10, 40, 160] {
@@ -227,7 +280,10 @@ mod tests {
                 let (x, wq) = crate::quadrature::gauss_legendre(200);
                 let a = sh.amplitude;
                 let before = |s: f64| match kind {
-                    ShockKind::Rotating { start: RotationStart::Moving, .. } => -a * (1.0 - s),
+                    ShockKind::Rotating {
+                        start: RotationStart::Moving,
+                        ..
+                    } => -a * (1.0 - s),
                     _ => 0.0,
                 };
                 let mut r2 = 0.0;
@@ -244,7 +300,10 @@ mod tests {
             // The fixed shape is 1 at ε where every mode vanishes, so the expansion converges in L² like
             // N^{-1/2} (a boundary mismatch); require at least N^{-0.4} per factor 4 in N.
             let factor = 4f64.powf(0.4);
-            assert!(residuals[0] > factor * residuals[1] && residuals[1] > factor * residuals[2], "{kind:?}: {residuals:?}");
+            assert!(
+                residuals[0] > factor * residuals[1] && residuals[1] > factor * residuals[2],
+                "{kind:?}: {residuals:?}"
+            );
             assert!(residuals[2] < 0.02, "{kind:?}: {residuals:?}");
         }
     }
@@ -273,7 +332,12 @@ mod tests {
         let b = Shock::new(&w, 0.44, ShockKind::Fixed { velocity: 0.689 }, 160).unwrap();
         let scale = b.torque_qs(5e-3);
         for t in [2e-4, 5e-4, 1e-3, 3e-3, 5e-3] {
-            assert!((a.torque(t) - b.torque(t)).abs() < 1e-3 * scale, "t={t}: {} vs {}", a.torque(t), b.torque(t));
+            assert!(
+                (a.torque(t) - b.torque(t)).abs() < 1e-3 * scale,
+                "t={t}: {} vs {}",
+                a.torque(t),
+                b.torque(t)
+            );
         }
     }
 }

@@ -2,4 +2,5 @@
 
 pub mod modes;
 pub mod statics;
+pub mod whisk;
 pub mod whisker;

@@ -25,6 +25,7 @@ use crate::statics::QuasiStaticShape;
 use basis::{EndValues, Point};
 use bessel::KINDS;
 use conical::{EndCondition, Problem};
+pub(crate) use roots::brent as brent_root;
 
 /// Largest number of modes one call computes.
 pub const MAX_MODES: usize = 20_000;
