@@ -8,6 +8,7 @@
 //! - [`modes`]: exact conical eigenmodes of Eq. 5 for any contact and any number of modes (§2.3).
 //! - [`oscillator`]: the damped modal oscillator integrated exactly (Eq. 7 and its forced form).
 //! - [`shock`]: shock response of fixed and rotating whiskers (Eq. 6–7).
+//! - [`wavefront`]: the deflection wave front after a shock and its position (§3.3.1, Fig. 5).
 //! - [`whisking`]: free whisking in air (Eq. 8–11) and σ_w.
 //! - [`contact`]: whisking against a point object with successive contacts and releases (§3.4).
 //! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4).
@@ -31,6 +32,7 @@ pub mod quadrature;
 pub mod shock;
 pub mod signal;
 pub mod statics;
+pub mod wavefront;
 pub mod whisker;
 pub mod whisking;
 

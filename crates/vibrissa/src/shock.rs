@@ -220,6 +220,22 @@ impl Shock {
         Ok(u)
     }
 
+    /// Precomputes the mode shapes on a grid of s in [ε, 1], so that whole profiles U(s, t) at many
+    /// times cost one matrix–vector product each ([`ProfileGrid::at`]).
+    pub fn profile_grid(&self, s: &[f64]) -> Result<ProfileGrid<'_>> {
+        let mut values = Vec::with_capacity(s.len() * self.coef.len());
+        for &x in s {
+            for m in self.modes.modes() {
+                values.push(m.value(x)?);
+            }
+        }
+        Ok(ProfileGrid {
+            shock: self,
+            s: s.to_vec(),
+            values,
+        })
+    }
+
     /// Samples at `rate` (Hz) for `duration` (s); the first sample is at t = −offset/rate, so `offset` in
     /// [0, 1) places the shock between two frames as a camera would.
     pub fn sample(&self, rate: f64, duration: f64, offset: f64) -> Result<ShockSeries> {
@@ -250,6 +266,45 @@ impl Shock {
             out.torque_rate_exact.push(self.torque_rate_exact(t));
         }
         Ok(out)
+    }
+}
+
+/// Mode shapes of a [`Shock`] tabulated on a grid of s.
+#[derive(Debug, Clone)]
+pub struct ProfileGrid<'a> {
+    shock: &'a Shock,
+    s: Vec<f64>,
+    values: Vec<f64>,
+}
+
+impl ProfileGrid<'_> {
+    /// The grid of s.
+    pub fn s(&self) -> &[f64] {
+        &self.s
+    }
+
+    /// U(s, t) on the grid (m); zero before the shock.
+    pub fn at(&self, t: f64) -> Vec<f64> {
+        let sh = self.shock;
+        let n = sh.coef.len();
+        if t <= 0.0 {
+            return vec![0.0; self.s.len()];
+        }
+        let q: Vec<f64> = sh
+            .osc
+            .iter()
+            .zip(&sh.coef)
+            .map(|(o, c)| -sh.amplitude * c * o.green(t))
+            .collect();
+        self.s
+            .iter()
+            .enumerate()
+            .map(|(j, &x)| {
+                let row = &self.values[j * n..(j + 1) * n];
+                sh.amplitude * t * sh.shape.value(x)
+                    + row.iter().zip(&q).map(|(v, q)| v * q).sum::<f64>()
+            })
+            .collect()
     }
 }
 

@@ -1,0 +1,124 @@
+//! The deflection wave after a shock (§3.3.1, Fig. 5): the deflection U(s,t) − U(s,0), the position of
+//! its minimum (the wave front, black disks of Fig. 5C–D) over time.
+//!
+//! One implementation of the front position, [`minimum_position`], serves modal profiles
+//! ([`shock_front_track`]) and measured ones (tracked videos).
+
+use crate::error::{Error, Result};
+use crate::shock::Shock;
+
+/// The abscissa of the minimum of sampled values y(x) (x ascending), refined by the parabola through the
+/// lowest sample and its neighbours; `None` when fewer than 3 finite samples. A minimum at an end of
+/// the grid is returned unrefined.
+pub fn minimum_position(x: &[f64], y: &[f64]) -> Option<f64> {
+    let n = x.len().min(y.len());
+    let (mut best, mut ib) = (f64::INFINITY, usize::MAX);
+    for (i, &v) in y.iter().enumerate().take(n) {
+        if v.is_finite() && v < best {
+            best = v;
+            ib = i;
+        }
+    }
+    if ib == usize::MAX || y.iter().filter(|v| v.is_finite()).count() < 3 {
+        return None;
+    }
+    if ib == 0 || ib + 1 >= n || !y[ib - 1].is_finite() || !y[ib + 1].is_finite() {
+        return Some(x[ib]);
+    }
+    let (x0, x1, x2) = (x[ib - 1], x[ib], x[ib + 1]);
+    let (y0, y1, y2) = (y[ib - 1], y[ib], y[ib + 1]);
+    let den = (x0 - x1) * (x0 - x2) * (x1 - x2);
+    let a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / den;
+    let b = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / den;
+    if a <= 0.0 {
+        return Some(x1);
+    }
+    Some((-b / (2.0 * a)).clamp(x0, x2))
+}
+
+/// One point of a front track.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrontPoint {
+    /// Time after the shock (s).
+    pub time: f64,
+    /// Front coordinate s.
+    pub s: f64,
+    /// Distance of the front from the base, L(1 − s) (m) (Fig. 5E's ordinate).
+    pub distance: f64,
+}
+
+/// The front of a modal shock response at the given times (> 0), the deflection sampled on `points`
+/// values of s in [ε, 1]. (The whisker is straight at the shock, so U(s,0) = 0.)
+pub fn shock_front_track(
+    shock: &Shock,
+    length: f64,
+    times: &[f64],
+    points: usize,
+) -> Result<Vec<FrontPoint>> {
+    if points < 3 {
+        return Err(Error::invalid("points", points, "at least 3"));
+    }
+    let eps = shock.contact();
+    let s: Vec<f64> = (0..points)
+        .map(|j| eps + (1.0 - eps) * j as f64 / (points - 1) as f64)
+        .collect();
+    let grid = shock.profile_grid(&s)?;
+    let mut out = Vec::with_capacity(times.len());
+    for &t in times {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(Error::invalid(
+                "time",
+                t,
+                "finite and > 0 s (after the shock)",
+            ));
+        }
+        let u = grid.at(t);
+        if let Some(sf) = minimum_position(&s, &u) {
+            out.push(FrontPoint {
+                time: t,
+                s: sf,
+                distance: length * (1.0 - sf),
+            });
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Whisker;
+    use crate::shock::ShockKind;
+
+    #[test]
+    fn parabola_vertex_is_exact_for_parabolas() {
+        let x: Vec<f64> = (0..11).map(|i| i as f64 * 0.1).collect();
+        let y: Vec<f64> = x.iter().map(|x| (x - 0.537f64).powi(2) - 1.0).collect();
+        assert!((minimum_position(&x, &y).unwrap() - 0.537).abs() < 1e-12);
+        assert!(minimum_position(&x[..2], &y[..2]).is_none());
+    }
+
+    #[test]
+    fn front_travels_from_the_contact_to_the_base_at_the_scale_speed() {
+        // The front leaves the contact and moves towards the base; its speed is of the order of the
+        // dimensional scale α√(E/ρ) (§3.3.1) — here within a factor 2 to 5 above it.
+        for (w, eps) in [(Whisker::artificial(), 0.21), (Whisker::rat_c1(), 0.19)] {
+            let sh = Shock::new(&w, eps, ShockKind::Fixed { velocity: 0.99 }, 120).unwrap();
+            let d0 = w.distance_from_contact(eps);
+            let tscale = d0 / w.wave_speed_scale();
+            let times: Vec<f64> = (1..=10).map(|k| k as f64 * 0.01 * tscale).collect();
+            let track = shock_front_track(&sh, w.length(), &times, 600).unwrap();
+            assert_eq!(track.len(), 10);
+            for p in track.windows(2) {
+                assert!(p[1].distance < p[0].distance + 1e-4 * d0, "{track:?}");
+            }
+            assert!(track[0].distance < d0);
+            let speed = (track[0].distance - track[9].distance) / (track[9].time - track[0].time);
+            let ratio = speed / w.wave_speed_scale();
+            assert!(
+                ratio > 2.0 && ratio < 5.0,
+                "speed {speed} m/s = {ratio} × α√(E/ρ)"
+            );
+        }
+    }
+}
