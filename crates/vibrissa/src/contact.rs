@@ -24,6 +24,7 @@ use crate::oscillator::{Oscillator, Sine};
 use crate::statics::QuasiStaticShape;
 use crate::whisker::Whisker;
 use crate::whisking::Whisking;
+use num_complex::Complex64;
 
 /// Kind of a contact event.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -304,28 +305,6 @@ impl WhiskingContact {
         }
     }
 
-    fn torque(&self, phase: Phase, t: f64, q: &[f64]) -> f64 {
-        let k = self.whisker.torque_per_d2u();
-        match phase {
-            Phase::Free => {
-                k * q
-                    .iter()
-                    .zip(self.free.modes())
-                    .map(|(q, m)| q * m.d2_base())
-                    .sum::<f64>()
-            }
-            Phase::Pinned => {
-                let qs = self.u_obj * self.phi.d2(1.0)
-                    + self.whisker.length() * self.whisking.angle(t) * self.psi.d2(1.0);
-                k * (qs
-                    + q.iter()
-                        .zip(self.pinned.modes())
-                        .map(|(q, m)| q * m.d2_base())
-                        .sum::<f64>())
-            }
-        }
-    }
-
     /// U(ε, t) − U_obj in air (> 0 before the contact).
     fn gap(&self, t: f64, q: &[f64]) -> f64 {
         let rigid = -self.whisker.length() * (1.0 - self.eps) * self.whisking.angle(t);
@@ -423,6 +402,10 @@ impl WhiskingContact {
 
     /// Runs from `t0` for `duration` s, sampled at `rate` Hz (the first sample at t0). The run starts
     /// in air and the whisker must not be beyond the object then.
+    ///
+    /// Between events each mode is q(t) = Im[P·e^{iΩt}] + Re[A·e^{λ(t − t_event)}] (steady phasor plus
+    /// free pole, [`Oscillator::free_amplitude`]); on the uniform sample grid both exponentials advance
+    /// by one complex multiplication per step. Events are located by Brent's method on the exact state.
     pub fn run(&self, t0: f64, start: Start, duration: f64, rate: f64) -> Result<WhiskingRun> {
         if !(rate.is_finite() && rate > 0.0) {
             return Err(Error::invalid("rate", rate, "finite and > 0 Hz"));
@@ -451,51 +434,76 @@ impl WhiskingContact {
                 "a time when the whisker is in air, before the object",
             ));
         }
-        let mut qp = vec![0.0; np];
-        let mut vp = vec![0.0; np];
-        let (mut qa, mut va) = (vec![0.0; nf.max(np)], vec![0.0; nf.max(np)]);
+        let dt = 1.0 / rate;
+        let omega = self.whisking.omega();
+        let free = PhaseModes::new(&self.free_osc, &self.free_force, omega, dt);
+        let pin = PhaseModes::new(&self.pin_osc, &self.pin_force, omega, dt);
+        let free_m: Vec<f64> = self.free.modes().iter().map(Mode::d2_base).collect();
+        let pin_m: Vec<f64> = self.pinned.modes().iter().map(Mode::d2_base).collect();
+        let k_torque = self.whisker.torque_per_d2u();
+        let l = self.whisker.length();
+        let qs_obj = self.u_obj * self.phi.d2(1.0);
+
         let mut phase = Phase::Free;
-        let mut t_ev = t0; // time of the state held in (qf, vf) or (qp, vp)
+        let mut t_ev = t0;
+        let (mut qp, mut vp) = (vec![0.0; np], vec![0.0; np]);
+        let mut prop = free.start(t_ev, &qf, &vf, t0);
         let n = (duration * rate).round() as usize + 1;
         let mut out = WhiskingRun::default();
+        out.time.reserve(n);
+        out.torque.reserve(n);
         let mut t_prev = t0;
+        let mut g_prev = self.gap(t0, &qf);
+        let (mut qa, mut va) = (vec![0.0; nf.max(np)], vec![0.0; nf.max(np)]);
         for k in 0..n {
-            let t = t0 + k as f64 / rate;
+            let t = t0 + k as f64 * dt;
+            if k > 0 {
+                match phase {
+                    Phase::Free => free.step(&mut prop),
+                    Phase::Pinned => pin.step(&mut prop),
+                }
+            }
             // Handle every event in (t_prev, t].
             loop {
-                let (crossed, te) = match phase {
+                let te = match phase {
                     Phase::Free => {
-                        let g = |x: f64| {
-                            let (mut q, mut v) = (vec![0.0; nf], vec![0.0; nf]);
-                            Self::advance(
-                                (&self.free_osc, &self.free_force),
-                                t_ev,
-                                (&qf, &vf),
-                                x,
-                                (&mut q, &mut v),
-                            );
-                            Ok(self.gap(x, &q))
-                        };
-                        let (g0, g1) = (g(t_prev)?, g(t)?);
-                        if g0 > 0.0 && g1 <= 0.0 && t > t_prev {
-                            (true, crate::modes::brent_root(g, t_prev, t, g0, g1)?)
+                        let g1 = free.value(&prop, &self.free_at_eps)
+                            - l * (1.0 - self.eps) * self.whisking.angle(t)
+                            - self.u_obj;
+                        if k > 0 && g_prev > 0.0 && g1 <= 0.0 {
+                            let g = |x: f64| {
+                                let (mut q, mut v) = (vec![0.0; nf], vec![0.0; nf]);
+                                Self::advance(
+                                    (&self.free_osc, &self.free_force),
+                                    t_ev,
+                                    (&qf, &vf),
+                                    x,
+                                    (&mut q, &mut v),
+                                );
+                                Ok(self.gap(x, &q))
+                            };
+                            let ga = g(t_prev)?;
+                            Some(if ga > 0.0 {
+                                crate::modes::brent_root(g, t_prev, t, ga, g1.min(g(t)?))?
+                            } else {
+                                t_prev
+                            })
                         } else {
-                            (false, t)
+                            g_prev = g1;
+                            None
                         }
                     }
                     Phase::Pinned => {
                         let h = |x: f64| Ok(self.whisking.angle(x) - self.phi_c);
                         let (h0, h1) = (h(t_prev)?, h(t)?);
-                        if h0 > 0.0 && h1 <= 0.0 && t > t_prev {
-                            (true, crate::modes::brent_root(h, t_prev, t, h0, h1)?)
+                        if h0 > 0.0 && h1 <= 0.0 {
+                            Some(crate::modes::brent_root(h, t_prev, t, h0, h1)?)
                         } else {
-                            (false, t)
+                            None
                         }
                     }
                 };
-                if !crossed {
-                    break;
-                }
+                let Some(te) = te else { break };
                 match phase {
                     Phase::Free => {
                         Self::advance(
@@ -507,6 +515,7 @@ impl WhiskingContact {
                         );
                         self.to_pinned(te, &qa[..nf], &va[..nf], &mut qp, &mut vp);
                         phase = Phase::Pinned;
+                        prop = pin.start(te, &qp, &vp, t);
                         out.events.push(Event {
                             kind: EventKind::Contact,
                             time: te,
@@ -523,6 +532,8 @@ impl WhiskingContact {
                         );
                         self.to_free(te, &qa[..np], &va[..np], &mut qf, &mut vf);
                         phase = Phase::Free;
+                        prop = free.start(te, &qf, &vf, t);
+                        g_prev = self.gap(te, &qf);
                         out.events.push(Event {
                             kind: EventKind::Detach,
                             time: te,
@@ -533,36 +544,90 @@ impl WhiskingContact {
                 t_ev = te;
                 t_prev = te;
             }
+            let angle = self.whisking.angle(t);
             let m = match phase {
-                Phase::Free => {
-                    Self::advance(
-                        (&self.free_osc, &self.free_force),
-                        t_ev,
-                        (&qf, &vf),
-                        t,
-                        (&mut qa[..nf], &mut va[..nf]),
-                    );
-                    self.torque(phase, t, &qa[..nf])
-                }
+                Phase::Free => k_torque * free.value(&prop, &free_m),
                 Phase::Pinned => {
-                    Self::advance(
-                        (&self.pin_osc, &self.pin_force),
-                        t_ev,
-                        (&qp, &vp),
-                        t,
-                        (&mut qa[..np], &mut va[..np]),
-                    );
-                    self.torque(phase, t, &qa[..np])
+                    k_torque * (qs_obj + l * angle * self.psi.d2(1.0) + pin.value(&prop, &pin_m))
                 }
             };
             out.time.push(t);
-            out.angle.push(self.whisking.angle(t));
+            out.angle.push(angle);
             out.torque.push(m);
             out.in_contact
                 .push(if phase == Phase::Pinned { 1.0 } else { 0.0 });
             t_prev = t;
         }
         Ok(out)
+    }
+}
+
+/// The modes of one phase in complex form, for uniform-step sampling.
+struct PhaseModes {
+    /// Steady phasors P = F·H·e^{iψ}.
+    p: Vec<Complex64>,
+    /// Poles λ and their one-step factors e^{λΔt}.
+    pole: Vec<Complex64>,
+    step: Vec<Complex64>,
+    osc: Vec<Oscillator>,
+    omega: f64,
+    /// e^{iΩΔt}.
+    rot: Complex64,
+}
+
+/// The propagated state: free parts A·e^{λ(t − t_event)} and the forcing phase e^{iΩt} at the current sample.
+struct Propagation {
+    free: Vec<Complex64>,
+    rot: Complex64,
+}
+
+impl PhaseModes {
+    fn new(osc: &[Oscillator], force: &[Sine], omega: f64, dt: f64) -> Self {
+        let p = osc
+            .iter()
+            .zip(force)
+            .map(|(o, f)| f.amplitude * o.receptance(f.omega) * Complex64::from_polar(1.0, f.phase))
+            .collect();
+        let pole: Vec<Complex64> = osc.iter().map(Oscillator::pole).collect();
+        let step = pole.iter().map(|l| (l * dt).exp()).collect();
+        PhaseModes {
+            p,
+            pole,
+            step,
+            osc: osc.to_vec(),
+            omega,
+            rot: Complex64::from_polar(1.0, omega * dt),
+        }
+    }
+
+    /// The propagation at sample time t of the state (q, v) held at t_ev.
+    fn start(&self, t_ev: f64, q: &[f64], v: &[f64], t: f64) -> Propagation {
+        let free = (0..self.osc.len())
+            .map(|k| {
+                self.osc[k].free_amplitude(self.p[k], self.omega, t_ev, q[k], v[k])
+                    * (self.pole[k] * (t - t_ev)).exp()
+            })
+            .collect();
+        Propagation {
+            free,
+            rot: Complex64::from_polar(1.0, self.omega * t),
+        }
+    }
+
+    fn step(&self, s: &mut Propagation) {
+        for (z, f) in s.free.iter_mut().zip(&self.step) {
+            *z *= f;
+        }
+        s.rot *= self.rot;
+    }
+
+    /// Σ wₖ qₖ at the current sample.
+    fn value(&self, s: &Propagation, w: &[f64]) -> f64 {
+        w.iter()
+            .zip(&self.p)
+            .zip(&s.free)
+            .map(|((w, p), z)| w * ((p * s.rot).im + z.re))
+            .sum()
     }
 }
 

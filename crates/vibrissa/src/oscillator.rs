@@ -53,6 +53,38 @@ impl Oscillator {
             * ((wd * t).cos() - self.zeta * self.omega * (wd * t).sin() / wd)
     }
 
+    /// The receptance H(Ω) = 1/(ω² − Ω² + 2iζωΩ): the steady response to F sin(Ωt + ψ) is
+    /// Im[F·H·e^{i(Ωt+ψ)}].
+    pub fn receptance(&self, omega_f: f64) -> num_complex::Complex64 {
+        let d = num_complex::Complex64::new(
+            self.omega * self.omega - omega_f * omega_f,
+            2.0 * self.zeta * self.omega * omega_f,
+        );
+        1.0 / d
+    }
+
+    /// The complex pole λ = −ζω + iω_d: the free motion is Re[A·e^{λt}].
+    pub fn pole(&self) -> num_complex::Complex64 {
+        num_complex::Complex64::new(-self.zeta * self.omega, self.omega_d())
+    }
+
+    /// The complex amplitude A of the free motion Re[A·e^{λ(t − t0)}] that, added to the steady response
+    /// Im[P·e^{iΩt}] (P = F·H·e^{iψ}), gives the state (q0, v0) at t0.
+    pub fn free_amplitude(
+        &self,
+        p: num_complex::Complex64,
+        omega_f: f64,
+        t0: f64,
+        q0: f64,
+        v0: f64,
+    ) -> num_complex::Complex64 {
+        let e = num_complex::Complex64::from_polar(1.0, omega_f * t0);
+        let r = q0 - (p * e).im;
+        let w = v0 - omega_f * (p * e).re;
+        let a = self.zeta * self.omega;
+        num_complex::Complex64::new(r, -(w + a * r) / self.omega_d())
+    }
+
     /// The steady-state response to `f` at time t, and its rate: Im[F H e^{i(Ωt+ψ)}] with
     /// H = 1/(ω² − Ω² + 2iζωΩ).
     pub fn steady(&self, f: &Sine, t: f64) -> (f64, f64) {
@@ -134,6 +166,13 @@ mod tests {
         assert!((q - qr).abs() < 1e-9 * qr.abs().max(1e-3), "{q} vs {qr}");
         assert!((v - vr).abs() < 1e-8 * vr.abs().max(1.0), "{v} vs {vr}");
         // Green's function: the response to q̇(0) = 1 from rest, and its derivative.
+        // The complex form: steady phasor plus free pole gives the same state.
+        let p =
+            f.amplitude * o.receptance(f.omega) * num_complex::Complex64::from_polar(1.0, f.phase);
+        let a = o.free_amplitude(p, f.omega, 0.01, 1e-3, -0.5);
+        let z = a * (o.pole() * 0.05).exp();
+        let qc = (p * num_complex::Complex64::from_polar(1.0, f.omega * 0.06)).im + z.re;
+        assert!((qc - q).abs() < 1e-12 * q.abs().max(1e-3), "{qc} vs {q}");
         let (g, gv) = o.advance(&Sine::ZERO, 0.0, 0.0, 1.0, 0.0123);
         assert!((g - o.green(0.0123)).abs() < 1e-15 && (gv - o.green_rate(0.0123)).abs() < 1e-12);
     }
