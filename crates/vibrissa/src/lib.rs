@@ -6,6 +6,8 @@
 //! - [`whisker`]: the truncated elastic cone and every quantity derived from it (§2.3, Table 1).
 //! - [`statics`]: quasi-static profiles and base torques of the shock experiments (Eq. 4, Table 2, Eq. 12–13).
 //! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4).
+//! - [`shock_metrics`]: Ṁ+, Ṁ−, ΔṀ and their delays after a shock (§3.3.2, Fig. 6B, Fig. 7).
+//! - [`fit`]: calibration and fits of measurements with standard errors (§3.1–3.3).
 //!
 //! The library computes on values in memory: it never prints, reads files or exits.
 //!
@@ -19,6 +21,8 @@
 #![deny(missing_docs)]
 
 pub mod error;
+pub mod fit;
+pub mod shock_metrics;
 pub mod signal;
 pub mod statics;
 pub mod whisker;
