@@ -12,6 +12,8 @@
 //! - [`whisking`]: free whisking in air (Eq. 8–11) and σ_w.
 //! - [`contact`]: whisking against a point object with successive contacts and releases (§3.4).
 //! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4).
+//! - [`shock_metrics`]: Ṁ+, Ṁ−, ΔṀ and their delays after a shock (§3.3.2, Fig. 6B, Fig. 7).
+//! - [`fit`]: calibration and fits of measurements with standard errors (§3.1–3.3).
 //!
 //! The library computes on values in memory: it never prints, reads files or exits.
 //!
@@ -26,10 +28,12 @@
 
 pub mod contact;
 pub mod error;
+pub mod fit;
 pub mod modes;
 pub mod oscillator;
 pub mod quadrature;
 pub mod shock;
+pub mod shock_metrics;
 pub mod signal;
 pub mod statics;
 pub mod wavefront;
