@@ -30,6 +30,10 @@ enum Command {
     Modes(commands::modes::Args),
     /// Free whisking in air (Eq. 8-11): base torque and the threshold sigma_w.
     Whisk(commands::whisk::Args),
+    /// Base torque after a shock (Eq. 6-7) and the dynamic signature of Fig. 6-7.
+    Shock(commands::shock::Args),
+    /// The deflection wave front after a shock and its speed (Fig. 5).
+    Wavefront(commands::wavefront::Args),
 }
 
 fn main() -> ExitCode {
@@ -39,6 +43,8 @@ fn main() -> ExitCode {
         Command::Statics(a) => commands::statics::run(a),
         Command::Modes(a) => commands::modes::run(a),
         Command::Whisk(a) => commands::whisk::run(a),
+        Command::Shock(a) => commands::shock::run(a),
+        Command::Wavefront(a) => commands::wavefront::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,8 @@
 //! One module per subcommand: flags, the library call, the output.
 
 pub mod modes;
+pub mod shock;
 pub mod statics;
+pub mod wavefront;
 pub mod whisk;
 pub mod whisker;

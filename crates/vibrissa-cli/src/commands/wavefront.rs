@@ -1,0 +1,141 @@
+//! `vibrissa wavefront`: the deflection wave front after a shock (§3.3.1, Fig. 5E) and its speed.
+
+use crate::cli_error::usage;
+use crate::output::{emit, num};
+use crate::whisker_arg::WhiskerArgs;
+use serde_json::json;
+use std::path::PathBuf;
+use vibrissa::fit::wave_speed::wave_speed;
+use vibrissa::shock::{Shock, ShockKind};
+use vibrissa::wavefront::shock_front_track;
+use vibrissa_io::{Table, write_table};
+
+/// Flags of `vibrissa wavefront`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    whisker: WhiskerArgs,
+    /// Contact coordinate epsilon in (s_tip, 1) of the fixed-whisker shock.
+    #[arg(long, value_parser = crate::units::number)]
+    contact: f64,
+    /// Object velocity V (m/s; `99cm/s`).
+    #[arg(long, value_parser = crate::units::velocity)]
+    velocity: f64,
+    /// Number of clamped-pinned modes.
+    #[arg(long, default_value_t = 150)]
+    modes: usize,
+    /// Points of the s grid on which the minimum is searched.
+    #[arg(long, default_value_t = 800)]
+    points: usize,
+    /// Time step of the track (Hz; the camera rate, `25kHz`).
+    #[arg(long, default_value = "25kHz", value_parser = crate::units::frequency)]
+    rate: f64,
+    /// Fit window FROM:TO in s after the shock (`0.1ms:1ms`); default: the whole track.
+    #[arg(long, value_name = "FROM:TO")]
+    window: Option<String>,
+    /// Stop the track when the front is closer to the base than this fraction of the contact distance.
+    #[arg(long, default_value_t = 0.3, value_parser = crate::units::number)]
+    stop_fraction: f64,
+    /// Write the track (time_s, front_m, front_s) as a table.
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Print a JSON summary.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(a: &Args) -> anyhow::Result<()> {
+    let w = a.whisker.load()?;
+    if !(a.rate.is_finite() && a.rate > 0.0) {
+        return Err(usage(format!(
+            "invalid rate = {}: must be finite and > 0 Hz",
+            a.rate
+        )));
+    }
+    if !(a.stop_fraction.is_finite() && a.stop_fraction > 0.0 && a.stop_fraction < 1.0) {
+        return Err(usage(format!(
+            "invalid stop-fraction = {}: must be in (0, 1)",
+            a.stop_fraction
+        )));
+    }
+    let shock = Shock::new(
+        &w,
+        a.contact,
+        ShockKind::Fixed {
+            velocity: a.velocity,
+        },
+        a.modes,
+    )?;
+    let d0 = w.distance_from_contact(shock.contact());
+    // Times: one per frame, until the front is near the base (at most twice the time the scale speed
+    // α√(E/ρ) takes to cross d0, or 400 frames).
+    let horizon = (2.0 * d0 / w.wave_speed_scale()).min(400.0 / a.rate);
+    let frames = ((horizon * a.rate).ceil() as usize).max(3);
+    let times: Vec<f64> = (1..=frames).map(|k| k as f64 / a.rate).collect();
+    let mut track = shock_front_track(&shock, w.length(), &times, a.points)?;
+    if let Some(cut) = track.iter().position(|p| p.distance < a.stop_fraction * d0) {
+        track.truncate(cut);
+    }
+    let (from, to) = match &a.window {
+        None => (0.0, f64::INFINITY),
+        Some(text) => {
+            let (x, y) = text
+                .split_once(':')
+                .ok_or_else(|| usage(format!("invalid window '{text}': expected FROM:TO")))?;
+            let p = |v: &str| {
+                crate::units::time(v).map_err(|e| usage(format!("invalid window '{text}': {e}")))
+            };
+            (p(x)?, p(y)?)
+        }
+    };
+    let fit_pts: Vec<_> = track
+        .iter()
+        .filter(|p| p.time >= from && p.time <= to)
+        .collect();
+    let t: Vec<f64> = fit_pts.iter().map(|p| p.time).collect();
+    let d: Vec<f64> = fit_pts.iter().map(|p| p.distance).collect();
+    let fit = wave_speed(&t, &d)?;
+    // Constancy check: the speeds of the two halves of the fitted track.
+    let half = t.len() / 2;
+    let speed_half = |r: std::ops::Range<usize>| {
+        wave_speed(&t[r.clone()], &d[r])
+            .map(|f| f.speed)
+            .unwrap_or(f64::NAN)
+    };
+    let (early, late) = (
+        speed_half(0..half.max(3).min(t.len())),
+        speed_half(half.min(t.len().saturating_sub(3))..t.len()),
+    );
+    if let Some(path) = &a.out {
+        let table = Table::new()
+            .with("time_s", track.iter().map(|p| p.time).collect())
+            .with("front_m", track.iter().map(|p| p.distance).collect())
+            .with("front_s", track.iter().map(|p| p.s).collect());
+        write_table(path, &table)?;
+    }
+    let v = json!({
+        "speed_m_per_s": num(fit.speed),
+        "speed_m_per_s_stderr": num(fit.speed_stderr),
+        "speed_early_m_per_s": num(early),
+        "speed_late_m_per_s": num(late),
+        "wave_speed_scale_m_per_s": num(w.wave_speed_scale()),
+        "fit_window_s": [num(t.first().copied().unwrap_or(f64::NAN)), num(t.last().copied().unwrap_or(f64::NAN))],
+        "contact_distance_m": num(d0),
+        "track": track.iter().map(|p| json!({"time_s": num(p.time), "front_m": num(p.distance)})).collect::<Vec<_>>(),
+    });
+    let text = format!(
+        "wave front from d = {:.2} mm, {} points fitted over {:.3}–{:.3} ms\n\
+         speed               {:.3} ± {:.3} m/s (alpha sqrt(E/rho) = {:.3} m/s)\n\
+         first / second half {:.3} / {:.3} m/s\n",
+        d0 * 1e3,
+        t.len(),
+        t.first().copied().unwrap_or(f64::NAN) * 1e3,
+        t.last().copied().unwrap_or(f64::NAN) * 1e3,
+        fit.speed,
+        fit.speed_stderr,
+        w.wave_speed_scale(),
+        early,
+        late
+    );
+    emit(a.json, &v, &text)
+}
