@@ -5,7 +5,8 @@
 //!
 //! - [`whisker`]: the truncated elastic cone and every quantity derived from it (§2.3, Table 1).
 //! - [`statics`]: quasi-static profiles and base torques of the shock experiments (Eq. 4, Table 2, Eq. 12–13).
-//! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4).
+//! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4, Fig. 8C–D).
+//! - [`detect`]: contact detection against the free-whisking threshold, τ_M and τ_M̃ (§3.4, Fig. 9–10).
 //!
 //! The library computes on values in memory: it never prints, reads files or exits.
 //!
@@ -18,6 +19,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod detect;
 pub mod error;
 pub mod signal;
 pub mod statics;

@@ -1,5 +1,12 @@
-//! Signal tools for base-torque traces (§3.3.2, §3.4): time derivatives of sampled signals.
+//! Signal tools for base-torque traces (§3.3.2, §3.4): time derivatives, Butterworth filters, power
+//! spectral densities and spectrograms, and the spectra of a whisking run (Fig. 8C–D).
 
+pub mod contact_spectra;
 pub mod derivative;
+pub mod filter;
+pub mod spectral;
 
+pub use contact_spectra::{RunSpectra, RunSpectraConfig, run_spectra};
 pub use derivative::central_difference;
+pub use filter::{Band, FilterSpec, Section, Sos, butter, sosfilt, sosfiltfilt, sosfreqz};
+pub use spectral::{Spectrogram, spectrogram, welch, welch_nfft};
