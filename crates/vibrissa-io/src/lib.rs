@@ -1,12 +1,13 @@
 //! # vibrissa-io
 //!
 //! The file side of vibrissa: whisker descriptions in TOML, tables as CSV / NPY / NPZ, JSON summaries,
-//! every output written atomically (a temporary file in the same folder, then a rename), so that an
+//! line plots and heatmaps as PNG / SVG, every output written atomically (a temporary file in the same folder, then a rename), so that an
 //! interrupted run never leaves a half-written file.
 #![deny(missing_docs)]
 
 pub mod atomic;
 pub mod error;
+pub mod plot;
 pub mod table;
 pub mod whisker_toml;
 
