@@ -11,9 +11,10 @@
 //! - [`wavefront`]: the deflection wave front after a shock and its position (§3.3.1, Fig. 5).
 //! - [`whisking`]: free whisking in air (Eq. 8–11) and σ_w.
 //! - [`contact`]: whisking against a point object with successive contacts and releases (§3.4).
-//! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4).
 //! - [`shock_metrics`]: Ṁ+, Ṁ−, ΔṀ and their delays after a shock (§3.3.2, Fig. 6B, Fig. 7).
 //! - [`fit`]: calibration and fits of measurements with standard errors (§3.1–3.3).
+//! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4, Fig. 8C–D).
+//! - [`detect`]: contact detection against the free-whisking threshold, τ_M and τ_M̃ (§3.4, Fig. 9–10).
 //!
 //! The library computes on values in memory: it never prints, reads files or exits.
 //!
@@ -27,6 +28,7 @@
 #![deny(missing_docs)]
 
 pub mod contact;
+pub mod detect;
 pub mod error;
 pub mod fit;
 pub mod modes;
