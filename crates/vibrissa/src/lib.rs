@@ -5,6 +5,7 @@
 //!
 //! - [`whisker`]: the truncated elastic cone and every quantity derived from it (§2.3, Table 1).
 //! - [`statics`]: quasi-static profiles and base torques of the shock experiments (Eq. 4, Table 2, Eq. 12–13).
+//! - [`fem`]: finite elements of the cone: eigenmodes of Eq. 5 and static solutions of Eq. 4 (§2.3).
 //! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4).
 //!
 //! The library computes on values in memory: it never prints, reads files or exits.
@@ -19,6 +20,7 @@
 #![deny(missing_docs)]
 
 pub mod error;
+pub mod fem;
 pub mod signal;
 pub mod statics;
 pub mod whisker;
