@@ -16,6 +16,7 @@ pub struct FemModes {
     boundary: Boundary,
     mu: Vec<f64>,
     vectors: Vec<Vec<f64>>,
+    base_curvature: Vec<f64>,
 }
 
 /// The first `count` eigenmodes of Eq. 5 on [a, 1], clamped at s = 1 and pinned or free at a, on the
@@ -56,7 +57,15 @@ pub fn eigenmodes_on(
             format!("in [1, {}] for {} elements", free.len(), mesh.n_elements()),
         ));
     }
-    let reduced = Assembly::new(&mesh, modulus)?.restrict(&free);
+    let full = Assembly::new(&mesh, modulus)?;
+    let reduced = full.restrict(&free);
+    // The reaction row of the clamped slope dof V'(1) (see `FemModes::base_curvature`).
+    let slope = mesh.n_dofs() - 2;
+    let reaction_k: Vec<f64> = (0..mesh.n_dofs())
+        .map(|j| full.stiffness[(slope, j)])
+        .collect();
+    let reaction_m: Vec<f64> = (0..mesh.n_dofs()).map(|j| full.mass[(slope, j)]).collect();
+    let e1 = modulus.at(1.0);
     let nf = free.len();
     // Equilibrate: D = diag(K)^(-1/2), K̃ = DKD, M̃ = DMD (same eigenvalues, x = D x̃).
     let d: Vec<f64> = (0..nf)
@@ -85,6 +94,7 @@ pub fn eigenmodes_on(
     let u = evd.U();
     let mut mu = Vec::with_capacity(count);
     let mut vectors = Vec::with_capacity(count);
+    let mut base_curvature = Vec::with_capacity(count);
     for c in (nf - count..nf).rev() {
         let t = theta[c];
         if !(t > 0.0 && t.is_finite()) {
@@ -104,18 +114,24 @@ pub fn eigenmodes_on(
         // The last unconstrained dof is V''(1).
         let sign = if x[(nf - 1, 0)] < 0.0 { -1.0 } else { 1.0 };
         let scale = sign / norm2.sqrt();
-        let mut full = vec![0.0; mesh.n_dofs()];
+        let mut vector = vec![0.0; mesh.n_dofs()];
         for (i, &d) in free.iter().enumerate() {
-            full[d] = scale * x[(i, 0)];
+            vector[d] = scale * x[(i, 0)];
         }
-        mu.push((1.0 / t).sqrt());
-        vectors.push(full);
+        let lambda = 1.0 / t;
+        let reaction: f64 = (0..vector.len())
+            .map(|j| (reaction_k[j] - lambda * reaction_m[j]) * vector[j])
+            .sum();
+        base_curvature.push(reaction / e1);
+        mu.push(lambda.sqrt());
+        vectors.push(vector);
     }
     Ok(FemModes {
         mesh,
         boundary,
         mu,
         vectors,
+        base_curvature,
     })
 }
 
@@ -167,7 +183,17 @@ impl FemModes {
         self.mesh.evaluate(self.vector(i)?, s, 1)
     }
 
-    /// Vᵢ''(s) (continuous: a nodal dof; Vᵢ''(1) gives the base torque of Eq. 2).
+    /// The base curvature Vᵢ''(1), the factor of the base torque of Eq. 2, from the reaction at the
+    /// clamped slope dof: by the weak form, Σⱼ (K − μ²M)_{V'(1), j} vⱼ = e(1)·Vᵢ''(1). Its error is a
+    /// product of two discretization errors, O(h⁸) like μᵢ, where the nodal value [`FemModes::d2`] at
+    /// s = 1 converges as O(h⁴) (measured on the default mesh for 10 modes against Hadamard's formula,
+    /// see the tests: within 7e-10 against 6e-5).
+    pub fn base_curvature(&self, i: usize) -> Result<f64> {
+        self.check(i)?;
+        Ok(self.base_curvature[i])
+    }
+
+    /// Vᵢ''(s) (continuous: a nodal dof; at s = 1 prefer [`FemModes::base_curvature`]).
     pub fn d2(&self, i: usize, s: f64) -> Result<f64> {
         self.mesh.evaluate(self.vector(i)?, s, 2)
     }
@@ -556,5 +582,45 @@ pub(crate) mod tests {
         assert!(eigenmodes(0.4, Boundary::Pinned, 3, &opts(1)).is_ok());
         let m = eigenmodes(0.4, Boundary::Pinned, 2, &o).unwrap();
         assert!(m.mu(2).is_err() && m.value(2, 0.5).is_err() && m.value(0, 0.3).is_err());
+    }
+
+    /// The base curvature obeys Hadamard's formula for moving the clamped end: dλ/dℓ = −ℓ⁴V''(ℓ)² for
+    /// ∫ s²V² = 1, and scaling s = ℓt gives μ(a; ℓ) = μ(a/ℓ; 1)/ℓ, so V''(1)² = 2μ(μ + a dμ/da). For the
+    /// complete cone V''(1) = √2 μ exactly. dμ/da comes from the Bessel roots by Richardson-extrapolated
+    /// central differences. Measured on the default mesh (10 modes, 60 elements):
+    /// the reaction value is within 7e-10 (tolerance 5e-9), the nodal V''(1) only within 6e-5 (O(h⁴);
+    /// tolerance 3e-4).
+    #[test]
+    fn base_curvature_obeys_hadamards_formula() {
+        for (a, b) in CASES {
+            let fem = eigenmodes(a, b, 10, &FemOptions::default()).unwrap();
+            let slope: Vec<f64> = if a == 0.0 {
+                vec![0.0; 10]
+            } else {
+                // Central differences at steps d and d/2, Richardson-extrapolated: error O(d⁴); μ varies on
+                // the scale 1 − a.
+                let central = |d: f64| -> Vec<f64> {
+                    let (hi, lo) = (bessel_roots(a + d, b, 10), bessel_roots(a - d, b, 10));
+                    hi.iter()
+                        .zip(&lo)
+                        .map(|(h, l)| (h - l) / (2.0 * d))
+                        .collect()
+                };
+                let d = 1e-3 * (1.0 - a);
+                let (c1, c2) = (central(d), central(d / 2.0));
+                c1.iter()
+                    .zip(&c2)
+                    .map(|(x, y)| (4.0 * y - x) / 3.0)
+                    .collect()
+            };
+            for (i, dmu) in slope.iter().enumerate() {
+                let mu = fem.mus()[i];
+                let exact = (2.0 * mu * (mu + a * dmu)).sqrt();
+                let reaction = fem.base_curvature(i).unwrap() / exact - 1.0;
+                let nodal = fem.d2(i, 1.0).unwrap() / exact - 1.0;
+                assert!(reaction.abs() < 5e-9, "a={a} mode {i}: {reaction:e}");
+                assert!(nodal.abs() < 3e-4, "a={a} mode {i}: {nodal:e}");
+            }
+        }
     }
 }
