@@ -40,8 +40,10 @@ pub fn eigenmodes(
 /// The problem K v = λ M v is reduced with the Cholesky factor of K, K = LLᵀ, to the standard
 /// symmetric problem L⁻¹ M L⁻ᵀ y = (1/λ) y, whose largest eigenvalues are the ones sought: a dense
 /// symmetric eigensolver is accurate to ε·‖A‖ absolutely, and ‖L⁻¹ M L⁻ᵀ‖ = 1/λ₁, so μᵢ keeps a
-/// relative accuracy of about ε·λᵢ/λ₁. (Reducing with the factor of M instead makes the error
-/// ε·λ_max, where λ_max grows as the inverse fourth power of the smallest element.)
+/// relative accuracy of about ε·λᵢ/λ₁. (Reducing with the factor of M instead, the bound would be
+/// ε·λ_max, and the largest discrete eigenvalue λ_max grows as the inverse fourth power of the
+/// element length.) What remains is the rounding of the assembled K, whose entries cancel in vᵀKv:
+/// about 1e-11 relative at 50 elements, growing as n⁴ (see the module tests).
 pub fn eigenmodes_on(
     mesh: Mesh,
     boundary: Boundary,
@@ -66,6 +68,13 @@ pub fn eigenmodes_on(
         .collect();
     let reaction_m: Vec<f64> = (0..mesh.n_dofs()).map(|j| full.mass[(slope, j)]).collect();
     let e1 = modulus.at(1.0);
+    if !(e1.is_finite() && e1 > 0.0) {
+        return Err(Error::invalid(
+            "modulus e(s) at s = 1",
+            e1,
+            "finite and > 0",
+        ));
+    }
     let nf = free.len();
     // Equilibrate: D = diag(K)^(-1/2), K̃ = DKD, M̃ = DMD (same eigenvalues, x = D x̃).
     let d: Vec<f64> = (0..nf)

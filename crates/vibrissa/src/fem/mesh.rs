@@ -12,8 +12,10 @@ pub const NODE_DOFS: usize = 3;
 pub const MAX_ELEMENTS: usize = 1000;
 
 /// Elements per mode requested, for [`Mesh::elements_for_modes`]. The graded mesh is uniform in the
-/// phase z = 2√(μs) of Eq. 5's solutions, and mode N spans about (N + 1)π of it; at this density the
-/// first N eigenvalues are accurate to about 1e-11 relative (measured, see the module tests).
+/// phase z = 2√(μs) of Eq. 5's solutions, and mode N spans about (N + 1)π of it, so a fixed number of
+/// elements per mode keeps mode N's error fixed. At 5(N + 2) elements the first N eigenvalues are
+/// within 6e-10 relative (measured for N = 1, 3, 10, 30 at ε = 0.44, 0.98 pinned and a = 0, 0.05
+/// free); denser meshes gain little, as the rounding of K grows as n⁴.
 pub const ELEMENTS_PER_MODE: usize = 5;
 
 /// Fewest elements chosen automatically.

@@ -9,6 +9,12 @@
 //! other end a is [`Boundary::Pinned`] (V(a) = 0; V''(a) = 0 is natural) or [`Boundary::Free`]
 //! (V''(a) = V'''(a) = 0 both natural; at a = 0 they hold automatically since s⁴ vanishes).
 //!
+//! Accuracy (measured against the roots of the exact Bessel characteristic determinant, recomputed in
+//! the tests): eigenvalue errors fall as h⁸; on the default mesh of 5(N + 2) elements the first N
+//! eigenvalues are within 6e-10 relative for N = 10 and 30 at ε = 0.44 and 0.98 and with a free tip at
+//! a = 0 and 0.05. The tables are printed by
+//! `cargo test -p vibrissa convergence_table -- --ignored --nocapture` (and `static_convergence_table`).
+//!
 //! ```
 //! use vibrissa::fem::{self, Boundary, FemOptions};
 //! // The complete cone clamped at its base (Kirchhoff): μ₁ = 8.7193.
