@@ -27,6 +27,8 @@ pub mod eigen;
 pub mod element;
 pub mod mesh;
 mod quadrature;
+#[cfg(test)]
+mod reference;
 pub mod statics;
 
 pub use assembly::Assembly;
