@@ -15,6 +15,8 @@
 //! - [`fit`]: calibration and fits of measurements with standard errors (§3.1–3.3).
 //! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4, Fig. 8C–D).
 //! - [`detect`]: contact detection against the free-whisking threshold, τ_M and τ_M̃ (§3.4, Fig. 9–10).
+//! - [`fem`]: finite elements of the cone: eigenmodes of Eq. 5 and static solutions of Eq. 4 (§2.3).
+//! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4).
 //!
 //! The library computes on values in memory: it never prints, reads files or exits.
 //!
@@ -30,6 +32,7 @@
 pub mod contact;
 pub mod detect;
 pub mod error;
+pub mod fem;
 pub mod fit;
 pub mod modes;
 pub mod oscillator;
