@@ -26,6 +26,8 @@ enum Command {
     Whisker(commands::whisker::Args),
     /// Quasi-static base-torque and curvature rates of a shock experiment (Table 2, Eq. 12-13).
     Statics(commands::statics::Args),
+    /// Fits and calibration from measured tables: K, Table 2 law, damping, shocks, wave speed (§3.1-3.3).
+    Fit(commands::fit::Args),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +35,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Whisker(a) => commands::whisker::run(a),
         Command::Statics(a) => commands::statics::run(a),
+        Command::Fit(a) => commands::fit::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

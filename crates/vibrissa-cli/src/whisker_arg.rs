@@ -38,3 +38,29 @@ impl WhiskerArgs {
         Ok(w)
     }
 }
+
+/// The `--whisker` flag where a whisker is optional (the fits: a reference to compare with, or the
+/// known parameters of a law). Tip and damping overrides do not enter the fits, so they are not offered.
+#[derive(Args, Debug, Clone)]
+pub struct OptionalWhiskerArgs {
+    /// A preset (`artificial`, `rat-c1`) or a TOML file with b, alpha, E, rho [, zeta, tip_radius | length | s_tip].
+    #[arg(long, value_name = "PRESET|FILE")]
+    pub whisker: Option<String>,
+}
+
+impl OptionalWhiskerArgs {
+    /// The validated whisker, if one was given.
+    pub fn load(&self) -> anyhow::Result<Option<Whisker>> {
+        self.whisker
+            .as_ref()
+            .map(|w| {
+                WhiskerArgs {
+                    whisker: w.clone(),
+                    tip: None,
+                    zeta: None,
+                }
+                .load()
+            })
+            .transpose()
+    }
+}
