@@ -457,6 +457,40 @@ mod tests {
         }
     }
 
+    /// A harder case: 700 Hz at 25 kHz (36 samples a cycle), 6 cycles, 10 % noise, a phase of −2.5 rad
+    /// and an offset larger than the amplitude.
+    #[test]
+    fn few_cycles_and_strong_noise() {
+        let (a, z, w, phi, c) = (1e-5, 0.041, 2.0 * PI * 700.0, -2.5, 3e-5);
+        let mut rng = normal_rng(77);
+        let nd = Normal::new(0.0, 0.1 * a).unwrap();
+        let t: Vec<f64> = (0..215).map(|i| i as f64 / 25_000.0).collect();
+        let m: Vec<f64> = t
+            .iter()
+            .map(|t| {
+                a * (-z * w * t).exp() * ((1.0 - z * z).sqrt() * w * t + phi).cos()
+                    + c
+                    + nd.sample(&mut rng)
+            })
+            .collect();
+        let f = fit_damping(&t, &m).unwrap();
+        assert!(
+            (f.zeta.value - z).abs() < 4.0 * f.zeta.stderr,
+            "{:?}",
+            f.zeta
+        );
+        assert!(
+            (f.omega.value - w).abs() < 4.0 * f.omega.stderr,
+            "{:?}",
+            f.omega
+        );
+        assert!(
+            (f.phase.value - phi).abs() < 4.0 * f.phase.stderr,
+            "{:?}",
+            f.phase
+        );
+    }
+
     #[test]
     fn bad_input_is_a_clear_error() {
         let t: Vec<f64> = (0..100).map(|i| i as f64 * 1e-4).collect();

@@ -6,10 +6,20 @@
 //!   with the Eq. 12 master-curve points.
 //! - [`damping`]: ζ and ω of a free relaxation, M = A e^{−ζωt} cos(√(1−ζ²)ωt + φ) + offset (§3.3.3).
 //! - [`dynamics`]: ΔṀ = ρV through the origin and the delay τ's mean and spread (§3.3.2, Fig. 6C–D).
-//! - [`wave_speed`]: the deflection-wave speed from front position vs time (§3.3.1, Fig. 5E).
+//! - [`mod@wave_speed`]: the deflection-wave speed from front position vs time (§3.3.1, Fig. 5E).
 //!
-//! Every fit refuses, with an [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming the
+//! Every fit refuses, with an [`crate::Error::InvalidParameter`] naming the
 //! quantity, inputs that are not finite, too short, or that leave a coefficient undetermined.
+//!
+//! ```
+//! use vibrissa::{fit, Whisker};
+//! // Torque exactly EI·C: the calibration gives back Eπb⁴/4 of the whisker.
+//! let w = Whisker::artificial();
+//! let c = [0.5, 1.0, 1.5, 2.0]; // 1/m
+//! let m: Vec<f64> = c.iter().map(|c| w.bending_stiffness_base() * c).collect();
+//! let cal = fit::calibrate(&c, &m).unwrap();
+//! assert!((cal.compare(&w).ratio - 1.0).abs() < 1e-12);
+//! ```
 
 pub mod calibration;
 pub mod damping;
@@ -85,6 +95,7 @@ pub(crate) fn lm_converged(reason: &levenberg_marquardt::TerminationReason) -> b
 /// Helpers of the statistical tests: a seeded RNG and the expected coverage of ±1σ intervals.
 #[cfg(test)]
 pub(crate) mod test_support {
+    use super::FreeParameters;
     use rand_chacha::ChaCha8Rng;
     use rand_chacha::rand_core::SeedableRng;
 
@@ -115,6 +126,63 @@ pub(crate) mod test_support {
     /// p ± this happens by chance with probability 0.3 %.
     pub fn binomial_tolerance(p: f64, reps: usize) -> f64 {
         3.0 * (p * (1.0 - p) / reps as f64).sqrt()
+    }
+
+    /// Arbitrary finite inputs (random magnitudes from 1e−300 to 1e300, signs, repeats) give a result or
+    /// an error, never a panic.
+    #[test]
+    fn no_panic_on_arbitrary_input() {
+        use rand::Rng;
+        let mut rng = normal_rng(123);
+        let w = crate::Whisker::artificial();
+        for _ in 0..300 {
+            let n = rng.random_range(0..30);
+            let mut v = || -> Vec<f64> {
+                (0..n)
+                    .map(|_| {
+                        let e = rng.random_range(-300.0..300.0f64);
+                        let x = if rng.random_bool(0.3) {
+                            10f64.powf(e)
+                        } else {
+                            rng.random::<f64>()
+                        };
+                        if rng.random_bool(0.5) { x } else { -x }
+                    })
+                    .collect()
+            };
+            let (a, b, c) = (v(), v(), v());
+            let _ = super::fit_line(&a, &b);
+            let _ = super::fit_through_origin(&a, &b);
+            let _ = super::fit_damping(&a, &b);
+            let mut sorted = a.clone();
+            sorted.sort_by(f64::total_cmp);
+            let _ = super::fit_damping(&sorted, &b);
+            let _ = super::wave_speed(&a, &b);
+            let _ = super::delay_statistics(&a);
+            let abs: Vec<f64> = a.iter().map(|x| x.abs()).collect();
+            for exp in [
+                crate::statics::Experiment::Fixed,
+                crate::statics::Experiment::Rotating,
+            ] {
+                let _ = super::slopes_by_distance(&abs, &b, &c, exp);
+                for free in [
+                    FreeParameters::ConicityAndRadius,
+                    FreeParameters::YoungsModulus,
+                ] {
+                    let _ = super::fit_law(&abs, &b, &c, exp, free, &w);
+                }
+            }
+            let s = crate::shock_metrics::Sampling {
+                fs: 1e3,
+                start_s: 0.0,
+            };
+            let win = crate::shock_metrics::ShockWindow {
+                onset_s: 0.001,
+                duration_s: 0.005,
+            };
+            let _ = crate::shock_metrics::shock_metrics(&b, s, win);
+            let _ = crate::shock_metrics::shock_metrics_from_derivative(&b, s, win);
+        }
     }
 
     #[test]
