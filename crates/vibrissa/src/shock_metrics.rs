@@ -245,6 +245,34 @@ mod tests {
         assert!(a.t_plus > 0.0 && a.t_plus <= 0.005);
     }
 
+    /// Traces proportional to V (as Eq. 6 makes them) give ΔṀ ∝ V, and the Fig. 6C fit through the
+    /// origin returns the constant exactly, with a delay independent of V (Fig. 6D).
+    #[test]
+    fn delta_mdot_is_linear_in_velocity_through_the_pipeline() {
+        let onset = 0.002;
+        let (m, _) = trace(onset, 400);
+        let sampling = Sampling {
+            fs: FS,
+            start_s: 0.0,
+        };
+        let window = ShockWindow {
+            onset_s: onset,
+            duration_s: 0.005,
+        };
+        let unit = shock_metrics(&m, sampling, window).unwrap();
+        let v = [0.2, 0.4, 0.689, 0.86, 0.99];
+        let (mut dm, mut tau) = (Vec::new(), Vec::new());
+        for vi in v {
+            let mv: Vec<f64> = m.iter().map(|x| x * vi).collect();
+            let s = shock_metrics(&mv, sampling, window).unwrap();
+            dm.push(s.delta_mdot);
+            tau.push(s.t_plus);
+        }
+        let f = crate::fit::fit_delta_mdot_vs_velocity(&v, &dm).unwrap();
+        assert!((f.slope / unit.delta_mdot - 1.0).abs() < 1e-12);
+        assert!(tau.iter().all(|t| *t == unit.t_plus));
+    }
+
     #[test]
     fn the_window_is_strictly_after_the_onset() {
         // A spike at the onset sample is ignored; one a sample later counts.

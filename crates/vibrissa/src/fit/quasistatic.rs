@@ -140,7 +140,9 @@ impl LawFit {
 /// differences of the owner function). Scaling by the reduced χ² (as scipy's `curve_fit` does by
 /// default) makes the errors right when the slopes' standard errors are right only up to a common
 /// factor, which is the case for a per-distance fit whose noise level was estimated from few points; the
-/// ±1σ coverage is then Student's P(|t_dof| < 1) rather than 68 %.
+/// ±1σ coverage is then Student's P(|t_dof| < 1) rather than 68 %. When the slopes' errors are
+/// themselves estimates from few points, the weights are noisy and the errors come out somewhat small
+/// (coverage 0.59 instead of 0.64 with 12 points per distance and 6 distances, in the tests).
 ///
 /// Needs more distances than free parameters (3 for α and b, 2 for E), all finite and > 0.
 pub fn fit_law(
@@ -633,6 +635,59 @@ mod tests {
         assert!((e.value - 3.6e9).abs() < 4.0 * e.stderr, "{e:?}");
         assert!(e.stderr < 0.05 * 3.6e9);
         assert_eq!(f.whisker.s_tip(), 0.05);
+    }
+
+    /// The whole pipeline, repeated: raw torque-vs-indentation rows (6 distances × 12 rows, 2 % noise)
+    /// → per-distance slopes with their estimated standard errors → E free. Student's P(|t₅| < 1) = 0.637
+    /// assumes relative weights that are known; here they are estimates with 10 dof each, which makes the
+    /// estimate a little less efficient than its reported error: over 8000 repetitions the coverage is
+    /// 0.592 ± 0.006. The test accepts [0.592 − 3σ_binomial, 0.637 + 3σ_binomial] over 600 repetitions.
+    #[test]
+    fn young_modulus_pipeline_coverage() {
+        let truth =
+            Whisker::new(88e-6, 1.8e-3, 3.6e9, 1.1e3, 0.041, Tip::Truncation(0.05)).unwrap();
+        let nominal = Whisker::rat_c1();
+        let ds: Vec<f64> = (0..6).map(|i| 0.010 + 0.005 * i as f64).collect();
+        let rates = true_rates(&truth, Experiment::Fixed, &ds);
+        let mut rng = normal_rng(2024);
+        let reps = 600;
+        let mut covered = 0;
+        for _ in 0..reps {
+            let (mut d, mut u, mut m) = (Vec::new(), Vec::new(), Vec::new());
+            for (di, ri) in ds.iter().zip(&rates) {
+                let noise = Normal::new(0.0, 0.02 * ri * 1e-3).unwrap();
+                for k in 0..12 {
+                    let vt = 1e-3 * k as f64 / 11.0;
+                    d.push(*di);
+                    u.push(vt);
+                    m.push(ri * vt + noise.sample(&mut rng));
+                }
+            }
+            let slopes = slopes_by_distance(&d, &u, &m, Experiment::Fixed).unwrap();
+            let sl: Vec<f64> = slopes.iter().map(|s| s.fit.slope).collect();
+            let se: Vec<f64> = slopes.iter().map(|s| s.fit.slope_stderr).collect();
+            let f = fit_law(
+                &ds,
+                &sl,
+                &se,
+                Experiment::Fixed,
+                FreeParameters::YoungsModulus,
+                &nominal,
+            )
+            .unwrap();
+            let e = f.get("E_Pa").unwrap();
+            covered += usize::from((e.value - 3.6e9).abs() < e.stderr);
+        }
+        let p = coverage_t(ds.len() - 1);
+        let frac = covered as f64 / reps as f64;
+        eprintln!("coverage {frac:.3} (expected {p:.3}, measured 0.592 over 8000)");
+        let tol = binomial_tolerance(p, reps);
+        assert!(
+            frac > 0.592 - tol && frac < p + tol,
+            "coverage {frac} outside [{}, {}]",
+            0.592 - tol,
+            p + tol
+        );
     }
 
     #[test]
