@@ -34,6 +34,8 @@ enum Command {
     Shock(commands::shock::Args),
     /// The deflection wave front after a shock and its speed (Fig. 5).
     Wavefront(commands::wavefront::Args),
+    /// Fits and calibration from measured tables: K, Table 2 law, damping, shocks, wave speed (§3.1-3.3).
+    Fit(commands::fit::Args),
 }
 
 fn main() -> ExitCode {
@@ -45,6 +47,7 @@ fn main() -> ExitCode {
         Command::Whisk(a) => commands::whisk::run(a),
         Command::Shock(a) => commands::shock::run(a),
         Command::Wavefront(a) => commands::wavefront::run(a),
+        Command::Fit(a) => commands::fit::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

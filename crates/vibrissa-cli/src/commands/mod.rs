@@ -1,5 +1,6 @@
 //! One module per subcommand: flags, the library call, the output.
 
+pub mod fit;
 pub mod modes;
 pub mod shock;
 pub mod statics;
