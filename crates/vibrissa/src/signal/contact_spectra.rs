@@ -50,20 +50,24 @@ pub struct RunSpectra {
     /// Hann periodogram of each contact window, averaged over contacts ((unit of x)²/Hz); `None`
     /// without onsets.
     pub contact_psd: Option<Vec<f64>>,
-    /// Peak of `free_psd` above 0 Hz (Hz): the whisking frequency f_w.
-    pub f_w: f64,
-    /// Peak of `contact_psd` at or above `f0_min_hz` (Hz): the vibration frequency f0.
+    /// Highest local maximum of `free_psd` above 0 Hz (Hz): the whisking frequency f_w; `None` when
+    /// the PSD has no interior maximum.
+    pub f_w: Option<f64>,
+    /// Highest local maximum of `contact_psd` at or above `f0_min_hz` (Hz): the vibration
+    /// frequency f0.
     pub f0: Option<f64>,
     /// Spectrogram of the whole run; its times are on the trace's time axis (s).
     pub spectrogram: Spectrogram,
 }
 
+/// The frequency of the highest local maximum of `p` (p[k−1] < p[k] ≥ p[k+1]) at or above `f_min`.
+/// A local maximum, not the largest value, so that the flank of a stronger low-frequency lobe (the
+/// quasi-static ramp of a contact) reaching past `f_min` is not taken for a peak.
 fn peak(f: &[f64], p: &[f64], f_min: f64) -> Option<f64> {
-    f.iter()
-        .zip(p)
-        .filter(|(fi, _)| **fi >= f_min)
-        .max_by(|a, b| a.1.total_cmp(b.1))
-        .map(|(fi, _)| *fi)
+    (1..p.len().saturating_sub(1))
+        .filter(|&k| f[k] >= f_min && p[k - 1] < p[k] && p[k] >= p[k + 1])
+        .max_by(|&a, &b| p[a].total_cmp(&p[b]))
+        .map(|k| f[k])
 }
 
 /// The spectra of a run `x` sampled at `fs` (Hz) with its first sample at `t0` (s), for contacts at
@@ -134,7 +138,7 @@ pub fn run_spectra(
         acc.iter_mut().for_each(|a| *a /= m);
         Some(acc)
     };
-    let f_w = peak(&f[1..], &free_psd[1..], 0.0).unwrap_or(0.0);
+    let f_w = peak(&f, &free_psd, f[1]);
     let f0 = contact_psd
         .as_ref()
         .and_then(|p| peak(&f, p, config.f0_min_hz));
@@ -157,7 +161,8 @@ mod tests {
     use super::*;
     use std::f64::consts::PI;
 
-    // Whisking at 15 Hz throughout, and at each onset a damped 300 Hz vibration (decay 5 ms): the
+    // Whisking at 15 Hz throughout, and at each onset a contact ramp and a damped 300 Hz vibration
+    // (decay 5 ms): the
     // free phase peaks at f_w = 15 Hz and the contact windows at f0 = 300 Hz, each to within the
     // resolution of its window (Hann main lobe ±2/T: ±10 Hz for the 0.2 s free phase, the grid
     // step fs/nfft = 3 Hz; ±136 Hz for 14.7 ms, but a pure damped tone peaks within a few Hz).
@@ -173,7 +178,8 @@ mod tests {
                 for &on in &onsets {
                     if t >= on {
                         let s = t - on;
-                        v += 3e-7 * (-s / 5e-3).exp() * (2.0 * PI * 300.0 * s).sin();
+                        // A contact ramp stronger than the vibration, as in a measured torque.
+                        v += 2e-5 * s + 3e-7 * (-s / 5e-3).exp() * (2.0 * PI * 300.0 * s).sin();
                     }
                 }
                 v
@@ -182,7 +188,8 @@ mod tests {
         let cfg = RunSpectraConfig::paper(TimeWindow::new(1.0, 1.2));
         let r = run_spectra(&x, fs, t0, &onsets, &cfg).unwrap();
         assert_eq!(r.f.len(), 8192 / 2 + 1);
-        assert!((r.f_w - 15.0).abs() <= 3.1, "f_w = {}", r.f_w);
+        let f_w = r.f_w.unwrap();
+        assert!((f_w - 15.0).abs() <= 3.1, "f_w = {f_w}");
         let f0 = r.f0.unwrap();
         assert!((f0 - 300.0).abs() < 15.0, "f0 = {f0}");
         // The contact PSD at f0 dwarfs the free PSD there (the vibration is absent in free whisking).
