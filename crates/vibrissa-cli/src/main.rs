@@ -6,6 +6,7 @@
 mod cli_error;
 mod commands;
 mod output;
+mod trace_arg;
 mod units;
 mod whisker_arg;
 
@@ -26,6 +27,10 @@ enum Command {
     Whisker(commands::whisker::Args),
     /// Quasi-static base-torque and curvature rates of a shock experiment (Table 2, Eq. 12-13).
     Statics(commands::statics::Args),
+    /// Contact detection against the free-whisking threshold: sigma_w, sigma_M~, tau_M, tau_M~ (§3.4).
+    Detect(commands::detect::Args),
+    /// PSD after contacts and in free whisking, peak frequencies, spectrogram (Fig. 8C-D).
+    Spectrum(commands::spectrum::Args),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +38,8 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Whisker(a) => commands::whisker::run(a),
         Command::Statics(a) => commands::statics::run(a),
+        Command::Detect(a) => commands::detect::run(a),
+        Command::Spectrum(a) => commands::spectrum::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

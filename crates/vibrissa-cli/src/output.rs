@@ -2,14 +2,23 @@
 
 use serde_json::Value;
 
-/// Prints `value` as pretty JSON when `json` is set, else the lines of `text`.
+/// Prints `value` as pretty JSON when `json` is set, else the lines of `text`. A closed pipe
+/// (`vibrissa ... | head`) ends the output quietly instead of panicking as `println!` would.
 pub fn emit(json: bool, value: &Value, text: &str) -> anyhow::Result<()> {
-    if json {
-        println!("{}", serde_json::to_string_pretty(value)?);
+    use std::io::Write;
+    let out = if json {
+        format!("{}\n", serde_json::to_string_pretty(value)?)
     } else {
-        print!("{text}");
+        text.to_string()
+    };
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(out.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
     }
-    Ok(())
 }
 
 /// A float for JSON: NaN and infinities become null (JSON has no such numbers).

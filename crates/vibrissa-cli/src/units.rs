@@ -106,7 +106,10 @@ pub fn parse(text: &str, dim: Dim) -> Result<f64, String> {
     let (num, unit) = t.split_at(split);
     let value: f64 = match num.parse() {
         Ok(v) => v,
-        Err(_) if matches!(t.to_ascii_lowercase().as_str(), "nan" | "inf" | "-inf") => f64::NAN,
+        // Non-finite words are numbers without a unit; the commands reject them by name.
+        Err(_) if matches!(t.to_ascii_lowercase().as_str(), "nan" | "inf" | "-inf") => {
+            return Ok(f64::NAN);
+        }
         Err(_) => return Err(format!("'{text}' is not a number")),
     };
     if unit.trim().is_empty() {
