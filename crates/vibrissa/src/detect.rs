@@ -637,4 +637,65 @@ mod tests {
         y[7] = f64::NAN;
         assert!(detect_contacts(&y, fs, 0.0, &contacts, &cfg).is_err());
     }
+
+    // An independent reference computed once with numpy/scipy 1.17.1:
+    //   fs = 25000; t = np.arange(0, 0.5, 1/fs); x = 1e-7*np.sin(2*np.pi*15*t)
+    //   for o, r in zip([0.2, 0.3, 0.4], [2e-5, 1e-6, 5e-6]):
+    //       s = t - o; m = (s >= 0) & (s < 0.05)
+    //       x[m] += r*s[m] + 1.2e-7*np.exp(-s[m]/3e-3)*np.sin(2*np.pi*300*s[m])
+    //   y = signal.sosfilt(signal.butter(1, [80, 1000], 'band', fs=fs, output='sos'), x)
+    //   sw, sf = x[:5000].std(), y[:5000].std()   # the 3 whole cycles of [0, 0.2) s
+    //   tau = first t[j] - o with j >= o*fs, t[j] < o + 0.05 and z[j] > 3*sigma
+    // gave sw = 7.071067811865476e-08, sf = 1.1897882658053948e-08 and (τ_M, τ_M̃) =
+    // (7.12 ms, 0.24 ms), (None, 0.48 ms), (None, 0.24 ms).
+    #[test]
+    fn detectors_match_a_scipy_reference() {
+        let fs = 25_000.0;
+        let onsets = [0.2, 0.3, 0.4];
+        let ramps = [2e-5, 1e-6, 5e-6];
+        let x: Vec<f64> = (0..12_500)
+            .map(|j| {
+                let t = j as f64 / fs;
+                let mut v = 1e-7 * (2.0 * PI * 15.0 * t).sin();
+                for (&o, &r) in onsets.iter().zip(&ramps) {
+                    let s = t - o;
+                    if (0.0..0.05).contains(&s) {
+                        v += r * s + 1.2e-7 * (-s / 3e-3).exp() * (2.0 * PI * 300.0 * s).sin();
+                    }
+                }
+                v
+            })
+            .collect();
+        let contacts: Vec<Contact> = onsets
+            .iter()
+            .map(|&o| Contact {
+                onset_s: o,
+                end_s: Some(o + 0.05),
+            })
+            .collect();
+        let rep = detect_contacts(
+            &x,
+            fs,
+            0.0,
+            &contacts,
+            &DetectionConfig::paper(TimeWindow::new(0.0, 0.2)),
+        )
+        .unwrap();
+        assert!((rep.sigma_w / 7.071067811865476e-08 - 1.0).abs() < 1e-9);
+        assert!((rep.sigma_filtered / 1.1897882658053948e-08 - 1.0).abs() < 1e-9);
+        let want = [
+            (Some(7.12e-3), Some(0.24e-3)),
+            (None, Some(0.48e-3)),
+            (None, Some(0.24e-3)),
+        ];
+        let close = |a: Option<f64>, b: Option<f64>| match (a, b) {
+            (Some(a), Some(b)) => (a - b).abs() < 1e-9,
+            (None, None) => true,
+            _ => false,
+        };
+        for (d, (tm, tf)) in rep.detections.iter().zip(want) {
+            assert!(close(d.tau_total_s, tm), "{d:?}");
+            assert!(close(d.tau_filtered_s, tf), "{d:?}");
+        }
+    }
 }

@@ -462,6 +462,42 @@ mod tests {
         );
     }
 
+    // Odd orders have a first-order section (b₂ = a₂ = 0), which shortens scipy's padding:
+    // scipy 1.17.1, same x as above, idx = [0, 1, 10, 1000, 1999]:
+    // sosfiltfilt(butter(3, 80, 'high', fs=25000, output='sos'), x)[idx] and
+    // sosfiltfilt(butter(3, 1000, 'low', fs=25000, output='sos'), x)[idx].
+    #[test]
+    fn zero_phase_odd_orders_match_scipy() {
+        let x = test_signal();
+        let idx = [0, 1, 10, 1000, 1999];
+        let pick = |y: &[f64]| idx.iter().map(|&i| y[i]).collect::<Vec<_>>();
+        let hp = butter(3, Band::Highpass(80.0), FS).unwrap();
+        assert_eq!(hp.filtfilt_padlen(), 12);
+        assert_close(
+            &pick(&sosfiltfilt(&hp, &x).unwrap()),
+            &[
+                0.2712852706487134,
+                0.3414861822733854,
+                0.9057767241597983,
+                -5.0011299288110767e-05,
+                -0.4012348720556208,
+            ],
+            1e-10,
+        );
+        let lp = butter(3, Band::Lowpass(1000.0), FS).unwrap();
+        assert_close(
+            &pick(&sosfiltfilt(&lp, &x).unwrap()),
+            &[
+                0.488358998299246,
+                0.5653061954810288,
+                1.1860182881195993,
+                -0.4045084971830131,
+                0.09359046890132816,
+            ],
+            1e-10,
+        );
+    }
+
     #[test]
     fn bad_designs_are_errors_not_panics() {
         assert!(butter(0, Band::PAPER, FS).is_err());
