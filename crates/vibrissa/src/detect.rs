@@ -242,7 +242,10 @@ pub fn detection_time(
 /// The two detectors of §3.4 and how they are set up.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DetectionConfig {
-    /// A steady-state window of free whisking (no contact) where σ_w and σ_M̃ are measured.
+    /// A steady-state window of free whisking (no contact) where σ_w and σ_M̃ are measured. The
+    /// causal filter starts from rest, so M̃ carries a start-up transient of a few 1/(2π f_low)
+    /// (≈ 2 ms per time constant at 80 Hz) that grows with the torque's offset at the first sample:
+    /// begin the window after it.
     pub free_window: TimeWindow,
     /// Whisking frequency f_w (Hz); σ is measured over whole cycles of 1/f_w.
     pub whisking_frequency_hz: f64,

@@ -54,7 +54,8 @@ pub struct Args {
     /// Contact ends (s), one per onset: a contact not detected before it ends is undetected.
     #[arg(long, value_name = "E1,E2,...", value_delimiter = ',', value_parser = crate::units::time, allow_hyphen_values = true)]
     ends: Vec<f64>,
-    /// Start of the free-whisking window (s); default: the first sample.
+    /// Start of the free-whisking window (s); default: the first sample. The causal filter starts
+    /// from rest: if the record starts with an offset, begin after its transient (~10 ms at 80 Hz).
     #[arg(long, value_name = "T", value_parser = crate::units::time, allow_hyphen_values = true)]
     free_from: Option<f64>,
     /// End of the free-whisking window (s); default: the first onset. σ is measured over the whole
