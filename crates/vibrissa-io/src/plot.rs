@@ -127,6 +127,13 @@ pub struct Heatmap {
     pub log_z: bool,
     /// Dashed vertical marker lines at these x (contact instants, say).
     pub vlines: Vec<f64>,
+    /// Colour range (low, high) in the units of z (of log₁₀ z with `log_z`), so that several maps
+    /// share one colour code; values outside take the end colours. `None`: the range of the finite
+    /// values.
+    pub z_range: Option<(f64, f64)>,
+    /// Series drawn over the map (measured points over a computed map, say), in the palette colours
+    /// of [`LinePlot`], with a legend when named.
+    pub overlay: Vec<Series>,
     /// Image size in pixels (width, height).
     pub size: (u32, u32),
 }
@@ -152,6 +159,8 @@ impl Heatmap {
             z,
             log_z: false,
             vlines: Vec::new(),
+            z_range: None,
+            overlay: Vec::new(),
             size: (900, 600),
         }
     }
@@ -422,7 +431,33 @@ where
     let keep = |vx: f64, vy: f64| {
         vx.is_finite() && vy.is_finite() && (!p.log_x || vx > 0.0) && (!p.log_y || vy > 0.0)
     };
-    for (i, s) in p.series.iter().enumerate() {
+    draw_all_series(&mut chart, &p.series, &keep)?;
+    let marker = BLACK.mix(0.7).stroke_width(1);
+    for &v in p.vlines.iter().filter(|v| keep(**v, y0)) {
+        chart
+            .draw_series(DashedLineSeries::new(vec![(v, y0), (v, y1)], 6, 4, marker))
+            .map_err(err)?;
+    }
+    for &h in p.hlines.iter().filter(|h| keep(x0, **h)) {
+        chart
+            .draw_series(DashedLineSeries::new(vec![(x0, h), (x1, h)], 6, 4, marker))
+            .map_err(err)?;
+    }
+    draw_legend(&mut chart, &p.series)
+}
+
+/// Draws each series in its palette colour; `keep` says which points can be drawn.
+fn draw_all_series<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    series: &[Series],
+    keep: &dyn Fn(f64, f64) -> bool,
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    for (i, s) in series.iter().enumerate() {
         let color = palette(i);
         let style = s.style;
         let legend = move |(lx, ly): (i32, i32)| match style {
@@ -469,18 +504,20 @@ where
             }
         }
     }
-    let marker = BLACK.mix(0.7).stroke_width(1);
-    for &v in p.vlines.iter().filter(|v| keep(**v, y0)) {
-        chart
-            .draw_series(DashedLineSeries::new(vec![(v, y0), (v, y1)], 6, 4, marker))
-            .map_err(err)?;
-    }
-    for &h in p.hlines.iter().filter(|h| keep(x0, **h)) {
-        chart
-            .draw_series(DashedLineSeries::new(vec![(x0, h), (x1, h)], 6, 4, marker))
-            .map_err(err)?;
-    }
-    if p.series.iter().any(|s| !s.name.is_empty()) {
+    Ok(())
+}
+
+/// The legend box, when any series is named.
+fn draw_legend<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    series: &[Series],
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    if series.iter().any(|s| !s.name.is_empty()) {
         chart
             .configure_series_labels()
             .label_font((FONT, 14))
@@ -524,7 +561,10 @@ fn draw_heatmap<DB: DrawingBackend>(
         lo = lo.min(v);
         hi = hi.max(v);
     }
-    if lo > hi {
+    if let Some((a, b)) = m.z_range {
+        (lo, hi) = (a, b);
+    }
+    if !(lo.is_finite() && hi.is_finite()) || lo > hi {
         (lo, hi) = (0.0, 1.0);
     } else if lo == hi {
         (lo, hi) = (lo - 0.5, hi + 0.5);
@@ -579,6 +619,9 @@ fn draw_heatmap<DB: DrawingBackend>(
             .draw_series(DashedLineSeries::new(vec![(v, y0), (v, y1)], 6, 4, marker))
             .map_err(err)?;
     }
+    let inside = |a: f64, b: f64| (x0..=x1).contains(&a) && (y0..=y1).contains(&b);
+    draw_all_series(&mut chart, &m.overlay, &inside)?;
+    draw_legend(&mut chart, &m.overlay)?;
     // The colour bar: 256 bands from lo to hi.
     let label = if m.log_z {
         format!("log10 {}", m.z_label)
@@ -683,6 +726,8 @@ mod tests {
         }
         let mut m = Heatmap::new("τ", "ε", "φ_c/φ0", "τ (ms)", x, y, z);
         m.vlines = vec![0.05];
+        m.overlay = vec![Series::points("measured", vec![0.05, 0.12], vec![0.3, 0.9])];
+        m.z_range = Some((0.0, 0.02));
         let png = d.join("map.png");
         save_heatmap(&png, &m).unwrap();
         let img = image::open(&png).unwrap().to_rgb8();
