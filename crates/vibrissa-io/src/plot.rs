@@ -659,8 +659,8 @@ fn draw_heatmap<DB: DrawingBackend>(
 mod tests {
     use super::*;
 
-    fn dir() -> std::path::PathBuf {
-        let d = std::env::temp_dir().join(format!("vibrissa-plot-{}", std::process::id()));
+    fn dir(test: &str) -> std::path::PathBuf {
+        let d = std::env::temp_dir().join(format!("vibrissa-plot-{test}-{}", std::process::id()));
         std::fs::create_dir_all(&d).unwrap();
         d
     }
@@ -690,7 +690,7 @@ mod tests {
 
     #[test]
     fn line_plots_are_valid_png_and_svg() {
-        let d = dir();
+        let d = dir("line");
         for log in [false, true] {
             let png = d.join(format!("line{log}.png"));
             save_line_plot(&png, &sample_plot(log)).unwrap();
@@ -710,11 +710,12 @@ mod tests {
         assert!(save_line_plot(&d.join("bad.png"), &bad).is_err());
         // An empty plot still draws.
         save_line_plot(&d.join("empty.svg"), &LinePlot::new("", "x (s)", "y (m)")).unwrap();
+        std::fs::remove_dir_all(&d).unwrap();
     }
 
     #[test]
     fn heatmaps_draw_nan_cells_white() {
-        let d = dir();
+        let d = dir("map");
         let x: Vec<f64> = (0..20).map(|i| i as f64 * 0.01).collect();
         let y: Vec<f64> = (0..10).map(|i| 0.1 + i as f64 * 0.1).collect();
         let mut z: Vec<f64> = (0..200).map(|k| 1e-3 * (1 + k % 17) as f64).collect();
@@ -731,8 +732,8 @@ mod tests {
         let png = d.join("map.png");
         save_heatmap(&png, &m).unwrap();
         let img = image::open(&png).unwrap().to_rgb8();
-        // The centre of the NaN quarter (x = 0.045, y = 0.8) is white: locate it from the plot
-        // geometry loosely by scanning the left half, upper part for pure-white pixels in a block.
+        // The NaN quarter (a quarter of the plot area, ~60 000 pixels) is white, on top of the
+        // margins.
         let white = img.pixels().filter(|p| p.0 == [255, 255, 255]).count();
         assert!(white > 40_000, "{white} white pixels");
         // Coloured cells exist too (viridis has no white).
@@ -749,5 +750,6 @@ mod tests {
         assert!(text.contains("log10 τ (ms)"));
         m.z.pop();
         assert!(save_heatmap(&d.join("bad.png"), &m).is_err());
+        std::fs::remove_dir_all(&d).unwrap();
     }
 }
