@@ -6,6 +6,7 @@
 mod cli_error;
 mod commands;
 mod output;
+mod trace_arg;
 mod units;
 mod whisker_arg;
 
@@ -36,6 +37,10 @@ enum Command {
     Wavefront(commands::wavefront::Args),
     /// Fits and calibration from measured tables: K, Table 2 law, damping, shocks, wave speed (§3.1-3.3).
     Fit(commands::fit::Args),
+    /// Contact detection against the free-whisking threshold: sigma_w, sigma_M~, tau_M, tau_M~ (§3.4).
+    Detect(commands::detect::Args),
+    /// PSD after contacts and in free whisking, peak frequencies, spectrogram (Fig. 8C-D).
+    Spectrum(commands::spectrum::Args),
 }
 
 fn main() -> ExitCode {
@@ -48,6 +53,8 @@ fn main() -> ExitCode {
         Command::Shock(a) => commands::shock::run(a),
         Command::Wavefront(a) => commands::wavefront::run(a),
         Command::Fit(a) => commands::fit::run(a),
+        Command::Detect(a) => commands::detect::run(a),
+        Command::Spectrum(a) => commands::spectrum::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,8 +1,10 @@
 //! One module per subcommand: flags, the library call, the output.
 
+pub mod detect;
 pub mod fit;
 pub mod modes;
 pub mod shock;
+pub mod spectrum;
 pub mod statics;
 pub mod wavefront;
 pub mod whisk;
