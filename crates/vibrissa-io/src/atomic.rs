@@ -11,6 +11,15 @@ pub fn write_atomic(
     path: &Path,
     fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<(), IoError> {
+    write_atomic_seekable(path, |w| fill(w))
+}
+
+/// [`write_atomic`] for formats that seek back while writing (TIFF): `fill` gets the buffered
+/// temporary file itself, which is `Write + Seek`.
+pub fn write_atomic_seekable(
+    path: &Path,
+    fill: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>,
+) -> Result<(), IoError> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => std::path::PathBuf::from("."),

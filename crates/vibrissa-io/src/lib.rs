@@ -1,15 +1,17 @@
 //! # vibrissa-io
 //!
 //! The file side of vibrissa: whisker descriptions in TOML, tables as CSV / NPY / NPZ, JSON summaries,
-//! every output written atomically (a temporary file in the same folder, then a rename), so that an
+//! high-speed recordings read frame by frame ([`video`]: Photron MRAW/CIH/CIHX, multi-page TIFF,
+//! image sequences), every output written atomically (a temporary file in the same folder, then a rename), so that an
 //! interrupted run never leaves a half-written file.
 #![deny(missing_docs)]
 
 pub mod atomic;
 pub mod error;
 pub mod table;
+pub mod video;
 pub mod whisker_toml;
 
-pub use atomic::{write_atomic, write_bytes_atomic};
+pub use atomic::{write_atomic, write_atomic_seekable, write_bytes_atomic};
 pub use error::IoError;
 pub use table::{Table, read_csv, write_table};

@@ -6,6 +6,7 @@
 //! - [`whisker`]: the truncated elastic cone and every quantity derived from it (§2.3, Table 1).
 //! - [`statics`]: quasi-static profiles and base torques of the shock experiments (Eq. 4, Table 2, Eq. 12–13).
 //! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4).
+//! - [`track`]: whisker profiles, displacement, base curvature and torque from video frames (§2.2, §3.1).
 //!
 //! The library computes on values in memory: it never prints, reads files or exits.
 //!
@@ -21,6 +22,7 @@
 pub mod error;
 pub mod signal;
 pub mod statics;
+pub mod track;
 pub mod whisker;
 
 pub use error::{Error, Result};

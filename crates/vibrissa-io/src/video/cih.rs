@@ -1,0 +1,470 @@
+//! Photron camera information headers, the metadata of an MRAW recording.
+//!
+//! Three forms are read:
+//! - `.cih` text: `Key : Value` lines (`Record Rate(fps) : 25000`, `Image Width : 1024`, …); lines
+//!   without ` : ` (the `#Camera Information Header` banner, section marks) are ignored.
+//! - `.cihx` container, as written by Photron FASTCAM Viewer 4: a text banner, then at byte 0x100 the
+//!   magic `CIHX`, a u32 version (1), a u32 block count, and one 24-byte entry per block
+//!   {u32 kind, u32 reserved, u64 offset, u64 size} (all little-endian; offsets from the start of the
+//!   file). The block of kind 0 is the UTF-8 XML document whose root is `<cih>`; the other blocks
+//!   (kind 4 in the cameras seen) are binary and not needed.
+//! - `.cihx` as plain XML (the `<cih>` document on its own).
+//!
+//! In the XML, `recordInfo/shutterSpeed` is the reciprocal of the exposure in s (`200000` is 5 µs).
+//! The pixel scale is taken from `plugin/calibration` when `distanceUnit` names a length unit
+//! (`sizeOfPixel` in that unit); an uncalibrated header (empty unit) has none. The text form has no
+//! standard pixel-scale key: vibrissa reads and writes its own `Pixel Size(m)`.
+
+use super::{BitSide, VideoFormat, VideoMetadata};
+use crate::error::IoError;
+use std::path::Path;
+
+/// Largest width or height accepted (the biggest Photron sensors are 2048 wide; this leaves room
+/// while refusing the absurd sizes of a corrupt header before anything is allocated).
+pub const MAX_SIDE: usize = 1 << 16;
+
+/// Offset of the `.cihx` table of contents.
+pub const CIHX_TOC_OFFSET: usize = 0x100;
+/// Size of one `.cihx` table-of-contents entry.
+pub const CIHX_ENTRY_SIZE: usize = 24;
+/// Block kind of the XML document in a `.cihx` container.
+pub const CIHX_KIND_XML: u32 = 0;
+
+/// Reads the header `path` (`.cih` text or `.cihx`, told apart by content, not by extension).
+pub fn read_header(path: &Path) -> Result<VideoMetadata, IoError> {
+    let bytes = std::fs::read(path).map_err(|e| IoError::os(path, e))?;
+    parse_header(&bytes).map_err(|detail| IoError::Format {
+        path: path.to_path_buf(),
+        detail,
+    })
+}
+
+/// Parses header bytes of any of the three forms; the error says what is wrong, in words.
+pub fn parse_header(bytes: &[u8]) -> Result<VideoMetadata, String> {
+    if bytes.len() >= CIHX_TOC_OFFSET + 4 && &bytes[CIHX_TOC_OFFSET..CIHX_TOC_OFFSET + 4] == b"CIHX"
+    {
+        return parse_cihx_xml(cihx_xml_block(bytes)?);
+    }
+    let text = std::str::from_utf8(bytes)
+        .map_err(|_| {
+            "not a Photron header: neither a CIHX container (no 'CIHX' table of contents at 0x100) \
+             nor UTF-8 text"
+                .to_string()
+        })?
+        .trim_start_matches('\u{feff}');
+    let head = text.trim_start();
+    if head.starts_with('<') {
+        parse_cihx_xml(text)
+    } else {
+        parse_cih_text(text)
+    }
+}
+
+/// The XML block of a `.cihx` container (see the module documentation for the layout).
+pub fn cihx_xml_block(bytes: &[u8]) -> Result<&str, String> {
+    let u32_at = |o: usize| -> Option<u32> {
+        Some(u32::from_le_bytes(bytes.get(o..o + 4)?.try_into().ok()?))
+    };
+    let u64_at = |o: usize| -> Option<u64> {
+        Some(u64::from_le_bytes(bytes.get(o..o + 8)?.try_into().ok()?))
+    };
+    let truncated = || "CIHX table of contents is truncated".to_string();
+    let count = u32_at(CIHX_TOC_OFFSET + 8).ok_or_else(truncated)? as usize;
+    let first = CIHX_TOC_OFFSET + 12;
+    for i in 0..count {
+        let e = first + i * CIHX_ENTRY_SIZE;
+        if e + CIHX_ENTRY_SIZE > bytes.len() {
+            return Err(truncated());
+        }
+        let kind = u32_at(e).ok_or_else(truncated)?;
+        if kind != CIHX_KIND_XML {
+            continue;
+        }
+        let offset = u64_at(e + 8).ok_or_else(truncated)?;
+        let size = u64_at(e + 16).ok_or_else(truncated)?;
+        let end = offset
+            .checked_add(size)
+            .filter(|&x| x <= bytes.len() as u64);
+        let Some(end) = end else {
+            return Err(format!(
+                "CIHX XML block at offset {offset}, size {size} runs past the end of the file \
+                 ({} bytes)",
+                bytes.len()
+            ));
+        };
+        let block = &bytes[offset as usize..end as usize];
+        let text =
+            std::str::from_utf8(block).map_err(|e| format!("CIHX XML block is not UTF-8 ({e})"))?;
+        return Ok(text.trim_start_matches('\u{feff}').trim_end_matches('\0'));
+    }
+    Err(format!(
+        "CIHX table of contents lists {count} blocks and none is the XML header (kind 0)"
+    ))
+}
+
+/// Parses the `<cih>` XML document.
+pub fn parse_cihx_xml(xml: &str) -> Result<VideoMetadata, String> {
+    let doc = roxmltree::Document::parse(xml).map_err(|e| format!("CIHX XML is malformed: {e}"))?;
+    let root = doc.root_element();
+    if root.tag_name().name() != "cih" {
+        return Err(format!(
+            "CIHX XML root is <{}>, expected <cih>",
+            root.tag_name().name()
+        ));
+    }
+    let get = |path: &str| -> Option<String> {
+        let mut node = root;
+        for part in path.split('/') {
+            node = node
+                .children()
+                .find(|c| c.is_element() && c.tag_name().name() == part)?;
+        }
+        Some(node.text().unwrap_or("").trim().to_string())
+    };
+    let pixel = match (
+        get("plugin/calibration/distanceUnit"),
+        get("plugin/calibration/sizeOfPixel"),
+    ) {
+        (Some(unit), Some(size)) if !unit.is_empty() => match length_unit(&unit) {
+            Some(f) => Some(f * parse_positive("sizeOfPixel", &size)?),
+            None => None,
+        },
+        _ => None,
+    };
+    let exposure = match get("recordInfo/shutterSpeed") {
+        Some(s) if !s.is_empty() => Some(1.0 / parse_positive("shutterSpeed", &s)?),
+        _ => None,
+    };
+    let fields = Fields {
+        width: get("imageDataInfo/resolution/width")
+            .or_else(|| get("imageFileInfo/resolution/width")),
+        height: get("imageDataInfo/resolution/height")
+            .or_else(|| get("imageFileInfo/resolution/height")),
+        frames: get("frameInfo/totalFrame"),
+        bits: get("imageDataInfo/colorInfo/bit"),
+        color_type: get("imageDataInfo/colorInfo/type"),
+        effective_depth: get("imageDataInfo/effectiveBit/depth"),
+        effective_side: get("imageDataInfo/effectiveBit/side"),
+        fps: get("recordInfo/recordRate"),
+        start_frame: get("frameInfo/startFrame"),
+        file_format: get("imageFileInfo/fileFormat"),
+        names: [
+            "width",
+            "height",
+            "totalFrame",
+            "colorInfo/bit",
+            "recordRate",
+        ],
+    };
+    let mut m = fields.into_metadata()?;
+    m.exposure_s = exposure;
+    m.pixel_size_m = pixel;
+    m.camera = get("deviceInfo/deviceName").filter(|s| !s.is_empty());
+    m.date = get("fileInfo/date").filter(|s| !s.is_empty());
+    m.comment = get("basicInfo/comment").filter(|s| !s.is_empty());
+    Ok(m)
+}
+
+/// Parses the text form (`Key : Value` lines).
+pub fn parse_cih_text(text: &str) -> Result<VideoMetadata, String> {
+    let mut pairs: Vec<(&str, &str)> = Vec::new();
+    for line in text.lines() {
+        let line = line.trim_end_matches('\r');
+        if line.starts_with('#') {
+            continue;
+        }
+        if let Some((k, v)) = line.split_once(" : ") {
+            pairs.push((k.trim(), v.trim()));
+        }
+    }
+    if pairs.is_empty() {
+        return Err("not a Photron header: no 'Key : Value' lines (and not a CIHX file)".into());
+    }
+    let get = |key: &str| -> Option<String> {
+        pairs
+            .iter()
+            .find(|(k, _)| k.eq_ignore_ascii_case(key))
+            .map(|(_, v)| v.to_string())
+    };
+    let exposure = match get("Shutter Speed(s)") {
+        Some(s) if !s.is_empty() => Some(parse_shutter(&s)?),
+        _ => None,
+    };
+    let pixel = match get("Pixel Size(m)") {
+        Some(s) => Some(parse_positive("Pixel Size(m)", &s)?),
+        None => None,
+    };
+    let fields = Fields {
+        width: get("Image Width"),
+        height: get("Image Height"),
+        frames: get("Total Frame"),
+        bits: get("Color Bit"),
+        color_type: get("Color Type"),
+        effective_depth: get("EffectiveBit Depth"),
+        effective_side: get("EffectiveBit Side"),
+        fps: get("Record Rate(fps)"),
+        start_frame: get("Start Frame"),
+        file_format: get("File Format"),
+        names: [
+            "Image Width",
+            "Image Height",
+            "Total Frame",
+            "Color Bit",
+            "Record Rate(fps)",
+        ],
+    };
+    let mut m = fields.into_metadata()?;
+    m.exposure_s = exposure;
+    m.pixel_size_m = pixel;
+    m.camera = get("Camera Type").filter(|s| !s.is_empty());
+    m.date = get("Date").filter(|s| !s.is_empty());
+    m.comment = get("Comment Text").filter(|s| !s.is_empty());
+    Ok(m)
+}
+
+/// The text header vibrissa writes beside an MRAW file: the keys Photron's own `.cih` uses for the
+/// fields of `meta`, plus `Pixel Size(m)` when known.
+pub fn format_cih_text(meta: &VideoMetadata) -> String {
+    let mut s = String::from("#Camera Information Header\n");
+    let mut kv = |k: &str, v: String| {
+        s.push_str(k);
+        s.push_str(" : ");
+        s.push_str(&v);
+        s.push('\n');
+    };
+    if let Some(d) = &meta.date {
+        kv("Date", d.clone());
+    }
+    if let Some(c) = &meta.camera {
+        kv("Camera Type", c.clone());
+    }
+    if let Some(f) = meta.fps {
+        kv("Record Rate(fps)", format!("{f:?}"));
+    }
+    if let Some(e) = meta.exposure_s {
+        kv("Shutter Speed(s)", format!("{e:?}"));
+    }
+    kv("Total Frame", meta.frames.to_string());
+    kv("Original Total Frame", meta.frames.to_string());
+    kv("Start Frame", meta.start_frame.to_string());
+    kv("Image Width", meta.width.to_string());
+    kv("Image Height", meta.height.to_string());
+    kv("Color Type", "Mono".into());
+    kv("Color Bit", meta.bit_depth.to_string());
+    kv("File Format", "MRaw".into());
+    kv("EffectiveBit Depth", meta.effective_bit_depth.to_string());
+    kv(
+        "EffectiveBit Side",
+        match meta.effective_bit_side {
+            BitSide::Lower => "Lower",
+            BitSide::Higher => "Higher",
+        }
+        .into(),
+    );
+    if let Some(p) = meta.pixel_size_m {
+        kv("Pixel Size(m)", format!("{p:?}"));
+    }
+    if let Some(c) = &meta.comment {
+        kv("Comment Text", c.replace(['\n', '\r'], " "));
+    }
+    s
+}
+
+/// The raw text of the fields common to both header forms.
+struct Fields {
+    width: Option<String>,
+    height: Option<String>,
+    frames: Option<String>,
+    bits: Option<String>,
+    color_type: Option<String>,
+    effective_depth: Option<String>,
+    effective_side: Option<String>,
+    fps: Option<String>,
+    start_frame: Option<String>,
+    file_format: Option<String>,
+    /// The header's names of width, height, frames, bits and rate, for messages.
+    names: [&'static str; 5],
+}
+
+impl Fields {
+    fn into_metadata(self) -> Result<VideoMetadata, String> {
+        let [wn, hn, nn, bn, fn_] = self.names;
+        let need = |v: Option<String>, name: &str| v.ok_or_else(|| format!("header has no {name}"));
+        let width = parse_count(wn, &need(self.width, wn)?)?;
+        let height = parse_count(hn, &need(self.height, hn)?)?;
+        for (name, v) in [(wn, width), (hn, height)] {
+            if v == 0 || v > MAX_SIDE {
+                return Err(format!("{name} = {v}: must be in 1..={MAX_SIDE}"));
+            }
+        }
+        let frames = parse_count(nn, &need(self.frames, nn)?)?;
+        if frames == 0 {
+            return Err(format!("{nn} = 0: the recording has no frames"));
+        }
+        if let Some(ff) = &self.file_format
+            && !ff.eq_ignore_ascii_case("mraw")
+        {
+            return Err(format!(
+                "unsupported file format '{ff}': only MRAW frames are read (export TIFF \
+                 recordings as multi-page TIFF)"
+            ));
+        }
+        if let Some(ct) = &self.color_type {
+            // "Raw" is what newer monochrome cameras write: one sample per pixel, read as is.
+            if !(ct.eq_ignore_ascii_case("mono") || ct.eq_ignore_ascii_case("raw")) {
+                return Err(format!(
+                    "unsupported colour recording (colour type '{ct}'): only monochrome MRAW is read"
+                ));
+            }
+        }
+        let bits = parse_count(bn, &need(self.bits, bn)?)?;
+        if ![8, 12, 16].contains(&bits) {
+            return Err(format!(
+                "unsupported {bn} = {bits}: only 8, 12 (packed) and 16 bits per pixel are read \
+                 (24 or more bits is a colour recording)"
+            ));
+        }
+        let bits = bits as u32;
+        let effective_bit_depth = match self.effective_depth {
+            Some(s) if !s.is_empty() => {
+                let e = parse_count("EffectiveBit Depth", &s)?;
+                if e == 0 || e > bits as usize {
+                    return Err(format!(
+                        "EffectiveBit Depth = {e}: must be in 1..={bits} for {bits}-bit pixels"
+                    ));
+                }
+                e as u32
+            }
+            _ => bits,
+        };
+        let effective_bit_side = match self.effective_side.as_deref() {
+            None | Some("") => BitSide::Lower,
+            Some(s) if s.eq_ignore_ascii_case("lower") => BitSide::Lower,
+            Some(s) if s.eq_ignore_ascii_case("higher") => BitSide::Higher,
+            Some(s) => {
+                return Err(format!(
+                    "EffectiveBit Side = '{s}': expected Lower or Higher"
+                ));
+            }
+        };
+        let fps = match self.fps {
+            Some(s) if !s.is_empty() => Some(parse_positive(fn_, &s)?),
+            _ => None,
+        };
+        let start_frame = match self.start_frame {
+            Some(s) if !s.is_empty() => s
+                .parse::<i64>()
+                .map_err(|_| format!("start frame '{s}' is not an integer"))?,
+            _ => 0,
+        };
+        let mut m = VideoMetadata::new(VideoFormat::Mraw, width, height, frames, bits);
+        m.effective_bit_depth = effective_bit_depth;
+        m.effective_bit_side = effective_bit_side;
+        m.fps = fps;
+        m.start_frame = start_frame;
+        m.color_type = self.color_type;
+        Ok(m)
+    }
+}
+
+fn parse_count(name: &str, s: &str) -> Result<usize, String> {
+    s.trim()
+        .parse::<usize>()
+        .map_err(|_| format!("{name} = '{s}' is not a non-negative integer"))
+}
+
+fn parse_positive(name: &str, s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("{name} = '{s}': must be a finite number > 0")),
+    }
+}
+
+/// `Shutter Speed(s)` of a text header: `1/5000` (a fraction of a second) or a number of seconds.
+fn parse_shutter(s: &str) -> Result<f64, String> {
+    match s.split_once('/') {
+        Some((a, b)) => {
+            let a = parse_positive("Shutter Speed(s)", a)?;
+            let b = parse_positive("Shutter Speed(s)", b)?;
+            Ok(a / b)
+        }
+        None => parse_positive("Shutter Speed(s)", s),
+    }
+}
+
+/// Metres per unit of a calibration's `distanceUnit`.
+fn length_unit(unit: &str) -> Option<f64> {
+    Some(match unit.trim().to_ascii_lowercase().as_str() {
+        "m" => 1.0,
+        "cm" => 1e-2,
+        "mm" | "milimeters (mm)" | "millimeters (mm)" => 1e-3,
+        "um" | "µm" | "μm" => 1e-6,
+        "nm" => 1e-9,
+        _ => return None,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn text_header_round_trips() {
+        let mut m = VideoMetadata::new(VideoFormat::Mraw, 640, 480, 7, 12);
+        m.fps = Some(25_000.0);
+        m.exposure_s = Some(4e-5);
+        m.pixel_size_m = Some(60e-6);
+        m.start_frame = -3;
+        m.comment = Some("two\nlines".into());
+        let text = format_cih_text(&m);
+        let back = parse_header(text.as_bytes()).unwrap();
+        m.comment = Some("two lines".into());
+        assert_eq!(back, m);
+    }
+
+    #[test]
+    fn photron_text_header_fields() {
+        // Keys and value forms as Photron FASTCAM Viewer writes them.
+        let text = "#Camera Information Header\r\nDate : 2016/03/01\r\nCamera Type : FASTCAM APX RS\r\n\
+            Record Rate(fps) : 5000\r\nShutter Speed(s) : 1/5000\r\nTotal Frame : 100\r\n\
+            Start Frame : -50\r\nImage Width : 1024\r\nImage Height : 1024\r\nColor Type : Mono\r\n\
+            Color Bit : 8\r\nFile Format : MRaw\r\nEffectiveBit Depth : 8\r\n";
+        let m = parse_header(text.as_bytes()).unwrap();
+        assert_eq!(
+            (m.width, m.height, m.frames, m.bit_depth),
+            (1024, 1024, 100, 8)
+        );
+        assert_eq!(m.fps, Some(5000.0));
+        assert_eq!(m.exposure_s, Some(1.0 / 5000.0));
+        assert_eq!(m.start_frame, -50);
+        assert_eq!(m.camera.as_deref(), Some("FASTCAM APX RS"));
+        assert_eq!(m.pixel_size_m, None);
+    }
+
+    #[test]
+    fn colour_and_odd_depths_are_refused_clearly() {
+        let base = "Image Width : 8\nImage Height : 8\nTotal Frame : 1\nFile Format : MRaw\n";
+        let e = parse_header(format!("{base}Color Type : Color\nColor Bit : 24\n").as_bytes())
+            .unwrap_err();
+        assert!(e.contains("unsupported colour"), "{e}");
+        let e = parse_header(format!("{base}Color Bit : 10\n").as_bytes()).unwrap_err();
+        assert!(e.contains("unsupported Color Bit = 10"), "{e}");
+        let e = parse_header(b"Image Width : 8\n").unwrap_err();
+        assert!(e.contains("no Image Height"), "{e}");
+    }
+
+    #[test]
+    fn plain_xml_cihx_and_calibration() {
+        let xml = "<?xml version=\"1.0\"?><cih><imageDataInfo><resolution><width>4</width>\
+            <height>2</height></resolution><colorInfo><type>Mono</type><bit>8</bit></colorInfo>\
+            </imageDataInfo><frameInfo><totalFrame>3</totalFrame><startFrame>5</startFrame>\
+            </frameInfo><recordInfo><recordRate>1000</recordRate><shutterSpeed>2000</shutterSpeed>\
+            </recordInfo><plugin><calibration><distanceUnit>mm</distanceUnit>\
+            <sizeOfPixel>0.06</sizeOfPixel></calibration></plugin></cih>";
+        let m = parse_header(xml.as_bytes()).unwrap();
+        assert_eq!((m.width, m.height, m.frames, m.start_frame), (4, 2, 3, 5));
+        assert_eq!(m.exposure_s, Some(1.0 / 2000.0));
+        assert!((m.pixel_size_m.unwrap() - 60e-6).abs() < 1e-18);
+        assert!(parse_header(b"<cih><imageDataInfo>").is_err());
+    }
+}

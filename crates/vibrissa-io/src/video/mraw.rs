@@ -1,0 +1,316 @@
+//! Photron MRAW frames: a headerless file of N·W·H samples, frame after frame, row after row.
+//!
+//! - 8 bits: one byte per pixel.
+//! - 16 bits: little-endian u16 per pixel (the significant bits on the header's `EffectiveBit Side`).
+//! - 12 bits, packed: two pixels in three bytes, most significant bits first,
+//!   p0 = b0 << 4 | b1 >> 4, p1 = (b1 & 0xF) << 8 | b2, continuous across rows and frames (a frame of
+//!   an odd number of pixels starts in the middle of a byte).
+//!
+//! The file must hold exactly ⌈N·W·H·bits/8⌉ bytes; any other size is refused before reading.
+
+use super::cih;
+use super::{Frame, FrameSource, VideoFormat, VideoMetadata, format_error};
+use crate::error::IoError;
+use std::fs::File;
+use std::io::{Read, Seek, SeekFrom};
+use std::path::{Path, PathBuf};
+
+/// Number of bytes of `pixels` samples of `bits` bits (12-bit samples packed), or None on overflow.
+pub fn byte_len(pixels: u64, bits: u32) -> Option<u64> {
+    pixels.checked_mul(bits as u64).map(|b| b.div_ceil(8))
+}
+
+/// A Photron recording, read frame by frame.
+#[derive(Debug)]
+pub struct MrawReader {
+    pub(crate) meta: VideoMetadata,
+    mraw_path: PathBuf,
+    file: File,
+    next: usize,
+    bytes: Vec<u8>,
+}
+
+impl MrawReader {
+    /// Opens a recording from its header (`NAME.cih` / `NAME.cihx`, frames in `NAME.mraw`) or from
+    /// `NAME.mraw` (header `NAME.cihx`, else `NAME.cih`).
+    pub fn open(path: &Path) -> Result<Self, IoError> {
+        let is_mraw = crate::table::extension(path).as_deref() == Some("mraw");
+        let (header_path, mraw_path) = if is_mraw {
+            let x = path.with_extension("cihx");
+            let t = path.with_extension("cih");
+            let h = if x.is_file() {
+                x
+            } else if t.is_file() {
+                t
+            } else {
+                return Err(format_error(
+                    path,
+                    format!(
+                        "no header beside it: expected {} or {}",
+                        x.display(),
+                        t.display()
+                    ),
+                ));
+            };
+            (h, path.to_path_buf())
+        } else {
+            (path.to_path_buf(), path.with_extension("mraw"))
+        };
+        let meta = cih::read_header(&header_path)?;
+        let file = File::open(&mraw_path).map_err(|e| IoError::os(&mraw_path, e))?;
+        let actual = file
+            .metadata()
+            .map_err(|e| IoError::os(&mraw_path, e))?
+            .len();
+        let pixels = (meta.width as u64)
+            .checked_mul(meta.height as u64)
+            .and_then(|p| p.checked_mul(meta.frames as u64));
+        let expected = pixels.and_then(|p| byte_len(p, meta.bit_depth));
+        if expected != Some(actual) {
+            let expected = expected.map_or("more than 2^64".to_string(), |e| e.to_string());
+            return Err(format_error(
+                &mraw_path,
+                format!(
+                    "size is {actual} bytes, but the header {} describes {} frames of {}×{} pixels at \
+                     {} bits = {expected} bytes (truncated or mismatched recording)",
+                    header_path.display(),
+                    meta.frames,
+                    meta.width,
+                    meta.height,
+                    meta.bit_depth
+                ),
+            ));
+        }
+        Ok(MrawReader {
+            meta,
+            mraw_path,
+            file,
+            next: 0,
+            bytes: Vec::new(),
+        })
+    }
+}
+
+impl FrameSource for MrawReader {
+    fn metadata(&self) -> &VideoMetadata {
+        &self.meta
+    }
+
+    fn path(&self) -> &Path {
+        &self.mraw_path
+    }
+
+    fn seek(&mut self, index: usize) -> Result<(), IoError> {
+        self.next = index;
+        Ok(())
+    }
+
+    fn read_frame(&mut self, frame: &mut Frame) -> Result<bool, IoError> {
+        let m = &self.meta;
+        if self.next >= m.frames {
+            return Ok(false);
+        }
+        let n = m.width * m.height;
+        let first = self.next as u64 * n as u64;
+        // Byte range holding pixels first..first+n (for 12 bits: whole 3-byte pairs).
+        let (start, end) = match m.bit_depth {
+            12 => {
+                let end = byte_len(first + n as u64, 12).expect("checked at open");
+                ((first / 2) * 3, end)
+            }
+            b => {
+                let s = first * (b as u64 / 8);
+                (s, s + n as u64 * (b as u64 / 8))
+            }
+        };
+        self.bytes.resize((end - start) as usize, 0);
+        let read = self
+            .file
+            .seek(SeekFrom::Start(start))
+            .and_then(|_| self.file.read_exact(&mut self.bytes));
+        if let Err(e) = read {
+            return Err(if e.kind() == std::io::ErrorKind::UnexpectedEof {
+                format_error(
+                    &self.mraw_path,
+                    format!("frame {} is truncated (the file shrank?)", self.next),
+                )
+            } else {
+                IoError::os(&self.mraw_path, e)
+            });
+        }
+        frame.resize(m.width, m.height);
+        let out = frame.pixels_mut();
+        match m.bit_depth {
+            8 => {
+                for (o, &b) in out.iter_mut().zip(&self.bytes) {
+                    *o = b as u16;
+                }
+            }
+            16 => {
+                for (o, b) in out.iter_mut().zip(self.bytes.chunks_exact(2)) {
+                    *o = u16::from_le_bytes([b[0], b[1]]);
+                }
+            }
+            _ => unpack12(&self.bytes, (first % 2) as usize, out),
+        }
+        self.next += 1;
+        Ok(true)
+    }
+}
+
+/// Unpacks 12-bit samples from `bytes` (which start on a pair boundary) into `out`, skipping the first
+/// `skip` (0 or 1) samples.
+pub fn unpack12(bytes: &[u8], skip: usize, out: &mut [u16]) {
+    let sample = |j: usize| -> u16 {
+        let g = 3 * (j / 2);
+        if j % 2 == 0 {
+            (bytes[g] as u16) << 4 | (bytes[g + 1] as u16) >> 4
+        } else {
+            ((bytes[g + 1] & 0x0F) as u16) << 8 | bytes[g + 2] as u16
+        }
+    };
+    let n = out.len();
+    let mut i = 0;
+    if skip == 1 && n > 0 {
+        out[0] = sample(1);
+        i = 1;
+    }
+    // Whole pairs from here on: pixel i of `out` is sample i + skip.
+    let pairs = (n - i) / 2;
+    let base = 3 * ((i + skip) / 2);
+    for (k, chunk) in bytes[base..base + 3 * pairs].chunks_exact(3).enumerate() {
+        out[i + 2 * k] = (chunk[0] as u16) << 4 | (chunk[1] as u16) >> 4;
+        out[i + 2 * k + 1] = ((chunk[1] & 0x0F) as u16) << 8 | chunk[2] as u16;
+    }
+    i += 2 * pairs;
+    if i < n {
+        out[i] = sample(i + skip);
+    }
+}
+
+/// Packs 12-bit samples, continuing across calls (frames): whole pairs are written at once, an odd
+/// sample waits for the next call or for [`Pack12::finish`].
+#[derive(Debug, Default)]
+pub struct Pack12 {
+    pending: Option<u16>,
+}
+
+impl Pack12 {
+    /// Appends the packed bytes of `samples` (each ≤ 4095) to `out`.
+    pub fn push(&mut self, samples: &[u16], out: &mut Vec<u8>) {
+        let mut it = samples.iter().copied();
+        if let Some(p) = self.pending.take() {
+            match it.next() {
+                Some(q) => push_pair(p, q, out),
+                None => {
+                    self.pending = Some(p);
+                    return;
+                }
+            }
+        }
+        loop {
+            match (it.next(), it.next()) {
+                (Some(p), Some(q)) => push_pair(p, q, out),
+                (Some(p), None) => {
+                    self.pending = Some(p);
+                    return;
+                }
+                _ => return,
+            }
+        }
+    }
+
+    /// The last odd sample, in two bytes (its low nibble in the high half of the second).
+    pub fn finish(self, out: &mut Vec<u8>) {
+        if let Some(p) = self.pending {
+            out.push((p >> 4) as u8);
+            out.push(((p & 0x0F) << 4) as u8);
+        }
+    }
+}
+
+fn push_pair(p: u16, q: u16, out: &mut Vec<u8>) {
+    out.push((p >> 4) as u8);
+    out.push((((p & 0x0F) << 4) | (q >> 8)) as u8);
+    out.push((q & 0xFF) as u8);
+}
+
+/// Writes `frames` as `NAME.mraw` with a text header `NAME.cih` (both atomically, the frames first),
+/// where `cih_path` is `NAME.cih`. `meta` gives the size, depth (8, 12 or 16), rate, exposure and pixel
+/// size; its frame count is replaced by the number of frames written. Every frame must have the
+/// size of `meta` and values that fit its depth. Frames are written as they come (streaming).
+pub fn write_mraw(
+    cih_path: &Path,
+    meta: &VideoMetadata,
+    frames: impl IntoIterator<Item = Frame>,
+) -> Result<VideoMetadata, IoError> {
+    let invalid = |source| IoError::Invalid {
+        path: cih_path.to_path_buf(),
+        source,
+    };
+    if ![8, 12, 16].contains(&meta.bit_depth) {
+        return Err(invalid(vibrissa::Error::invalid(
+            "bit_depth",
+            meta.bit_depth,
+            "8, 12 or 16",
+        )));
+    }
+    if meta.width == 0 || meta.height == 0 {
+        return Err(invalid(vibrissa::Error::invalid(
+            "frame size",
+            format!("{}×{}", meta.width, meta.height),
+            "at least 1×1",
+        )));
+    }
+    let mraw_path = cih_path.with_extension("mraw");
+    let max = meta.max_value();
+    let mut bad: Option<IoError> = None;
+    let mut count = 0usize;
+    crate::atomic::write_atomic(&mraw_path, |w| {
+        let mut buf = Vec::new();
+        let mut pack = Pack12::default();
+        for f in frames {
+            if (f.width(), f.height()) != (meta.width, meta.height) {
+                bad = Some(invalid(vibrissa::Error::invalid(
+                    format!("size of frame {count}"),
+                    format!("{}×{}", f.width(), f.height()),
+                    format!("{}×{} like the recording", meta.width, meta.height),
+                )));
+                return Err(std::io::Error::other("bad frame"));
+            }
+            if let Some(&v) = f.pixels().iter().find(|&&v| v > max) {
+                bad = Some(invalid(vibrissa::Error::invalid(
+                    format!("pixel of frame {count}"),
+                    v,
+                    format!("≤ {max} for {}-bit samples", meta.bit_depth),
+                )));
+                return Err(std::io::Error::other("bad frame"));
+            }
+            buf.clear();
+            match meta.bit_depth {
+                8 => buf.extend(f.pixels().iter().map(|&v| v as u8)),
+                16 => buf.extend(f.pixels().iter().flat_map(|v| v.to_le_bytes())),
+                _ => pack.push(f.pixels(), &mut buf),
+            }
+            w.write_all(&buf)?;
+            count += 1;
+        }
+        buf.clear();
+        pack.finish(&mut buf);
+        w.write_all(&buf)
+    })
+    .map_err(|e| bad.take().unwrap_or(e))?;
+    if count == 0 {
+        let _ = std::fs::remove_file(&mraw_path);
+        return Err(invalid(vibrissa::Error::invalid(
+            "frames",
+            0,
+            "at least one frame",
+        )));
+    }
+    let mut out = meta.clone();
+    out.format = VideoFormat::Mraw;
+    out.frames = count;
+    crate::atomic::write_bytes_atomic(cih_path, cih::format_cih_text(&out).as_bytes())?;
+    Ok(out)
+}

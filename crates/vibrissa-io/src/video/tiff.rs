@@ -1,0 +1,235 @@
+//! Multi-page grey TIFF recordings (8 or 16 bits per pixel, any compression the `tiff` crate reads),
+//! one page per frame, read page by page; and a writer. TIFF stores no frame rate: give one with
+//! [`super::OpenOptions::fps`].
+
+use super::{Frame, FrameSource, VideoFormat, VideoMetadata, format_error};
+use crate::error::IoError;
+use std::fs::File;
+use std::io::BufReader;
+use std::path::{Path, PathBuf};
+use tiff::ColorType;
+use tiff::decoder::{Decoder, DecodingResult};
+
+/// A multi-page TIFF, read page by page.
+pub struct TiffReader {
+    pub(crate) meta: VideoMetadata,
+    path: PathBuf,
+    decoder: Decoder<BufReader<File>>,
+    next: usize,
+}
+
+impl std::fmt::Debug for TiffReader {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TiffReader")
+            .field("meta", &self.meta)
+            .field("path", &self.path)
+            .field("next", &self.next)
+            .finish()
+    }
+}
+
+pub(crate) fn tiff_error(path: &Path, e: tiff::TiffError) -> IoError {
+    match e {
+        tiff::TiffError::IoError(e) if e.kind() != std::io::ErrorKind::UnexpectedEof => {
+            IoError::os(path, e)
+        }
+        e => format_error(path, format!("not a readable TIFF: {e}")),
+    }
+}
+
+/// Bits per sample of a page, or an "unsupported" error.
+fn grey_bits(path: &Path, page: usize, c: ColorType) -> Result<u32, IoError> {
+    match c {
+        ColorType::Gray(8) => Ok(8),
+        ColorType::Gray(16) => Ok(16),
+        other => Err(format_error(
+            path,
+            format!(
+                "page {page}: unsupported pixel type {other:?}: only 8- or 16-bit grey images are \
+                 read (no colour, no packed 12-bit)"
+            ),
+        )),
+    }
+}
+
+impl TiffReader {
+    /// Opens `path` and counts its pages (reading their directories, not their pixels); every page
+    /// must have the size and depth of the first.
+    pub fn open(path: &Path) -> Result<Self, IoError> {
+        let file = File::open(path).map_err(|e| IoError::os(path, e))?;
+        let mut decoder = Decoder::new(BufReader::new(file)).map_err(|e| tiff_error(path, e))?;
+        let first = page_shape(path, &mut decoder, 0)?;
+        let mut frames = 1;
+        while decoder.more_images() {
+            decoder.next_image().map_err(|e| tiff_error(path, e))?;
+            let shape = page_shape(path, &mut decoder, frames)?;
+            if shape != first {
+                return Err(format_error(
+                    path,
+                    format!(
+                        "page {frames} is {}×{} at {} bits, page 0 is {}×{} at {} bits: every page \
+                         of a recording must match",
+                        shape.0, shape.1, shape.2, first.0, first.1, first.2
+                    ),
+                ));
+            }
+            frames += 1;
+        }
+        decoder.seek_to_image(0).map_err(|e| tiff_error(path, e))?;
+        let meta = VideoMetadata::new(VideoFormat::Tiff, first.0, first.1, frames, first.2);
+        Ok(TiffReader {
+            meta,
+            path: path.to_path_buf(),
+            decoder,
+            next: 0,
+        })
+    }
+}
+
+fn page_shape(
+    path: &Path,
+    d: &mut Decoder<BufReader<File>>,
+    page: usize,
+) -> Result<(usize, usize, u32), IoError> {
+    let (w, h) = d.dimensions().map_err(|e| tiff_error(path, e))?;
+    let bits = grey_bits(path, page, d.colortype().map_err(|e| tiff_error(path, e))?)?;
+    if w == 0 || h == 0 {
+        return Err(format_error(
+            path,
+            format!("page {page} is empty ({w}×{h})"),
+        ));
+    }
+    Ok((w as usize, h as usize, bits))
+}
+
+/// Decodes the decoder's current page into `frame`.
+pub(crate) fn decode_page(
+    path: &Path,
+    d: &mut Decoder<BufReader<File>>,
+    frame: &mut Frame,
+) -> Result<(), IoError> {
+    let (w, h) = d.dimensions().map_err(|e| tiff_error(path, e))?;
+    let img = d.read_image().map_err(|e| tiff_error(path, e))?;
+    let n = w as usize * h as usize;
+    frame.resize(w as usize, h as usize);
+    let out = frame.pixels_mut();
+    match img {
+        DecodingResult::U8(v) if v.len() == n => {
+            for (o, &x) in out.iter_mut().zip(&v) {
+                *o = x as u16;
+            }
+        }
+        DecodingResult::U16(v) if v.len() == n => out.copy_from_slice(&v),
+        _ => {
+            return Err(format_error(
+                path,
+                "page decoded to an unexpected pixel type or size",
+            ));
+        }
+    }
+    Ok(())
+}
+
+impl FrameSource for TiffReader {
+    fn metadata(&self) -> &VideoMetadata {
+        &self.meta
+    }
+
+    fn path(&self) -> &Path {
+        &self.path
+    }
+
+    fn seek(&mut self, index: usize) -> Result<(), IoError> {
+        self.next = index;
+        Ok(())
+    }
+
+    fn read_frame(&mut self, frame: &mut Frame) -> Result<bool, IoError> {
+        if self.next >= self.meta.frames {
+            return Ok(false);
+        }
+        self.decoder
+            .seek_to_image(self.next)
+            .map_err(|e| tiff_error(&self.path, e))?;
+        decode_page(&self.path, &mut self.decoder, frame)?;
+        if (frame.width(), frame.height()) != (self.meta.width, self.meta.height) {
+            return Err(format_error(
+                &self.path,
+                format!("page {} changed size", self.next),
+            ));
+        }
+        self.next += 1;
+        Ok(true)
+    }
+}
+
+/// Writes `frames` as an uncompressed multi-page grey TIFF of `bits` (8 or 16) bits per pixel,
+/// atomically, page by page. Returns the number of pages. Every frame must have the size of the first
+/// and values that fit `bits`.
+pub fn write_tiff(
+    path: &Path,
+    bits: u32,
+    frames: impl IntoIterator<Item = Frame>,
+) -> Result<usize, IoError> {
+    let invalid = |source| IoError::Invalid {
+        path: path.to_path_buf(),
+        source,
+    };
+    if bits != 8 && bits != 16 {
+        return Err(invalid(vibrissa::Error::invalid(
+            "bit_depth",
+            bits,
+            "8 or 16",
+        )));
+    }
+    let max = ((1u32 << bits) - 1) as u16;
+    let mut bad: Option<IoError> = None;
+    let mut count = 0usize;
+    let to_io = |e: tiff::TiffError| std::io::Error::other(e.to_string());
+    crate::atomic::write_atomic_seekable(path, |w| {
+        let mut enc = tiff::encoder::TiffEncoder::new(w).map_err(to_io)?;
+        let mut shape = None;
+        let mut bytes = Vec::new();
+        for f in frames {
+            let s = (f.width(), f.height());
+            if *shape.get_or_insert(s) != s || s.0 == 0 || s.1 == 0 {
+                bad = Some(invalid(vibrissa::Error::invalid(
+                    format!("size of frame {count}"),
+                    format!("{}×{}", s.0, s.1),
+                    "non-empty, and the size of the first frame",
+                )));
+                return Err(std::io::Error::other("bad frame"));
+            }
+            if let Some(&v) = f.pixels().iter().find(|&&v| v > max) {
+                bad = Some(invalid(vibrissa::Error::invalid(
+                    format!("pixel of frame {count}"),
+                    v,
+                    format!("≤ {max} for {bits}-bit pages"),
+                )));
+                return Err(std::io::Error::other("bad frame"));
+            }
+            let (w, h) = (s.0 as u32, s.1 as u32);
+            if bits == 8 {
+                bytes.clear();
+                bytes.extend(f.pixels().iter().map(|&v| v as u8));
+                enc.write_image::<tiff::encoder::colortype::Gray8>(w, h, &bytes)
+                    .map_err(to_io)?;
+            } else {
+                enc.write_image::<tiff::encoder::colortype::Gray16>(w, h, f.pixels())
+                    .map_err(to_io)?;
+            }
+            count += 1;
+        }
+        if count == 0 {
+            bad = Some(invalid(vibrissa::Error::invalid(
+                "frames",
+                0,
+                "at least one frame",
+            )));
+            return Err(std::io::Error::other("no frame"));
+        }
+        Ok(())
+    })
+    .map_err(|e| bad.take().unwrap_or(e))?;
+    Ok(count)
+}
