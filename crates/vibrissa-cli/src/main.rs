@@ -26,6 +26,8 @@ enum Command {
     Whisker(commands::whisker::Args),
     /// Quasi-static base-torque and curvature rates of a shock experiment (Table 2, Eq. 12-13).
     Statics(commands::statics::Args),
+    /// Inspect a high-speed recording (Photron MRAW/CIH/CIHX, TIFF, images) or export its frames.
+    Video(commands::video::Args),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +35,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Whisker(a) => commands::whisker::run(a),
         Command::Statics(a) => commands::statics::run(a),
+        Command::Video(a) => commands::video::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

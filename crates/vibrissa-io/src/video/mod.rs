@@ -6,10 +6,12 @@
 //! - [`mraw`]: the raw frames (8-bit, 16-bit little-endian, 12-bit packed) and an MRAW + CIH writer.
 //! - [`tiff`]: multi-page 8/16-bit grey TIFF, reader and writer.
 //! - [`sequence`]: numbered images in natural order (`frame2` before `frame10`).
+//! - [`export`]: a range of frames as a `.npy` array of the stored values.
 //!
 //! [`open_video`] picks the reader from the path.
 
 pub mod cih;
+pub mod export;
 pub mod mraw;
 pub mod sequence;
 pub mod tiff;
