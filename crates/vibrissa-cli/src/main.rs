@@ -28,6 +28,8 @@ enum Command {
     Statics(commands::statics::Args),
     /// Inspect a high-speed recording (Photron MRAW/CIH/CIHX, TIFF, images) or export its frames.
     Video(commands::video::Args),
+    /// Track the whisker in a recording: sub-pixel profiles, and with --whisker U(s,t), C(t), M(t) (§2.2).
+    Track(Box<commands::track::Args>),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +38,7 @@ fn main() -> ExitCode {
         Command::Whisker(a) => commands::whisker::run(a),
         Command::Statics(a) => commands::statics::run(a),
         Command::Video(a) => commands::video::run(a),
+        Command::Track(a) => commands::track::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

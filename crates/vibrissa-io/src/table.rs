@@ -99,6 +99,53 @@ pub fn write_table(path: &Path, table: &Table) -> Result<(), IoError> {
     }
 }
 
+/// One named float64 array of any shape (C order) for [`write_npz`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedArray {
+    /// The array's name in the archive (carries the unit: `U_m`, `time_s`).
+    pub name: String,
+    /// Its shape; the product of the dimensions is `data.len()`.
+    pub shape: Vec<usize>,
+    /// The values, last index fastest.
+    pub data: Vec<f64>,
+}
+
+/// Writes `arrays` as an uncompressed `.npz` archive (one `.npy` per array), atomically.
+pub fn write_npz(path: &Path, arrays: &[NamedArray]) -> Result<(), IoError> {
+    if extension(path).as_deref() != Some("npz") {
+        return Err(IoError::Extension {
+            path: path.to_path_buf(),
+            expected: ".npz",
+        });
+    }
+    let mut built = Vec::with_capacity(arrays.len());
+    for a in arrays {
+        let arr = ndarray::ArrayD::from_shape_vec(ndarray::IxDyn(&a.shape), a.data.clone())
+            .map_err(|_| IoError::Format {
+                path: path.to_path_buf(),
+                detail: format!(
+                    "array {} has {} values, not the {} of shape {:?}",
+                    a.name,
+                    a.data.len(),
+                    a.shape.iter().product::<usize>(),
+                    a.shape
+                ),
+            })?;
+        built.push((a.name.as_str(), arr));
+    }
+    write_atomic(path, |w| {
+        let mut buf = std::io::Cursor::new(Vec::new());
+        {
+            let mut npz = ndarray_npy::NpzWriter::new(&mut buf);
+            for (name, arr) in &built {
+                npz.add_array(*name, arr).map_err(std::io::Error::other)?;
+            }
+            npz.finish().map_err(std::io::Error::other)?;
+        }
+        w.write_all(buf.get_ref())
+    })
+}
+
 /// Reads a CSV file with a header line of column names into a [`Table`] of numbers.
 /// Empty fields and `NaN` read as NaN; any other non-number is an error naming the row and column.
 pub fn read_csv(path: &Path) -> Result<Table, IoError> {

@@ -1,0 +1,339 @@
+//! `vibrissa track`: the whisker's profile in every frame of a recording (§2.2) and, for a given
+//! whisker, the displacement U(s, t), the base curvature C(t) and the base torque M = K·C (§3.1).
+
+use super::video::{VideoArg, parse_frame_range};
+use crate::cli_error::usage;
+use crate::output::{emit, num};
+use crate::whisker_arg::WhiskerArgs;
+use serde_json::json;
+use std::path::PathBuf;
+use vibrissa::track::{
+    Background, BarycenterOptions, CurvatureModel, Direction, Frame, Geometry, Polarity, Roi,
+    TrackConfig, Tracker, mean_profile,
+};
+use vibrissa_io::NamedArray;
+use vibrissa_io::video::{FrameSource, for_each_frame};
+
+/// Frames tracked at once (in parallel); memory holds this many frames, whatever the recording's length.
+const BATCH: usize = 64;
+/// Frames sampled for a median background.
+const MEDIAN_FRAMES: usize = 25;
+
+/// Bright whisker on dark, or dark on bright.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum PolarityArg {
+    /// Bright whisker on a dark background (reflection lighting, as in the paper).
+    Bright,
+    /// Dark whisker on a bright background.
+    Dark,
+}
+
+/// Flags of `vibrissa track`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    video: VideoArg,
+    /// Whisker base in the image, X,Y (pixels, pixel centres at integers).
+    #[arg(long, value_name = "X,Y")]
+    base: String,
+    /// Direction from the base toward the tip: +x, -x, +y or -y.
+    #[arg(long, allow_hyphen_values = true)]
+    direction: String,
+    /// Region searched, X0,Y0,X1,Y1 (pixels, X1 and Y1 excluded).
+    #[arg(long, value_name = "X0,Y0,X1,Y1")]
+    roi: String,
+    /// Size of a pixel in the object plane (m, or 60um); default: the header's calibration.
+    #[arg(long, value_parser = crate::units::length)]
+    pixel_size: Option<f64>,
+    /// Frames to track, A..B (B excluded). Default: all.
+    #[arg(long, value_name = "A..B")]
+    frames: Option<String>,
+    /// Reference (unconstrained) profile: a frame FRAME, or the mean of frames A..B. Default: 0.
+    #[arg(long, value_name = "FRAME|A..B", default_value = "0")]
+    reference: String,
+    /// Whisker brighter (bright) or darker (dark) than the background.
+    #[arg(long, value_enum, default_value = "bright")]
+    polarity: PolarityArg,
+    /// Background removed first: none, median (of 25 frames spread over the tracked range) or the
+    /// index of a dark frame without the whisker.
+    #[arg(long, default_value = "none")]
+    background: String,
+    /// Half-width of the barycenter window around the extreme pixel (pixels).
+    #[arg(long, default_value_t = 5)]
+    half_window: usize,
+    /// Least rise of the whisker above its surroundings, in stored pixel units. Default: 5 % of the
+    /// full scale (13 for 8-bit, 205 for 12-bit).
+    #[arg(long, value_parser = crate::units::number)]
+    min_contrast: Option<f64>,
+    /// Sliding-window smoothing of U (pixels; §2.2 uses 10).
+    #[arg(long, default_value_t = 10)]
+    smooth: usize,
+    /// Whisker (preset or TOML): adds s, U_m, curvature_per_m and torque_Nm to the output.
+    #[arg(long, value_name = "PRESET|FILE")]
+    whisker: Option<String>,
+    /// K of M = K·C (N·m²) from a calibration (§3.1); default: E·π·b⁴/4 of the whisker.
+    #[arg(long, value_name = "K", value_parser = crate::units::number, requires = "whisker")]
+    calibration: Option<f64>,
+    /// Output .npz file.
+    #[arg(long)]
+    out: PathBuf,
+    /// Print a JSON summary.
+    #[arg(long)]
+    json: bool,
+}
+
+fn numbers<const N: usize>(flag: &str, text: &str) -> anyhow::Result<[f64; N]> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    let bad = || {
+        usage(format!(
+            "invalid --{flag} '{text}': expected {N} numbers separated by commas"
+        ))
+    };
+    if parts.len() != N {
+        return Err(bad());
+    }
+    let mut out = [0.0; N];
+    for (o, p) in out.iter_mut().zip(parts) {
+        *o = p
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(bad)?;
+    }
+    Ok(out)
+}
+
+fn roi(text: &str, width: usize, height: usize) -> anyhow::Result<Roi> {
+    let v: [f64; 4] = numbers("roi", text)?;
+    if v.iter().any(|x| *x < 0.0 || x.fract() != 0.0) {
+        return Err(usage(format!(
+            "invalid --roi '{text}': expected non-negative whole pixels"
+        )));
+    }
+    let [x0, y0, x1, y1] = v.map(|x| x as usize);
+    Ok(Roi::new(x0, y0, x1, y1, width, height)?)
+}
+
+/// Reads frames `range` in batches, tracking each batch in parallel; `each(index, positions)`.
+fn track_range(
+    src: &mut dyn FrameSource,
+    tracker: &Tracker,
+    background: Option<&Background>,
+    range: std::ops::Range<usize>,
+    mut each: impl FnMut(usize, &[f64]),
+) -> anyhow::Result<()> {
+    let n = tracker.lines().len();
+    let mut batch: Vec<Frame> = Vec::with_capacity(BATCH);
+    let mut first = range.start;
+    let mut pos = Vec::new();
+    let mut flush = |batch: &mut Vec<Frame>, first: &mut usize| -> anyhow::Result<()> {
+        tracker.positions_batch(batch, background, &mut pos)?;
+        for (k, row) in pos.chunks(n).enumerate() {
+            each(*first + k, row);
+        }
+        *first += batch.len();
+        batch.clear();
+        Ok(())
+    };
+    let mut failure = None;
+    for_each_frame(src, range, |_, f| {
+        batch.push(f.clone());
+        if batch.len() == BATCH
+            && let Err(e) = flush(&mut batch, &mut first)
+        {
+            failure = Some(e);
+            return Err(vibrissa_io::IoError::Format {
+                path: PathBuf::new(),
+                detail: "tracking stopped".into(),
+            });
+        }
+        Ok(())
+    })
+    .map_err(|e| failure.take().unwrap_or_else(|| e.into()))?;
+    if !batch.is_empty() {
+        flush(&mut batch, &mut first)?;
+    }
+    Ok(())
+}
+
+fn read_frame(src: &mut dyn FrameSource, index: usize) -> anyhow::Result<Frame> {
+    let mut out = Frame::default();
+    for_each_frame(src, index..index + 1, |_, f| {
+        out = f.clone();
+        Ok(())
+    })?;
+    Ok(out)
+}
+
+pub fn run(a: &Args) -> anyhow::Result<()> {
+    let mut src = a.video.open()?;
+    let meta = src.metadata().clone();
+    let n_frames = meta.frames;
+    let range = match &a.frames {
+        Some(t) => parse_frame_range(t, n_frames)?,
+        None => 0..n_frames,
+    };
+    let [bx, by] = numbers::<2>("base", &a.base)?;
+    let direction = Direction::parse(&a.direction)?;
+    let polarity = match a.polarity {
+        PolarityArg::Bright => Polarity::Bright,
+        PolarityArg::Dark => Polarity::Dark,
+    };
+    let config = TrackConfig {
+        roi: roi(&a.roi, meta.width, meta.height)?,
+        geometry: Geometry {
+            base_x: bx,
+            base_y: by,
+            direction,
+        },
+        barycenter: BarycenterOptions {
+            polarity,
+            half_window: a.half_window,
+            min_contrast: a.min_contrast.unwrap_or(0.05 * meta.max_value() as f64),
+        },
+    };
+    let tracker = Tracker::new(config, meta.width, meta.height)?;
+    let model = match &a.whisker {
+        Some(w) => {
+            let whisker = WhiskerArgs {
+                whisker: w.clone(),
+                tip: None,
+                zeta: None,
+            }
+            .load()?;
+            let pixel = a
+                .pixel_size
+                .or(meta.pixel_size_m)
+                .ok_or_else(|| usage("give --pixel-size (the header has no pixel calibration)"))?;
+            Some(CurvatureModel::new(
+                &whisker,
+                pixel,
+                a.smooth,
+                a.calibration,
+            )?)
+        }
+        None => None,
+    };
+    let background = match a.background.as_str() {
+        "none" => None,
+        "median" => {
+            let k = MEDIAN_FRAMES.min(range.len());
+            let mut frames = Vec::with_capacity(k);
+            for j in 0..k {
+                let idx = range.start + j * range.len() / k;
+                frames.push(read_frame(src.as_mut(), idx)?);
+            }
+            Some(Background::median(&frames)?)
+        }
+        t => match t.parse::<usize>() {
+            Ok(i) if i < n_frames => Some(Background::from_frame(&read_frame(src.as_mut(), i)?)),
+            _ => {
+                return Err(usage(format!(
+                    "invalid --background '{t}': none, median or a frame index below {n_frames}"
+                )));
+            }
+        },
+    };
+    let bg = background.as_ref();
+
+    // The reference profile: one frame or the mean of a range.
+    let ref_range = parse_frame_range(&a.reference, n_frames).map_err(|_| {
+        usage(format!(
+            "invalid --reference '{}': FRAME or A..B within 0..{n_frames}",
+            a.reference
+        ))
+    })?;
+    let mut ref_profiles: Vec<Vec<f64>> = Vec::new();
+    track_range(src.as_mut(), &tracker, bg, ref_range.clone(), |_, pos| {
+        let mut p = Vec::new();
+        tracker.profile(pos, &mut p);
+        ref_profiles.push(p);
+    })?;
+    let reference = mean_profile(ref_profiles.iter().map(|p| p.as_slice()));
+
+    let lines = tracker.lines().len();
+    let grid = tracker.grid_px().to_vec();
+    let mut positions: Vec<f64> = Vec::with_capacity(range.len() * lines);
+    let mut u_m: Vec<f64> = Vec::new();
+    let mut curvature = Vec::new();
+    let mut torque = Vec::new();
+    let mut profile = Vec::new();
+    track_range(src.as_mut(), &tracker, bg, range.clone(), |_, pos| {
+        positions.extend_from_slice(pos);
+        if let Some(m) = &model {
+            tracker.profile(pos, &mut profile);
+            let bc = m.analyse(&grid, &reference, &profile);
+            u_m.extend_from_slice(&bc.u_m);
+            curvature.push(bc.curvature_per_m);
+            torque.push(bc.torque_nm);
+        }
+    })?;
+
+    let nf = range.len();
+    let (line_name, pos_name) = match direction.axis {
+        vibrissa::track::Axis::X => ("x_px", "y_px"),
+        vibrissa::track::Axis::Y => ("y_px", "x_px"),
+    };
+    let arr = |name: &str, shape: Vec<usize>, data: Vec<f64>| NamedArray {
+        name: name.into(),
+        shape,
+        data,
+    };
+    let mut arrays = vec![
+        arr(
+            line_name,
+            vec![lines],
+            tracker.lines().map(|l| l as f64).collect(),
+        ),
+        arr(pos_name, vec![nf, lines], positions.clone()),
+        arr("frame", vec![nf], range.clone().map(|i| i as f64).collect()),
+    ];
+    if let Some(fps) = meta.fps {
+        arrays.push(arr(
+            "time_s",
+            vec![nf],
+            range.clone().map(|i| i as f64 / fps).collect(),
+        ));
+    }
+    if let Some(m) = &model {
+        arrays.push(arr("arc_m", vec![grid.len()], m.arc_m(&grid)));
+        arrays.push(arr("s", vec![grid.len()], m.s(&grid)));
+        arrays.push(arr("U_m", vec![nf, grid.len()], u_m));
+        arrays.push(arr("curvature_per_m", vec![nf], curvature.clone()));
+        arrays.push(arr("torque_Nm", vec![nf], torque.clone()));
+    }
+    vibrissa_io::write_npz(&a.out, &arrays)?;
+
+    let tracked = positions.iter().filter(|v| v.is_finite()).count();
+    let fraction = tracked as f64 / positions.len().max(1) as f64;
+    let mut v = json!({
+        "out": a.out.display().to_string(),
+        "frames": nf,
+        "first_frame": range.start,
+        "lines": lines,
+        "tracked_fraction": num(fraction),
+        "reference": format!("{}..{}", ref_range.start, ref_range.end),
+        "arrays": arrays.iter().map(|x| x.name.clone()).collect::<Vec<_>>(),
+    });
+    let mut text = format!(
+        "tracked {nf} frames x {lines} lines ({:.1} % with a whisker) -> {}\n",
+        100.0 * fraction,
+        a.out.display()
+    );
+    if let Some(m) = &model {
+        let finite: Vec<f64> = curvature
+            .iter()
+            .copied()
+            .filter(|c| c.is_finite())
+            .collect();
+        let max_abs = finite.iter().fold(0.0f64, |s, c| s.max(c.abs()));
+        v["pixel_size_m"] = num(m.pixel_size_m);
+        v["stiffness_Nm2"] = num(m.stiffness_nm2);
+        v["max_abs_curvature_per_m"] = num(max_abs);
+        text.push_str(&format!(
+            "pixel size {:.4e} m, K = {:.4e} N m^2, max |C| = {max_abs:.4e} 1/m\n",
+            m.pixel_size_m, m.stiffness_nm2
+        ));
+    }
+    emit(a.json, &v, &text)
+}

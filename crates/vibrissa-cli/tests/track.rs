@@ -1,0 +1,203 @@
+//! `vibrissa track` on a synthetic recording written with the MRAW writer: a Gaussian-profile
+//! whisker along +x bending as y = 40 + c2(t)·a², whose sub-pixel positions and base curvature
+//! 2·c2/p (pixel size p) are known exactly.
+
+use std::path::PathBuf;
+use std::process::Command;
+use vibrissa_io::video::{Frame, VideoFormat, VideoMetadata, mraw};
+
+const W: usize = 300;
+const H: usize = 80;
+const BASE_X: f64 = 10.0;
+const PIXEL: f64 = 60e-6;
+
+fn c2_of(k: usize) -> f64 {
+    k as f64 * 4e-5
+}
+
+fn centre(k: usize, x: f64) -> Option<f64> {
+    let a = x - BASE_X;
+    (a >= 0.0).then_some(40.0 + c2_of(k) * a * a)
+}
+
+fn render(k: usize) -> Frame {
+    let mut px = Vec::with_capacity(W * H);
+    for y in 0..H {
+        for x in 0..W {
+            let g = centre(k, x as f64)
+                .map_or(0.0, |c| (-(y as f64 - c).powi(2) / (2.0 * 1.6 * 1.6)).exp());
+            px.push((12.0 + 200.0 * g).round() as u16);
+        }
+    }
+    Frame::from_pixels(W, H, px).unwrap()
+}
+
+fn temp_dir(test: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("vibrissa-cli-track-{test}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn array(npz: &mut ndarray_npy::NpzReader<std::fs::File>, name: &str) -> ndarray::ArrayD<f64> {
+    npz.by_name(name).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+#[test]
+fn track_recovers_positions_and_base_curvature() {
+    let dir = temp_dir("synthetic");
+    let cih = dir.join("bend.cih");
+    let mut meta = VideoMetadata::new(VideoFormat::Mraw, W, H, 0, 8);
+    meta.fps = Some(1000.0);
+    mraw::write_mraw(&cih, &meta, (0..6).map(render)).unwrap();
+    let out = dir.join("profiles.npz");
+    let o = Command::new(env!("CARGO_BIN_EXE_vibrissa"))
+        .args([
+            "track",
+            cih.to_str().unwrap(),
+            "--base",
+            "10,40",
+            "--direction",
+            "+x",
+            "--roi",
+            "10,0,300,80",
+            "--pixel-size",
+            "60um",
+            "--reference",
+            "0",
+            "--whisker",
+            "artificial",
+            "--out",
+            out.to_str().unwrap(),
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(summary["frames"], 6);
+    let mut npz = ndarray_npy::NpzReader::new(std::fs::File::open(&out).unwrap()).unwrap();
+    let x = array(&mut npz, "x_px");
+    let y = array(&mut npz, "y_px");
+    assert_eq!(x.shape(), &[290]);
+    assert_eq!(y.shape(), &[6, 290]);
+    // Positions within 0.03 px of the drawn centre wherever the line is inside the frame.
+    for k in 0..6 {
+        for (j, &xc) in x.iter().enumerate() {
+            let c = centre(k, xc).unwrap();
+            if c < 74.0 {
+                let e = y[[k, j]] - c;
+                assert!(e.abs() < 0.03, "frame {k}, x {xc}: error {e} px");
+            }
+        }
+    }
+    let t = array(&mut npz, "time_s");
+    assert!((t[[5]] - 0.005).abs() < 1e-15);
+    let c = array(&mut npz, "curvature_per_m");
+    let m = array(&mut npz, "torque_Nm");
+    let ei = vibrissa::Whisker::artificial().bending_stiffness_base();
+    assert!(c[[0]].abs() < 1.0, "reference frame: C = {}", c[[0]]);
+    for k in 1..6 {
+        // The parabola leaves the frame (y > 74) in the later frames: those columns are NaN and the
+        // fit uses the rest. C = 2·c2/p within 2 %.
+        let exact = 2.0 * c2_of(k) / PIXEL;
+        assert!(
+            (c[[k]] / exact - 1.0).abs() < 0.02,
+            "frame {k}: C = {}, expected {exact}",
+            c[[k]]
+        );
+        assert!((m[[k]] - ei * c[[k]]).abs() <= 1e-12 * m[[k]].abs());
+    }
+    let s = array(&mut npz, "s");
+    assert_eq!(s[[0]], 1.0);
+    let u = array(&mut npz, "U_m");
+    assert_eq!(u.shape()[0], 6);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn track_refuses_bad_flags_with_status_2() {
+    let dir = temp_dir("flags");
+    let cih = dir.join("b.cih");
+    mraw::write_mraw(
+        &cih,
+        &VideoMetadata::new(VideoFormat::Mraw, W, H, 0, 8),
+        (0..2).map(render),
+    )
+    .unwrap();
+    let out = dir.join("p.npz");
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "track",
+            cih.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        Command::new(env!("CARGO_BIN_EXE_vibrissa"))
+            .args(&args)
+            .output()
+            .unwrap()
+    };
+    for (extra, needle) in [
+        (
+            &[
+                "--base",
+                "10,40",
+                "--direction",
+                "up",
+                "--roi",
+                "10,0,300,80",
+            ][..],
+            "direction",
+        ),
+        (
+            &["--base", "10", "--direction", "+x", "--roi", "10,0,300,80"][..],
+            "--base",
+        ),
+        (
+            &[
+                "--base",
+                "10,40",
+                "--direction",
+                "+x",
+                "--roi",
+                "10,0,400,80",
+            ][..],
+            "roi",
+        ),
+        (
+            &[
+                "--base",
+                "10,40",
+                "--direction",
+                "+x",
+                "--roi",
+                "10,0,300,80",
+                "--whisker",
+                "artificial",
+            ][..],
+            "--pixel-size",
+        ),
+        (
+            &[
+                "--base",
+                "10,40",
+                "--direction",
+                "+x",
+                "--roi",
+                "10,0,300,80",
+                "--reference",
+                "5..9",
+            ][..],
+            "--reference",
+        ),
+    ] {
+        let o = run(extra);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {err}");
+        assert!(err.contains(needle), "{extra:?}: {err}");
+    }
+    assert!(!out.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
