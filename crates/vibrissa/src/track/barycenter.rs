@@ -171,15 +171,28 @@ pub fn barycenters(
             let n = roi.x1 - roi.x0;
             let mut best = vec![f32::NEG_INFINITY; n];
             let mut arg = vec![roi.y0; n];
+            let mut sig = vec![0.0f32; n];
             for y in roi.y0..roi.y1 {
+                // Two simple loops that the compiler vectorizes: the row's signal, then the running
+                // maximum of each column.
                 let row = &frame.row(y)[roi.x0..roi.x1];
-                let bg = background.map(|b| &b.row(y)[roi.x0..roi.x1]);
-                for i in 0..n {
-                    let s = sign * (row[i] as f32 - bg.map_or(0.0, |b| b[i]));
-                    if s > best[i] {
-                        best[i] = s;
-                        arg[i] = y;
+                match background {
+                    Some(b) => {
+                        let bg = &b.row(y)[roi.x0..roi.x1];
+                        for ((s, &v), &b) in sig.iter_mut().zip(row).zip(bg) {
+                            *s = sign * (v as f32 - b);
+                        }
                     }
+                    None => {
+                        for (s, &v) in sig.iter_mut().zip(row) {
+                            *s = sign * v as f32;
+                        }
+                    }
+                }
+                for ((b, a), &s) in best.iter_mut().zip(arg.iter_mut()).zip(&sig) {
+                    let better = s > *b;
+                    *b = if better { s } else { *b };
+                    *a = if better { y } else { *a };
                 }
             }
             for (i, &peak) in arg.iter().enumerate() {
