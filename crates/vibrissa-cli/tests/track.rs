@@ -201,3 +201,73 @@ fn track_refuses_bad_flags_with_status_2() {
     assert!(!out.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn track_follows_the_wave_front_of_a_shock() {
+    // A straight whisker (the profile at the shock, frame 0) and a dip of 2 px (σ = 8 px) moving
+    // toward the base by 30 px per frame: the front is the dip's centre.
+    let dip = |k: usize| 250.0 - 30.0 * k as f64;
+    let frame = |k: usize| {
+        let mut px = Vec::with_capacity(W * H);
+        for y in 0..H {
+            for x in 0..W {
+                let xf = x as f64;
+                let c = if k == 0 {
+                    40.0
+                } else {
+                    40.0 - 2.0 * (-(xf - dip(k)).powi(2) / 128.0).exp()
+                };
+                let g = if xf >= BASE_X {
+                    (-(y as f64 - c).powi(2) / (2.0 * 1.6 * 1.6)).exp()
+                } else {
+                    0.0
+                };
+                px.push((12.0 + 200.0 * g).round() as u16);
+            }
+        }
+        Frame::from_pixels(W, H, px).unwrap()
+    };
+    let dir = temp_dir("front");
+    let cih = dir.join("shock.cih");
+    let mut meta = VideoMetadata::new(VideoFormat::Mraw, W, H, 0, 8);
+    meta.fps = Some(20_000.0);
+    meta.pixel_size_m = Some(PIXEL);
+    mraw::write_mraw(&cih, &meta, (0..6).map(frame)).unwrap();
+    let out = dir.join("front.npz");
+    let o = Command::new(env!("CARGO_BIN_EXE_vibrissa"))
+        .args([
+            "track",
+            cih.to_str().unwrap(),
+            "--base",
+            "10,40",
+            "--direction",
+            "+x",
+        ])
+        .args([
+            "--roi",
+            "10,0,300,80",
+            "--shock",
+            "0",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut npz = ndarray_npy::NpzReader::new(std::fs::File::open(&out).unwrap()).unwrap();
+    let pos = array(&mut npz, "front_arc_m");
+    let t = array(&mut npz, "front_time_s");
+    assert_eq!(pos.shape(), &[6]);
+    for k in 1..6 {
+        // Arc length exceeds x − x_base by < 0.1 px over the dip's flanks; the pixel scale comes
+        // from the header (Pixel Size(m)).
+        let expected = (dip(k) - BASE_X) * PIXEL;
+        assert!(
+            (pos[[k]] - expected).abs() < 0.3 * PIXEL,
+            "frame {k}: {} vs {expected}",
+            pos[[k]]
+        );
+        assert!((t[[k]] - k as f64 / 20_000.0).abs() < 1e-15);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

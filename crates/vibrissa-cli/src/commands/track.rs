@@ -74,6 +74,11 @@ pub struct Args {
     /// K of M = K·C (N·m²) from a calibration (§3.1); default: E·π·b⁴/4 of the whisker.
     #[arg(long, value_name = "K", value_parser = crate::units::number, requires = "whisker")]
     calibration: Option<f64>,
+    /// Frame of the shock: adds the deflection wave front (§3.3.1), the position of the minimum of
+    /// profile(t) − profile(shock) for each frame from the shock on (front_frame, front_arc_m or
+    /// front_arc_px, front_time_s).
+    #[arg(long, value_name = "FRAME")]
+    shock: Option<usize>,
     /// Output .npz file.
     #[arg(long)]
     out: PathBuf,
@@ -250,6 +255,29 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         ref_profiles.push(p);
     })?;
     let reference = mean_profile(ref_profiles.iter().map(|p| p.as_slice()));
+    let shock_profile = match a.shock {
+        Some(k) if !range.contains(&k) => {
+            return Err(usage(format!(
+                "invalid --shock {k}: must be a tracked frame, in {}..{}",
+                range.start, range.end
+            )));
+        }
+        Some(k) => {
+            let mut p = Vec::new();
+            track_range(src.as_mut(), &tracker, bg, k..k + 1, |_, pos| {
+                tracker.profile(pos, &mut p)
+            })?;
+            Some(p)
+        }
+        None => None,
+    };
+    let pixel = a.pixel_size.or(meta.pixel_size_m);
+    let front_arc: Vec<f64> = tracker
+        .grid_px()
+        .iter()
+        .map(|g| g * pixel.unwrap_or(1.0))
+        .collect();
+    let (mut front_frame, mut front_pos) = (Vec::new(), Vec::new());
 
     let lines = tracker.lines().len();
     let grid = tracker.grid_px().to_vec();
@@ -258,10 +286,18 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     let mut curvature = Vec::new();
     let mut torque = Vec::new();
     let mut profile = Vec::new();
-    track_range(src.as_mut(), &tracker, bg, range.clone(), |_, pos| {
+    track_range(src.as_mut(), &tracker, bg, range.clone(), |i, pos| {
         positions.extend_from_slice(pos);
-        if let Some(m) = &model {
+        if model.is_some() || shock_profile.is_some() {
             tracker.profile(pos, &mut profile);
+        }
+        if let (Some(sp), Some(k)) = (&shock_profile, a.shock)
+            && i >= k
+        {
+            front_frame.push(i as f64);
+            front_pos.push(vibrissa::track::front_position(&front_arc, sp, &profile));
+        }
+        if let Some(m) = &model {
             let bc = m.analyse(&grid, &reference, &profile);
             u_m.extend_from_slice(&bc.u_m);
             curvature.push(bc.curvature_per_m);
@@ -301,6 +337,20 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         arrays.push(arr("U_m", vec![nf, grid.len()], u_m));
         arrays.push(arr("curvature_per_m", vec![nf], curvature.clone()));
         arrays.push(arr("torque_Nm", vec![nf], torque.clone()));
+    }
+    if shock_profile.is_some() {
+        let nfront = front_frame.len();
+        if let Some(fps) = meta.fps {
+            let t = front_frame.iter().map(|i| i / fps).collect();
+            arrays.push(arr("front_time_s", vec![nfront], t));
+        }
+        arrays.push(arr("front_frame", vec![nfront], front_frame));
+        let name = if pixel.is_some() {
+            "front_arc_m"
+        } else {
+            "front_arc_px"
+        };
+        arrays.push(arr(name, vec![nfront], front_pos));
     }
     vibrissa_io::write_npz(&a.out, &arrays)?;
 

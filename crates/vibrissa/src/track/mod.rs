@@ -3,17 +3,20 @@
 //! fit and base curvature ([`profile`]) → base torque M = K·C.
 //!
 //! [`Tracker`] holds the region, base and direction and tracks frames (in parallel over a batch);
-//! [`CurvatureModel`] turns a profile and a reference into U(s), C and M for a given whisker.
+//! [`CurvatureModel`] turns a profile and a reference into U(s), C and M for a given whisker;
+//! [`wavefront`] follows the minimum of the deflection after a shock (§3.3.1).
 
 pub mod background;
 pub mod barycenter;
 pub mod frame;
 pub mod profile;
+pub mod wavefront;
 
 pub use background::{Background, Polarity};
 pub use barycenter::{Axis, BarycenterOptions, Direction, Roi, barycenters};
 pub use frame::Frame;
 pub use profile::{ClampedCubic, Geometry, arc_profile, mean_profile, sliding_mean};
+pub use wavefront::front_position;
 
 use crate::error::{Error, Result};
 use crate::whisker::Whisker;
