@@ -320,6 +320,16 @@ fn video_image_sequences_in_natural_order() {
     let mut src = open_video(&dir.join("deep_*.png"), &OpenOptions::default()).unwrap();
     assert_eq!((src.metadata().frames, src.metadata().bit_depth), (2, 16));
     assert!(read_all(src.as_mut()).iter().all(|f| f.get(4, 2) == 40000));
+    // Single-page TIFF images, through the tiff decoder.
+    let tifs = dir.join("tifs");
+    std::fs::create_dir_all(&tifs).unwrap();
+    for k in [10u16, 1, 2] {
+        let f = Frame::from_pixels(3, 2, vec![k * 1000; 6]).unwrap();
+        tiff::write_tiff(&tifs.join(format!("img{k}.tif")), 16, [f]).unwrap();
+    }
+    let mut src = open_video(&tifs, &OpenOptions::default()).unwrap();
+    let order: Vec<u16> = read_all(src.as_mut()).iter().map(|f| f.get(2, 1)).collect();
+    assert_eq!(order, [1000, 2000, 10000]);
     // Mixed sizes are caught when the odd image is reached.
     image::GrayImage::new(6, 3)
         .save(dir.join("frame30.png"))

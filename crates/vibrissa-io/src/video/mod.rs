@@ -111,7 +111,11 @@ impl VideoMetadata {
 
     /// The largest value a stored sample can take (255, 4095 or 65535).
     pub fn max_value(&self) -> u16 {
-        ((1u32 << self.bit_depth) - 1) as u16
+        if self.bit_depth >= 16 {
+            u16::MAX
+        } else {
+            ((1u32 << self.bit_depth) - 1) as u16
+        }
     }
 
     /// Time of frame `index` (counted from the first stored frame) in s, from `fps`.

@@ -135,19 +135,10 @@ pub fn read_image(path: &Path, frame: &mut Frame) -> Result<u32, IoError> {
             let file = std::fs::File::open(path).map_err(|e| IoError::os(path, e))?;
             let mut d = ::tiff::decoder::Decoder::new(std::io::BufReader::new(file))
                 .map_err(|e| super::tiff::tiff_error(path, e))?;
-            let bits = match d
+            let colour = d
                 .colortype()
-                .map_err(|e| super::tiff::tiff_error(path, e))?
-            {
-                ::tiff::ColorType::Gray(8) => 8,
-                ::tiff::ColorType::Gray(16) => 16,
-                other => {
-                    return Err(format_error(
-                        path,
-                        format!("unsupported pixel type {other:?}: only 8- or 16-bit grey images"),
-                    ));
-                }
-            };
+                .map_err(|e| super::tiff::tiff_error(path, e))?;
+            let bits = super::tiff::grey_bits(path, 0, colour)?;
             super::tiff::decode_page(path, &mut d, frame)?;
             Ok(bits)
         }

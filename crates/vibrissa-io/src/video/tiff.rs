@@ -38,7 +38,7 @@ pub(crate) fn tiff_error(path: &Path, e: tiff::TiffError) -> IoError {
 }
 
 /// Bits per sample of a page, or an "unsupported" error.
-fn grey_bits(path: &Path, page: usize, c: ColorType) -> Result<u32, IoError> {
+pub(crate) fn grey_bits(path: &Path, page: usize, c: ColorType) -> Result<u32, IoError> {
     match c {
         ColorType::Gray(8) => Ok(8),
         ColorType::Gray(16) => Ok(16),

@@ -197,7 +197,7 @@ pub fn barycenters(
             }
             for (i, &peak) in arg.iter().enumerate() {
                 let lo = peak.saturating_sub(h).max(roi.y0);
-                let hi = (peak + h + 1).min(roi.y1);
+                let hi = peak.saturating_add(h).saturating_add(1).min(roi.y1);
                 let x = roi.x0 + i;
                 out.push(centroid(|y| signal_at(x, y), lo, hi, options.min_contrast));
             }
@@ -214,7 +214,7 @@ pub fn barycenters(
                     }
                 }
                 let lo = peak.saturating_sub(h).max(roi.x0);
-                let hi = (peak + h + 1).min(roi.x1);
+                let hi = peak.saturating_add(h).saturating_add(1).min(roi.x1);
                 out.push(centroid(|x| signal_at(x, y), lo, hi, options.min_contrast));
             }
         }

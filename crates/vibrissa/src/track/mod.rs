@@ -46,6 +46,15 @@ impl Tracker {
     pub fn new(config: TrackConfig, width: usize, height: usize) -> Result<Self> {
         let r = config.roi;
         let roi = Roi::new(r.x0, r.y0, r.x1, r.y1, width, height)?;
+        let g = config.geometry;
+        let (w, h) = (width as f64, height as f64);
+        if !(g.base_x >= -w && g.base_x <= 2.0 * w && g.base_y >= -h && g.base_y <= 2.0 * h) {
+            return Err(Error::invalid(
+                "base",
+                format!("{},{}", g.base_x, g.base_y),
+                format!("within one frame size of the {width}×{height} image"),
+            ));
+        }
         let lines = roi.lines(config.geometry.direction.axis);
         let far = lines
             .map(|l| config.geometry.along(l))

@@ -116,7 +116,7 @@ pub fn sliding_mean(values: &[f64], window: usize) -> Vec<f64> {
                 return f64::NAN;
             }
             let lo = k.saturating_sub(before);
-            let hi = (k + after + 1).min(n);
+            let hi = k.saturating_add(after).saturating_add(1).min(n);
             (sum[hi] - sum[lo]) / (cnt[hi] - cnt[lo]) as f64
         })
         .collect()
