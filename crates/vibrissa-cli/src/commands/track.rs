@@ -376,7 +376,8 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             .copied()
             .filter(|c| c.is_finite())
             .collect();
-        let max_abs = finite.iter().fold(0.0f64, |s, c| s.max(c.abs()));
+        // NaN (null in JSON) when no frame had enough of the whisker for a fit.
+        let max_abs = finite.iter().fold(f64::NAN, |s, c| s.max(c.abs()));
         v["pixel_size_m"] = num(m.pixel_size_m);
         v["stiffness_Nm2"] = num(m.stiffness_nm2);
         v["max_abs_curvature_per_m"] = num(max_abs);
