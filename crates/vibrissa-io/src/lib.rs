@@ -2,8 +2,8 @@
 //!
 //! The file side of vibrissa: whisker descriptions in TOML, tables as CSV / NPY / NPZ, JSON summaries,
 //! high-speed recordings read frame by frame ([`video`]: Photron MRAW/CIH/CIHX, multi-page TIFF,
-//! image sequences), every output written atomically (a temporary file in the same folder, then a rename), so that an
-//! interrupted run never leaves a half-written file.
+//! image sequences), every output written atomically (a temporary file in the same folder, then a
+//! rename), so that an interrupted run never leaves a half-written file.
 #![deny(missing_docs)]
 
 pub mod atomic;
