@@ -324,12 +324,9 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         arr(pos_name, vec![nf, lines], positions.clone()),
         arr("frame", vec![nf], range.clone().map(|i| i as f64).collect()),
     ];
-    if let Some(fps) = meta.fps {
-        arrays.push(arr(
-            "time_s",
-            vec![nf],
-            range.clone().map(|i| i as f64 / fps).collect(),
-        ));
+    if meta.fps.is_some() {
+        let t = range.clone().filter_map(|i| meta.time_s(i)).collect();
+        arrays.push(arr("time_s", vec![nf], t));
     }
     if let Some(m) = &model {
         arrays.push(arr("arc_m", vec![grid.len()], m.arc_m(&grid)));
@@ -340,8 +337,11 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     }
     if shock_profile.is_some() {
         let nfront = front_frame.len();
-        if let Some(fps) = meta.fps {
-            let t = front_frame.iter().map(|i| i / fps).collect();
+        if meta.fps.is_some() {
+            let t = front_frame
+                .iter()
+                .filter_map(|&i| meta.time_s(i as usize))
+                .collect();
             arrays.push(arr("front_time_s", vec![nfront], t));
         }
         arrays.push(arr("front_frame", vec![nfront], front_frame));
