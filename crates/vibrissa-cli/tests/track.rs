@@ -20,16 +20,21 @@ fn centre(k: usize, x: f64) -> Option<f64> {
     (a >= 0.0).then_some(40.0 + c2_of(k) * a * a)
 }
 
-fn render(k: usize) -> Frame {
+/// A frame of a Gaussian-profile line (σ = 1.6 px, 200 above a level of 12) at y = line(x).
+fn render_line(line: impl Fn(f64) -> Option<f64>) -> Frame {
     let mut px = Vec::with_capacity(W * H);
     for y in 0..H {
         for x in 0..W {
-            let g = centre(k, x as f64)
-                .map_or(0.0, |c| (-(y as f64 - c).powi(2) / (2.0 * 1.6 * 1.6)).exp());
+            let g =
+                line(x as f64).map_or(0.0, |c| (-(y as f64 - c).powi(2) / (2.0 * 1.6 * 1.6)).exp());
             px.push((12.0 + 200.0 * g).round() as u16);
         }
     }
     Frame::from_pixels(W, H, px).unwrap()
+}
+
+fn render(k: usize) -> Frame {
+    render_line(|x| centre(k, x))
 }
 
 fn temp_dir(test: &str) -> PathBuf {
@@ -208,24 +213,14 @@ fn track_follows_the_wave_front_of_a_shock() {
     // toward the base by 30 px per frame: the front is the dip's centre.
     let dip = |k: usize| 250.0 - 30.0 * k as f64;
     let frame = |k: usize| {
-        let mut px = Vec::with_capacity(W * H);
-        for y in 0..H {
-            for x in 0..W {
-                let xf = x as f64;
-                let c = if k == 0 {
-                    40.0
-                } else {
-                    40.0 - 2.0 * (-(xf - dip(k)).powi(2) / 128.0).exp()
-                };
-                let g = if xf >= BASE_X {
-                    (-(y as f64 - c).powi(2) / (2.0 * 1.6 * 1.6)).exp()
-                } else {
-                    0.0
-                };
-                px.push((12.0 + 200.0 * g).round() as u16);
-            }
-        }
-        Frame::from_pixels(W, H, px).unwrap()
+        render_line(|x| {
+            let dip = if k == 0 {
+                0.0
+            } else {
+                2.0 * (-(x - dip(k)).powi(2) / 128.0).exp()
+            };
+            (x >= BASE_X).then_some(40.0 - dip)
+        })
     };
     let dir = temp_dir("front");
     let cih = dir.join("shock.cih");
