@@ -41,6 +41,10 @@ enum Command {
     Detect(commands::detect::Args),
     /// PSD after contacts and in free whisking, peak frequencies, spectrogram (Fig. 8C-D).
     Spectrum(commands::spectrum::Args),
+    /// Inspect a high-speed recording (Photron MRAW/CIH/CIHX, TIFF, images) or export its frames.
+    Video(commands::video::Args),
+    /// Track the whisker in a recording: sub-pixel profiles, and with --whisker U(s,t), C(t), M(t) (§2.2).
+    Track(Box<commands::track::Args>),
 }
 
 fn main() -> ExitCode {
@@ -55,6 +59,8 @@ fn main() -> ExitCode {
         Command::Fit(a) => commands::fit::run(a),
         Command::Detect(a) => commands::detect::run(a),
         Command::Spectrum(a) => commands::spectrum::run(a),
+        Command::Video(a) => commands::video::run(a),
+        Command::Track(a) => commands::track::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -17,6 +17,7 @@
 //! - [`detect`]: contact detection against the free-whisking threshold, τ_M and τ_M̃ (§3.4, Fig. 9–10).
 //! - [`fem`]: finite elements of the cone: eigenmodes of Eq. 5 and static solutions of Eq. 4 (§2.3).
 //! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4).
+//! - [`track`]: whisker profiles, displacement, base curvature and torque from video frames (§2.2, §3.1).
 //!
 //! The library computes on values in memory: it never prints, reads files or exits.
 //!
@@ -41,6 +42,7 @@ pub mod shock;
 pub mod shock_metrics;
 pub mod signal;
 pub mod statics;
+pub mod track;
 pub mod wavefront;
 pub mod whisker;
 pub mod whisking;

@@ -6,6 +6,8 @@ pub mod modes;
 pub mod shock;
 pub mod spectrum;
 pub mod statics;
+pub mod track;
+pub mod video;
 pub mod wavefront;
 pub mod whisk;
 pub mod whisker;
