@@ -238,3 +238,34 @@ fn bad_input_is_an_error() {
     let m = set(Boundary::ClampedFree { tip: 0.5 }, 2);
     assert!(m.modes()[0].value(0.4).is_err());
 }
+
+#[test]
+fn closed_form_agrees_with_finite_elements() {
+    // Two independent methods: the Bessel closed form and quintic Hermite finite elements (fem), on the
+    // first 10 eigenvalues, to 1e-8 relative over a grid of contacts and tips.
+    use crate::fem::{self, FemOptions};
+    let opts = FemOptions::default();
+    let mut cases: Vec<(Boundary, fem::Boundary, f64)> = Vec::new();
+    for eps in [0.02, 0.15, 0.35, 0.6, 0.85, 0.98] {
+        cases.push((
+            Boundary::ClampedPinned { contact: eps },
+            fem::Boundary::Pinned,
+            eps,
+        ));
+    }
+    for tip in [0.0, 0.05, 0.3, 0.6, 0.9] {
+        cases.push((Boundary::ClampedFree { tip }, fem::Boundary::Free, tip));
+    }
+    for (b, fb, a) in cases {
+        let exact = set(b, 10).mus();
+        let fm = fem::eigenmodes(a, fb, 10, &opts).unwrap();
+        let approx = fm.mus();
+        for (i, (e, f)) in exact.iter().zip(approx.iter()).enumerate() {
+            assert!(
+                (e / f - 1.0).abs() < 1e-8,
+                "{b:?} mode {}: closed form {e}, FEM {f}",
+                i + 1
+            );
+        }
+    }
+}

@@ -4,38 +4,14 @@
 
 /// Position along `arc` (the grid's arc length, any unit) of the minimum of the deflection
 /// `profile − shock_profile` (NaN-aware), refined between grid samples by the parabola through the
-/// minimum and its two neighbours. NaN when no sample has a deflection.
+/// minimum and its two neighbours ([`crate::wavefront::minimum_position`]). NaN when no sample has a deflection.
 pub fn front_position(arc: &[f64], shock_profile: &[f64], profile: &[f64]) -> f64 {
     let d: Vec<f64> = profile
         .iter()
         .zip(shock_profile)
         .map(|(p, s)| p - s)
         .collect();
-    let Some((k, _)) = d
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.is_finite())
-        .min_by(|a, b| a.1.total_cmp(b.1))
-    else {
-        return f64::NAN;
-    };
-    if k == 0 || k + 1 >= d.len() || !d[k - 1].is_finite() || !d[k + 1].is_finite() {
-        return arc[k];
-    }
-    // Vertex of the parabola through (−1, d[k−1]), (0, d[k]), (1, d[k+1]) on a uniform grid.
-    let (l, c, r) = (d[k - 1], d[k], d[k + 1]);
-    let curv = l - 2.0 * c + r;
-    let t = if curv > 0.0 {
-        0.5 * (l - r) / curv
-    } else {
-        0.0
-    };
-    let h = if t >= 0.0 {
-        arc[k + 1] - arc[k]
-    } else {
-        arc[k] - arc[k - 1]
-    };
-    arc[k] + t.clamp(-0.5, 0.5) * h
+    crate::wavefront::minimum_position(arc, &d).unwrap_or(f64::NAN)
 }
 
 #[cfg(test)]
