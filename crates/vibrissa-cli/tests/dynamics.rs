@@ -229,3 +229,51 @@ fn whisk_sigma_w_near_the_paper() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("amplitude"), "{err}");
 }
+
+#[test]
+fn whisk_against_an_object_reports_events_and_the_filtered_torque() {
+    let dir = std::env::temp_dir().join(format!("vibrissa-whisk-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("run.csv");
+    let v = json(&[
+        "whisk",
+        "--whisker",
+        "rat-c1",
+        "--contact",
+        "0.5",
+        "--phase",
+        "0.3",
+        "--duration",
+        "0.15",
+        "--rate",
+        "20kHz",
+        "--modes",
+        "12",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    let events = v["events"].as_array().unwrap();
+    assert!(events.len() >= 3, "{events:?}");
+    assert_eq!(events[0]["kind"], "contact");
+    assert_eq!(events[1]["kind"], "detach");
+    // The first contact of a steady run is at φ_c = 0.3·φ0.
+    assert!((events[0]["angle_rad"].as_f64().unwrap() - 0.3 * 10f64.to_radians()).abs() < 1e-9);
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        text.starts_with("time_s,angle_rad,torque_Nm,torque_filtered_Nm,in_contact\n"),
+        "{}",
+        &text[..80]
+    );
+    let (code, _, err) = vibrissa(&[
+        "whisk",
+        "--whisker",
+        "rat-c1",
+        "--contact",
+        "0.5",
+        "--phase",
+        "-1.2",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("phase"), "{err}");
+}

@@ -28,7 +28,14 @@ pub struct Args {
     /// Sampling rate of the written series (Hz; `50kHz`).
     #[arg(long, default_value = "50kHz", value_parser = crate::units::frequency)]
     rate: f64,
-    /// Write time_s, angle_rad, torque_Nm as a table (.csv, .npy, .npz).
+    /// Whisk against a point object at this contact coordinate epsilon in (s_tip, 1) (needs --phase).
+    #[arg(long, value_parser = crate::units::number, requires = "phase")]
+    contact: Option<f64>,
+    /// Contact phase R = phi_c/phi0 in (-1, 1): the object is met when the base angle passes phi_c in
+    /// protraction (steady whisking).
+    #[arg(long, value_parser = crate::units::number, requires = "contact", allow_hyphen_values = true)]
+    phase: Option<f64>,
+    /// Write time_s, angle_rad, torque_Nm (with --contact also torque_filtered_Nm, in_contact) as a table.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
     /// Print a JSON summary.
@@ -37,6 +44,9 @@ pub struct Args {
 }
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
+    if a.contact.is_some() {
+        return run_contact(a);
+    }
     let w = a.whisker.load()?;
     let whisking = Whisking {
         amplitude: a.amplitude,
@@ -87,5 +97,82 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         fw.sigma_w(),
         fw.steady_amplitude()
     );
+    emit(a.json, &v, &text)
+}
+
+/// Whisking against an object (§3.4): the modal engine with contacts and releases, from steady free
+/// whisking at the start of a protraction (φ = −φ0), for --duration.
+fn run_contact(a: &Args) -> anyhow::Result<()> {
+    use vibrissa::contact::{EventKind, Placement, Start, WhiskingContact};
+    use vibrissa::signal::filter::FilterSpec;
+    let w = a.whisker.load()?;
+    let (eps, r) = (a.contact.unwrap_or(f64::NAN), a.phase.unwrap_or(f64::NAN));
+    if !(r.is_finite() && r > -1.0 && r < 1.0) {
+        return Err(usage(format!(
+            "invalid phase = {r}: must be in (-1, 1) (phi_c/phi0)"
+        )));
+    }
+    let whisking = Whisking {
+        amplitude: a.amplitude,
+        frequency: a.frequency,
+        phase: 0.0,
+    };
+    let engine = WhiskingContact::new(
+        &w,
+        whisking,
+        eps,
+        r * a.amplitude,
+        Placement::SteadyContact,
+        a.modes,
+        a.modes,
+    )?;
+    let t0 = -0.25 / a.frequency;
+    let run = engine.run(t0, Start::Steady, a.duration, a.rate)?;
+    let filtered = FilterSpec::default().apply(&run.torque, a.rate)?;
+    let fw = FreeWhisking::new(&w, whisking, a.modes)?;
+    if let Some(path) = &a.out {
+        let table = Table::new()
+            .with("time_s", run.time.clone())
+            .with("angle_rad", run.angle.clone())
+            .with("torque_Nm", run.torque.clone())
+            .with("torque_filtered_Nm", filtered.clone())
+            .with("in_contact", run.in_contact.clone());
+        write_table(path, &table)?;
+    }
+    let events: Vec<serde_json::Value> = run
+        .events
+        .iter()
+        .map(|e| {
+            json!({
+                "kind": match e.kind { EventKind::Contact => "contact", EventKind::Detach => "detach" },
+                "time_s": num(e.time),
+                "angle_rad": num(e.angle),
+            })
+        })
+        .collect();
+    let peak = run.torque.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let v = json!({
+        "sigma_w_Nm": num(fw.sigma_w()),
+        "amplitude_Nm": num(fw.steady_amplitude()),
+        "contact": num(eps),
+        "phase": num(r),
+        "start_s": num(t0),
+        "peak_torque_Nm": num(peak),
+        "events": events,
+    });
+    let mut text = format!(
+        "whisking at {} Hz, {:.4} rad against an object at epsilon = {eps}, phi_c/phi0 = {r} ({} modes)\n\
+         sigma_w {:.4e} N m, peak torque {peak:.4e} N m\n",
+        a.frequency,
+        a.amplitude,
+        a.modes,
+        fw.sigma_w()
+    );
+    for e in &run.events {
+        text.push_str(&format!(
+            "  {:?} at t = {:.6} s, phi = {:.5} rad\n",
+            e.kind, e.time, e.angle
+        ));
+    }
     emit(a.json, &v, &text)
 }
