@@ -76,9 +76,31 @@ pub struct Args {
     /// Write the time series (.csv, .npy, .npz).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    /// Plot the torque (and, beside it as NAME_dmdt.EXT, dM/dt) to a PNG or SVG file.
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+    /// Write profiles U(s,t) at --profile-times as a table (s, then one column per time).
+    #[arg(long, value_name = "FILE", requires = "profile_times")]
+    profiles: Option<PathBuf>,
+    /// Times after the shock for --profiles, comma-separated (`0.1ms,0.5ms,2ms`).
+    #[arg(long, value_name = "T1,T2,...", value_delimiter = ',', value_parser = crate::units::time)]
+    profile_times: Vec<f64>,
     /// Print a JSON summary.
     #[arg(long)]
     json: bool,
+}
+
+/// `dir/name.ext` → `dir/name{suffix}.ext`.
+pub fn sibling(path: &std::path::Path, suffix: &str) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let ext = path
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
+    path.with_file_name(format!("{stem}{suffix}{ext}"))
 }
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
@@ -134,6 +156,45 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             series.torque_rate_exact.clone(),
         ),
     };
+    if let Some(path) = &a.plot {
+        use vibrissa_io::plot::{LinePlot, Series, save_line_plot};
+        let ms: Vec<f64> = series.time.iter().map(|t| t * 1e3).collect();
+        let mut p = LinePlot::new(
+            "Base torque after the shock",
+            "time after the shock (ms)",
+            "base torque (N m)",
+        );
+        p.series
+            .push(Series::line("M", ms.clone(), series.torque.clone()));
+        p.series
+            .push(Series::line("M_qs", ms.clone(), series.torque_qs.clone()));
+        save_line_plot(path, &p)?;
+        let mut q = LinePlot::new(
+            "dM/dt after the shock",
+            "time after the shock (ms)",
+            "dM/dt (N m/s)",
+        );
+        q.series.push(Series::line("dM/dt", ms, mdot.clone()));
+        q.vlines = vec![metrics.t_plus * 1e3, metrics.t_minus * 1e3];
+        save_line_plot(&sibling(path, "_dmdt"), &q)?;
+    }
+    if let Some(path) = &a.profiles {
+        let eps = shock.contact();
+        let s: Vec<f64> = (0..=200)
+            .map(|j| eps + (1.0 - eps) * j as f64 / 200.0)
+            .collect();
+        let grid = shock.profile_grid(&s)?;
+        let mut t = Table::new().with("s", s.clone());
+        for &time in &a.profile_times {
+            if !(time.is_finite() && time >= 0.0) {
+                return Err(usage(format!(
+                    "invalid profile time = {time}: must be finite and >= 0 s"
+                )));
+            }
+            t = t.with(&format!("U_m_at_{time:e}_s"), grid.at(time));
+        }
+        write_table(path, &t)?;
+    }
     if let Some(path) = &a.out {
         let t = Table::new()
             .with("time_s", series.time.clone())

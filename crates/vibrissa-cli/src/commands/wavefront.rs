@@ -39,6 +39,9 @@ pub struct Args {
     /// Write the track (time_s, front_m, front_s) as a table.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    /// Plot the front track and the fitted line (PNG or SVG).
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
     /// Print a JSON summary.
     #[arg(long)]
     json: bool,
@@ -112,6 +115,25 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             .with("front_m", track.iter().map(|p| p.distance).collect())
             .with("front_s", track.iter().map(|p| p.s).collect());
         write_table(path, &table)?;
+    }
+    if let Some(path) = &a.plot {
+        use vibrissa_io::plot::{LinePlot, Series, save_line_plot};
+        let mut p = LinePlot::new(
+            "Wave front (Fig. 5E)",
+            "time after the shock (ms)",
+            "front distance to the base (mm)",
+        );
+        p.series.push(Series::points(
+            "front",
+            track.iter().map(|p| p.time * 1e3).collect(),
+            track.iter().map(|p| p.distance * 1e3).collect(),
+        ));
+        p.series.push(Series::line(
+            &format!("fit {:.2} m/s", fit.speed),
+            t.iter().map(|t| t * 1e3).collect(),
+            t.iter().map(|&t| fit.line.predict(t) * 1e3).collect(),
+        ));
+        save_line_plot(path, &p)?;
     }
     let v = json!({
         "speed_m_per_s": num(fit.speed),

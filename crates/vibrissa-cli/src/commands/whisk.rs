@@ -38,6 +38,9 @@ pub struct Args {
     /// Write time_s, angle_rad, torque_Nm (with --contact also torque_filtered_Nm, in_contact) as a table.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    /// Plot the base torque over --duration (PNG or SVG; with --contact also the band-passed torque).
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
     /// Print a JSON summary.
     #[arg(long)]
     json: bool,
@@ -54,7 +57,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         phase: 0.0,
     };
     let fw = FreeWhisking::new(&w, whisking, a.modes)?;
-    if let Some(path) = &a.out {
+    if a.out.is_some() || a.plot.is_some() {
         if !(a.rate.is_finite() && a.rate > 0.0) {
             return Err(usage(format!(
                 "invalid rate = {}: must be finite and > 0 Hz",
@@ -69,11 +72,25 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         }
         let n = (a.duration * a.rate).round() as usize + 1;
         let t: Vec<f64> = (0..n).map(|j| j as f64 / a.rate).collect();
-        let table = Table::new()
-            .with("time_s", t.clone())
-            .with("angle_rad", t.iter().map(|&t| whisking.angle(t)).collect())
-            .with("torque_Nm", t.iter().map(|&t| fw.torque(t)).collect());
-        write_table(path, &table)?;
+        let torque: Vec<f64> = t.iter().map(|&t| fw.torque(t)).collect();
+        if let Some(path) = &a.plot {
+            use vibrissa_io::plot::{LinePlot, Series, save_line_plot};
+            let mut p = LinePlot::new("Free whisking in air", "time (s)", "base torque (N m)");
+            p.series.push(Series::line(
+                "M (from rest at t = 0)",
+                t.clone(),
+                torque.clone(),
+            ));
+            p.hlines = vec![fw.sigma_w(), -fw.sigma_w()];
+            save_line_plot(path, &p)?;
+        }
+        if let Some(path) = &a.out {
+            let table = Table::new()
+                .with("time_s", t.clone())
+                .with("angle_rad", t.iter().map(|&t| whisking.angle(t)).collect())
+                .with("torque_Nm", torque);
+            write_table(path, &table)?;
+        }
     }
     let rigid = w.rotational_inertia_base() * a.amplitude * whisking.omega().powi(2);
     let f1 = w.frequency_hz(fw.modes().mus()[0]);
@@ -138,6 +155,28 @@ fn run_contact(a: &Args) -> anyhow::Result<()> {
             .with("torque_filtered_Nm", filtered.clone())
             .with("in_contact", run.in_contact.clone());
         write_table(path, &table)?;
+    }
+    if let Some(path) = &a.plot {
+        use vibrissa_io::plot::{LinePlot, Series, save_line_plot};
+        let mut p = LinePlot::new(
+            "Whisking against an object",
+            "time (s)",
+            "base torque (N m)",
+        );
+        p.series
+            .push(Series::line("M", run.time.clone(), run.torque.clone()));
+        p.series.push(Series::line(
+            "band-passed M",
+            run.time.clone(),
+            filtered.clone(),
+        ));
+        p.vlines = run
+            .events
+            .iter()
+            .filter(|e| e.kind == EventKind::Contact)
+            .map(|e| e.time)
+            .collect();
+        save_line_plot(path, &p)?;
     }
     let events: Vec<serde_json::Value> = run
         .events
