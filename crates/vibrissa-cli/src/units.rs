@@ -44,6 +44,7 @@ fn factor(dim: Dim, unit: &str) -> Option<f64> {
         Dim::Frequency => match u {
             "Hz" | "hz" => 1.0,
             "kHz" | "khz" => 1e3,
+            "MHz" => 1e6,
             "fps" => 1.0,
             "kfps" => 1e3,
             _ => return None,
@@ -78,7 +79,7 @@ fn units_of(dim: Dim) -> &'static str {
     match dim {
         Dim::Length => "m, cm, mm, um",
         Dim::Time => "s, ms, us",
-        Dim::Frequency => "Hz, kHz, fps, kfps",
+        Dim::Frequency => "Hz, kHz, MHz, fps, kfps",
         Dim::Angle => "rad, mrad, deg",
         Dim::Velocity => "m/s, cm/s, mm/s",
         Dim::AngularVelocity => "rad/s, deg/s",
