@@ -342,3 +342,29 @@ fn bad_input_exits_2_naming_the_column() {
     );
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn plots_are_written_on_request() {
+    let d = dir("plot");
+    let input = d.join("cal.csv");
+    let rows: Vec<Vec<f64>> = (1..=8)
+        .map(|i| {
+            vec![
+                i as f64 * 0.5,
+                1.8e-4 * i as f64 * 0.5 * (1.0 + 1e-3 * (i % 3) as f64),
+            ]
+        })
+        .collect();
+    csv(&input, "curvature_per_m,torque_Nm", &rows);
+    let (png, svg) = (d.join("cal.png"), d.join("cal.svg"));
+    for p in [&png, &svg] {
+        let out = run(&["fit", "calibration", s(&input), "--plot", s(p)]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    assert_eq!(&std::fs::read(&png).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+}

@@ -41,6 +41,9 @@ struct Common {
     /// Print a JSON summary.
     #[arg(long)]
     json: bool,
+    /// Plot the data with the fitted model (PNG or SVG by extension).
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
     #[command(flatten)]
     whisker: OptionalWhiskerArgs,
 }
@@ -113,6 +116,35 @@ fn line_json(f: &fit::LinearFit) -> Value {
     })
 }
 
+/// Data points and the fitted model drawn on 200 points over the data's x range.
+fn plot_fit(
+    path: &Option<PathBuf>,
+    title: &str,
+    labels: (&str, &str),
+    (x, y): (&[f64], &[f64]),
+    model: impl Fn(f64) -> f64,
+) -> anyhow::Result<()> {
+    let Some(path) = path else { return Ok(()) };
+    use vibrissa_io::plot::{LinePlot, Series, save_line_plot};
+    let finite = x.iter().copied().filter(|v| v.is_finite());
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    let xs: Vec<f64> = (0..200)
+        .map(|i| lo + (hi - lo) * i as f64 / 199.0)
+        .collect();
+    let mut p = LinePlot::new(title, labels.0, labels.1);
+    p.series
+        .push(Series::points("data", x.to_vec(), y.to_vec()));
+    p.series.push(Series::line(
+        "fit",
+        xs.clone(),
+        xs.iter().map(|&v| model(v)).collect(),
+    ));
+    save_line_plot(path, &p)?;
+    Ok(())
+}
+
 fn calibration(c: &Common) -> anyhow::Result<()> {
     let table = vibrissa_io::read_csv(&c.input)?;
     let cols = columns(&table, &c.input, &["curvature_per_m", "torque_Nm"])?;
@@ -145,6 +177,14 @@ fn calibration(c: &Common) -> anyhow::Result<()> {
         i.intercept,
         i.intercept_stderr
     );
+    let k = cal.k();
+    plot_fit(
+        &c.plot,
+        "Calibration M = K C (Fig. 3A)",
+        ("base curvature (1/m)", "base torque (N m)"),
+        (cols[0], cols[1]),
+        |x| k * x,
+    )?;
     if let Some(w) = c.whisker.load()? {
         let cmp = cal.compare(&w);
         v["whisker"] = json!({
@@ -258,6 +298,19 @@ fn quasistatic(q: &Quasistatic) -> anyhow::Result<()> {
             .collect(),
     );
     v["residuals"] = nums(&law.residuals);
+    let fitted = law.whisker;
+    plot_fit(
+        &c.plot,
+        "Quasi-static torque rate vs distance (Fig. 4, Table 2)",
+        ("distance d (m)", unit),
+        (&d, &sl),
+        |x| {
+            fitted
+                .contact_from_distance(x)
+                .and_then(|e| vibrissa::statics::torque_rate(&fitted, experiment, e))
+                .unwrap_or(f64::NAN)
+        },
+    )?;
     if experiment == Experiment::Fixed {
         let pts = fit::master_curve_points(&d, &sl, &se, &law.whisker);
         v["master_curve"] = Value::Array(
@@ -298,6 +351,13 @@ fn damping(c: &Common) -> anyhow::Result<()> {
         v[format!("{}_stderr", e.name)] = num(e.stderr);
         let _ = writeln!(text, "{:<16} = {:.6e} ± {:.2e}", e.name, e.value, e.stderr);
     }
+    plot_fit(
+        &c.plot,
+        "Free relaxation (§3.3.3)",
+        ("time (s)", "base torque (N m)"),
+        (cols[0], cols[1]),
+        |t| f.predict(t),
+    )?;
     let _ = writeln!(
         text,
         "(A and phi at t0 = {} s; residual std {:.3e} N m)",
@@ -331,6 +391,13 @@ fn shocks(c: &Common) -> anyhow::Result<()> {
         "tau_mean_s_stderr": num(tau.stderr),
         "tau_std_s": num(tau.std_dev),
     });
+    plot_fit(
+        &c.plot,
+        "Delta Mdot = rho V (Fig. 6C)",
+        ("shock velocity (m/s)", "Delta Mdot (N m/s)"),
+        (cols[0], cols[1]),
+        |x| f.predict(x),
+    )?;
     let text = format!(
         "Delta Mdot = rho V:  rho = {:.4} ± {:.2} N  (R^2 = {:.4})\n\
          tau = {:.3e} s, std {:.2e} s, standard error {:.2e} s over {} shocks\n",
@@ -352,6 +419,13 @@ fn wavefront(c: &Common) -> anyhow::Result<()> {
         "line": line_json(&w.line),
         "residuals_m": nums(&w.line.residuals),
     });
+    plot_fit(
+        &c.plot,
+        "Wave front (Fig. 5E)",
+        ("time (s)", "front distance to the base (m)"),
+        (cols[0], cols[1]),
+        |t| w.line.predict(t),
+    )?;
     let mut text = format!(
         "wave speed = {:.4} ± {:.2} m/s  (front = {:.4e} + {:.4} t, R^2 = {:.4})\n",
         w.speed, w.speed_stderr, w.line.intercept, w.line.slope, w.line.r_squared
