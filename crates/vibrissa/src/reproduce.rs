@@ -1,0 +1,776 @@
+//! The model side of the paper, figure by figure, from the built-in presets (Table 1): the data of
+//! Table 2, Fig. 4D, 5E, 6A–D and 7, and the paper's headline numbers beside ours ([`comparisons`]).
+//!
+//! Every number is computed here from the whisker model (no value is copied from the paper except the
+//! paper's own values in [`Comparison::paper`], which are what we compare against). The module returns
+//! data; plotting and writing the report are the io layer's and the CLI's.
+//!
+//! ```
+//! use vibrissa::reproduce::{Parameters, comparisons};
+//! let rows = comparisons(&Parameters::quick()).unwrap();
+//! assert!(rows.iter().all(|r| r.ours.is_finite()));
+//! ```
+
+use crate::error::{Error, Result};
+use crate::fit::{LinearFit, WaveSpeed, delay_statistics, fit_delta_mdot_vs_velocity, wave_speed};
+use crate::modes::{Boundary, ModeSet};
+use crate::shock::{Shock, ShockKind};
+use crate::shock_metrics::{Sampling, ShockMetrics, ShockWindow, shock_metrics};
+use crate::signal::central_difference;
+use crate::statics;
+use crate::wavefront::shock_front_track;
+use crate::whisker::Whisker;
+use crate::whisking::{FreeWhisking, Whisking};
+
+/// The figures this module reproduces, by the names the CLI takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Figure {
+    /// Table 2: dM_qs/d(Vt) and dM_qs/dφ vs d for both whiskers.
+    Table2,
+    /// Fig. 4D: the Eq. 12 master curve with both whiskers' points.
+    Fig4d,
+    /// Fig. 5E: the wave-front distance to the base vs time and its speed, both whiskers.
+    Fig5e,
+    /// Fig. 6A–B: torque, its quasi-static part and dM/dt after a shock.
+    Fig6ab,
+    /// Fig. 6C–D: ΔṀ and the delays vs V, with ΔṀ = ρV.
+    Fig6cd,
+    /// Fig. 7: ΔṀ, Ṁ+, Ṁ− and the delays vs ε.
+    Fig7,
+}
+
+impl Figure {
+    /// Every figure, in the paper's order.
+    pub const ALL: [Figure; 6] = [
+        Figure::Table2,
+        Figure::Fig4d,
+        Figure::Fig5e,
+        Figure::Fig6ab,
+        Figure::Fig6cd,
+        Figure::Fig7,
+    ];
+
+    /// The name the CLI takes (`table2`, `fig4d`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            Figure::Table2 => "table2",
+            Figure::Fig4d => "fig4d",
+            Figure::Fig5e => "fig5e",
+            Figure::Fig6ab => "fig6ab",
+            Figure::Fig6cd => "fig6cd",
+            Figure::Fig7 => "fig7",
+        }
+    }
+
+    /// The figure of a name, if any (case-insensitive).
+    pub fn from_name(name: &str) -> Option<Figure> {
+        Figure::ALL
+            .into_iter()
+            .find(|f| f.name().eq_ignore_ascii_case(name.trim()))
+    }
+}
+
+/// Everything a reproduction run depends on besides the presets (SI units).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parameters {
+    /// Clamped–pinned modes of the shocks whose base torque is sampled (Fig. 6–7).
+    pub shock_modes: usize,
+    /// Clamped–pinned modes of the wave-front shocks (Fig. 5E): the front is a short-wavelength feature.
+    pub front_modes: usize,
+    /// Points of the s grid on which the front (minimum of U) is searched.
+    pub front_points: usize,
+    /// Camera rate of the artificial whisker's experiments (Hz): 25 000 fps (Fig. 5–7).
+    pub rate_artificial: f64,
+    /// Camera rate of the real whisker's wave-front experiment (Hz): 6000 fps (Fig. 5B).
+    pub rate_real: f64,
+    /// The front track stops when the front is closer to the base than this fraction of d.
+    pub front_stop_fraction: f64,
+    /// Contact of the artificial whisker's wave-front shock (Fig. 5A: ε = 0.21).
+    pub front_contact_artificial: f64,
+    /// Contact of the real whisker's wave-front shock (Fig. 5B: ε = 0.19).
+    pub front_contact_real: f64,
+    /// Object velocity of the wave-front shocks and of Fig. 7 (m/s): 0.99.
+    pub velocity_fig57: f64,
+    /// Contact of Fig. 6 (ε = 0.44).
+    pub contact_fig6: f64,
+    /// Object velocity of Fig. 6A–B (m/s): 0.689.
+    pub velocity_fig6ab: f64,
+    /// Duration of the sampled torque after the shock, also the metrics window (s).
+    pub shock_duration: f64,
+    /// Object velocities of Fig. 6C–D (m/s).
+    pub velocities: Vec<f64>,
+    /// Contacts ε of Fig. 7.
+    pub contacts: Vec<f64>,
+    /// Number of distances of the Table 2 curves.
+    pub statics_points: usize,
+    /// Number of model points per whisker on the Fig. 4D master curve.
+    pub master_points: usize,
+    /// The whisking of σ_w (15 Hz, 10°).
+    pub whisking: Whisking,
+    /// Clamped–free modes of free whisking.
+    pub whisking_modes: usize,
+    /// Distances d of the whisking experiment's contacts H1–H3 (m) for f0 (Fig. 8A).
+    pub f0_distances: [f64; 3],
+}
+
+/// `count` evenly spaced values from `a` to `b` inclusive (one value: `a`).
+fn linspace(a: f64, b: f64, count: usize) -> Vec<f64> {
+    match count {
+        0 => Vec::new(),
+        1 => vec![a],
+        n => (0..n)
+            .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+            .collect(),
+    }
+}
+
+impl Parameters {
+    /// The full run: the paper's conditions on fine sweeps.
+    pub fn full() -> Self {
+        Parameters {
+            shock_modes: 50,
+            front_modes: 150,
+            front_points: 800,
+            rate_artificial: 25_000.0,
+            rate_real: 6_000.0,
+            front_stop_fraction: 0.3,
+            front_contact_artificial: 0.21,
+            front_contact_real: 0.19,
+            velocity_fig57: 0.99,
+            contact_fig6: 0.44,
+            velocity_fig6ab: 0.689,
+            shock_duration: 10e-3,
+            velocities: linspace(0.2, 1.2, 11),
+            contacts: linspace(0.1, 0.85, 16),
+            statics_points: 120,
+            master_points: 12,
+            whisking: Whisking::paper(),
+            whisking_modes: 20,
+            f0_distances: [2.07e-2, 2.60e-2, 3.17e-2],
+        }
+    }
+
+    /// Coarse sweeps and fewer modes, for a run of a few seconds in a debug build.
+    pub fn quick() -> Self {
+        Parameters {
+            shock_modes: 30,
+            front_modes: 80,
+            front_points: 300,
+            velocities: linspace(0.2, 1.2, 3),
+            contacts: linspace(0.1, 0.85, 4),
+            statics_points: 30,
+            master_points: 5,
+            whisking_modes: 10,
+            ..Parameters::full()
+        }
+    }
+
+    /// The parameters as (name, value) lines for a report.
+    pub fn describe(&self) -> Vec<(String, String)> {
+        let list = |v: &[f64]| {
+            v.iter()
+                .map(|x| format!("{x:.3}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        vec![
+            (
+                "whiskers".into(),
+                "presets `artificial` and `rat-c1` (Table 1, ζ = 0.041, s_tip = 0.05)".into(),
+            ),
+            (
+                "shock modes (Fig. 6–7)".into(),
+                self.shock_modes.to_string(),
+            ),
+            (
+                "wave-front modes (Fig. 5E)".into(),
+                self.front_modes.to_string(),
+            ),
+            (
+                "wave-front s grid".into(),
+                format!("{} points", self.front_points),
+            ),
+            (
+                "camera rates".into(),
+                format!(
+                    "{} Hz (artificial), {} Hz (rat C1)",
+                    self.rate_artificial, self.rate_real
+                ),
+            ),
+            (
+                "wave-front shocks".into(),
+                format!(
+                    "ε = {} (artificial), ε = {} (rat C1), V = {} m/s; track stops at {} d",
+                    self.front_contact_artificial,
+                    self.front_contact_real,
+                    self.velocity_fig57,
+                    self.front_stop_fraction
+                ),
+            ),
+            (
+                "Fig. 6A–B shock".into(),
+                format!(
+                    "ε = {}, V = {} m/s, artificial whisker",
+                    self.contact_fig6, self.velocity_fig6ab
+                ),
+            ),
+            (
+                "dM/dt".into(),
+                format!(
+                    "central differences at {} Hz; window (0, {}] s after the shock",
+                    self.rate_artificial, self.shock_duration
+                ),
+            ),
+            ("Fig. 6C–D velocities (m/s)".into(), list(&self.velocities)),
+            (
+                "Fig. 7 contacts ε".into(),
+                format!("{} (V = {} m/s)", list(&self.contacts), self.velocity_fig57),
+            ),
+            (
+                "free whisking (σ_w)".into(),
+                format!(
+                    "rat C1, {} Hz, {:.1}°, {} clamped–free modes",
+                    self.whisking.frequency,
+                    self.whisking.amplitude.to_degrees(),
+                    self.whisking_modes
+                ),
+            ),
+            (
+                "f0 contacts (H1–H3)".into(),
+                format!(
+                    "d = {} cm, rat C1, first clamped–pinned mode",
+                    list(&self.f0_distances.map(|d| d * 100.0))
+                ),
+            ),
+        ]
+    }
+}
+
+/// The quasi-static rates of one whisker over d (Table 2).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StaticsCurves {
+    /// Preset name.
+    pub whisker: &'static str,
+    /// Distances d from the base (m).
+    pub distance: Vec<f64>,
+    /// dM_qs/d(Vt) of the fixed whisker (N·m/m).
+    pub rate_fixed: Vec<f64>,
+    /// dM_qs/dφ of the rotating whisker (N·m/rad).
+    pub rate_rotating: Vec<f64>,
+}
+
+/// Model points on the Eq. 12 master curve, for one whisker.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MasterPoints {
+    /// Preset name.
+    pub whisker: &'static str,
+    /// x = d/L.
+    pub x: Vec<f64>,
+    /// 4/(3Eπ(αb)²)·dM_qs/d(Vt).
+    pub ordinate: Vec<f64>,
+}
+
+/// Fig. 4D: the master curve and both whiskers' model points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MasterCurve {
+    /// x = d/L of the curve.
+    pub x: Vec<f64>,
+    /// 1/x² − 1/x.
+    pub curve: Vec<f64>,
+    /// The points of each whisker.
+    pub points: Vec<MasterPoints>,
+}
+
+/// The wave front of one whisker's shock (Fig. 5E).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Front {
+    /// Preset name.
+    pub whisker: &'static str,
+    /// Contact ε.
+    pub contact: f64,
+    /// Camera rate of the track (Hz).
+    pub rate: f64,
+    /// Times after the shock (s).
+    pub time: Vec<f64>,
+    /// Distance of the front to the base (m).
+    pub distance: Vec<f64>,
+    /// The straight-line fit and its speed.
+    pub fit: WaveSpeed,
+    /// The dimensional scale α√(E/ρ) (m/s).
+    pub scale: f64,
+}
+
+/// A shock's torque sampled at the camera rate (Fig. 6A–B).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShockTrace {
+    /// Times (s), 0 at the shock.
+    pub time: Vec<f64>,
+    /// Base torque M (N·m).
+    pub torque: Vec<f64>,
+    /// Its quasi-static part M_qs (N·m).
+    pub torque_qs: Vec<f64>,
+    /// dM/dt by central differences (N·m/s).
+    pub mdot: Vec<f64>,
+    /// Ṁ+, Ṁ−, ΔṀ and their delays.
+    pub metrics: ShockMetrics,
+}
+
+/// Fig. 6C–D: the shock metrics vs object velocity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VelocitySweep {
+    /// V (m/s).
+    pub velocity: Vec<f64>,
+    /// The metrics at each V.
+    pub metrics: Vec<ShockMetrics>,
+    /// ΔṀ = ρV through the origin (slope ρ in N).
+    pub fit: LinearFit,
+}
+
+/// Fig. 7: the shock metrics vs contact.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactSweep {
+    /// ε.
+    pub contact: Vec<f64>,
+    /// The metrics at each ε.
+    pub metrics: Vec<ShockMetrics>,
+}
+
+/// Table 2 for both presets.
+pub fn table2(p: &Parameters) -> Result<Vec<StaticsCurves>> {
+    presets()
+        .into_iter()
+        .map(|(name, w)| {
+            let x = linspace(0.06, 0.9, p.statics_points.max(2));
+            let distance: Vec<f64> = x.iter().map(|x| x * w.length()).collect();
+            let mut rate_fixed = Vec::with_capacity(x.len());
+            let mut rate_rotating = Vec::with_capacity(x.len());
+            for &d in &distance {
+                let eps = w.contact_from_distance(d)?;
+                rate_fixed.push(statics::torque_rate_fixed(&w, eps)?);
+                rate_rotating.push(statics::torque_rate_rotating(&w, eps)?);
+            }
+            Ok(StaticsCurves {
+                whisker: name,
+                distance,
+                rate_fixed,
+                rate_rotating,
+            })
+        })
+        .collect()
+}
+
+/// Fig. 4D: the master curve, and the model's fixed-whisker rates of both presets scaled by Eq. 12.
+pub fn fig4d(p: &Parameters) -> Result<MasterCurve> {
+    let x = linspace(0.06, 0.95, 200);
+    let curve = x.iter().map(|&x| statics::master_curve(x)).collect();
+    let points = presets()
+        .into_iter()
+        .map(|(name, w)| {
+            let xs = linspace(0.1, 0.9, p.master_points.max(2));
+            let ordinate = xs
+                .iter()
+                .map(|x| {
+                    let eps = w.contact_from_distance(x * w.length())?;
+                    Ok(statics::master_ordinate(
+                        &w,
+                        statics::torque_rate_fixed(&w, eps)?,
+                    ))
+                })
+                .collect::<Result<Vec<_>>>()?;
+            Ok(MasterPoints {
+                whisker: name,
+                x: xs,
+                ordinate,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(MasterCurve { x, curve, points })
+}
+
+/// The front of one preset's shock, tracked one camera frame at a time until it is within
+/// `front_stop_fraction`·d of the base (at most twice the time α√(E/ρ) takes to cross d, or 400
+/// frames), and its fitted speed; the procedure of `vibrissa wavefront`.
+fn front(
+    p: &Parameters,
+    name: &'static str,
+    w: &Whisker,
+    contact: f64,
+    rate: f64,
+) -> Result<Front> {
+    let shock = Shock::new(
+        w,
+        contact,
+        ShockKind::Fixed {
+            velocity: p.velocity_fig57,
+        },
+        p.front_modes,
+    )?;
+    let d0 = w.distance_from_contact(contact);
+    let horizon = (2.0 * d0 / w.wave_speed_scale()).min(400.0 / rate);
+    let frames = ((horizon * rate).ceil() as usize).max(3);
+    let times: Vec<f64> = (1..=frames).map(|k| k as f64 / rate).collect();
+    let mut track = shock_front_track(&shock, w.length(), &times, p.front_points)?;
+    if let Some(cut) = track
+        .iter()
+        .position(|q| q.distance < p.front_stop_fraction * d0)
+    {
+        track.truncate(cut);
+    }
+    let time: Vec<f64> = track.iter().map(|q| q.time).collect();
+    let distance: Vec<f64> = track.iter().map(|q| q.distance).collect();
+    let fit = wave_speed(&time, &distance)?;
+    Ok(Front {
+        whisker: name,
+        contact,
+        rate,
+        time,
+        distance,
+        fit,
+        scale: w.wave_speed_scale(),
+    })
+}
+
+/// Fig. 5E: the fronts of both presets (artificial ε = 0.21 at 25 kHz, real ε = 0.19 at 6 kHz).
+pub fn fig5e(p: &Parameters) -> Result<Vec<Front>> {
+    Ok(vec![
+        front(
+            p,
+            "artificial",
+            &Whisker::artificial(),
+            p.front_contact_artificial,
+            p.rate_artificial,
+        )?,
+        front(
+            p,
+            "rat-c1",
+            &Whisker::rat_c1(),
+            p.front_contact_real,
+            p.rate_real,
+        )?,
+    ])
+}
+
+/// The artificial whisker's fixed-whisker shock at ε, V sampled at the camera rate, with its metrics
+/// over the window (0, shock_duration].
+pub fn shock_trace(p: &Parameters, contact: f64, velocity: f64) -> Result<ShockTrace> {
+    let w = Whisker::artificial();
+    let shock = Shock::new(&w, contact, ShockKind::Fixed { velocity }, p.shock_modes)?;
+    // Two frames past the window, so that its last sample has a central difference.
+    let series = shock.sample(
+        p.rate_artificial,
+        p.shock_duration + 2.0 / p.rate_artificial,
+        0.0,
+    )?;
+    let sampling = Sampling {
+        fs: p.rate_artificial,
+        start_s: series.time[0],
+    };
+    let window = ShockWindow {
+        onset_s: 0.0,
+        duration_s: p.shock_duration,
+    };
+    let metrics = shock_metrics(&series.torque, sampling, window)?;
+    let mdot = central_difference(&series.torque, p.rate_artificial);
+    Ok(ShockTrace {
+        time: series.time,
+        torque: series.torque,
+        torque_qs: series.torque_qs,
+        mdot,
+        metrics,
+    })
+}
+
+/// Fig. 6A–B: the shock at ε = 0.44, V = 68.9 cm/s.
+pub fn fig6ab(p: &Parameters) -> Result<ShockTrace> {
+    shock_trace(p, p.contact_fig6, p.velocity_fig6ab)
+}
+
+/// Fig. 6C–D: the metrics at ε = 0.44 over the velocities, and ΔṀ = ρV.
+pub fn fig6cd(p: &Parameters) -> Result<VelocitySweep> {
+    let metrics = p
+        .velocities
+        .iter()
+        .map(|&v| shock_trace(p, p.contact_fig6, v).map(|s| s.metrics))
+        .collect::<Result<Vec<_>>>()?;
+    let dm: Vec<f64> = metrics.iter().map(|m| m.delta_mdot).collect();
+    let fit = fit_delta_mdot_vs_velocity(&p.velocities, &dm)?;
+    Ok(VelocitySweep {
+        velocity: p.velocities.clone(),
+        metrics,
+        fit,
+    })
+}
+
+/// Fig. 7: the metrics at V = 0.99 m/s over the contacts.
+pub fn fig7(p: &Parameters) -> Result<ContactSweep> {
+    let metrics = p
+        .contacts
+        .iter()
+        .map(|&e| shock_trace(p, e, p.velocity_fig57).map(|s| s.metrics))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(ContactSweep {
+        contact: p.contacts.clone(),
+        metrics,
+    })
+}
+
+/// How agreement with a paper value is judged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Tolerance {
+    /// |ours − paper| ≤ the paper's error bar (same unit as the value).
+    ErrorBar(f64),
+    /// The paper gives an order of magnitude (“~”): ours within this factor of it, either way.
+    Factor(f64),
+    /// The paper gives a rounded value: |ours − paper| ≤ half a unit of its last digit (this value).
+    Rounding(f64),
+}
+
+impl Tolerance {
+    /// Whether `ours` agrees with `paper`.
+    pub fn agrees(self, paper: f64, ours: f64) -> bool {
+        match self {
+            Tolerance::ErrorBar(e) | Tolerance::Rounding(e) => (ours - paper).abs() <= e,
+            Tolerance::Factor(f) => {
+                paper > 0.0 && ours > 0.0 && (ours / paper).max(paper / ours) <= f
+            }
+        }
+    }
+
+    /// The numeric size of the tolerance (error bar, factor or half unit).
+    pub fn value(self) -> f64 {
+        match self {
+            Tolerance::ErrorBar(e) | Tolerance::Factor(e) | Tolerance::Rounding(e) => e,
+        }
+    }
+
+    /// A short name of the kind: `error bar`, `factor`, `rounding`.
+    pub fn kind(self) -> &'static str {
+        match self {
+            Tolerance::ErrorBar(_) => "error bar",
+            Tolerance::Factor(_) => "factor",
+            Tolerance::Rounding(_) => "rounding",
+        }
+    }
+}
+
+/// One of the paper's numbers beside ours.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Comparison {
+    /// A stable machine name (`tau_t_minus_s`, …): the key of the report's summary.json.
+    pub key: &'static str,
+    /// What it is, in words.
+    pub quantity: String,
+    /// The unit of `paper`, `ours` and the tolerance (SI, or `1` for ratios).
+    pub unit: &'static str,
+    /// The paper's value.
+    pub paper: f64,
+    /// How agreement is judged.
+    pub tolerance: Tolerance,
+    /// Ours, computed from the presets.
+    pub ours: f64,
+    /// Where the paper's value is, and how ours is computed.
+    pub note: String,
+}
+
+impl Comparison {
+    /// Whether ours agrees with the paper within the tolerance.
+    pub fn agrees(&self) -> bool {
+        self.tolerance.agrees(self.paper, self.ours)
+    }
+}
+
+/// The two presets with their names.
+fn presets() -> [(&'static str, Whisker); 2] {
+    [
+        ("artificial", Whisker::artificial()),
+        ("rat-c1", Whisker::rat_c1()),
+    ]
+}
+
+/// The paper's headline numbers beside the model's: τ and ΔṀ/V at ε = 0.44 (Fig. 6C–D), the wave
+/// speeds and their ratio (Fig. 5E, §3.3.1), σ_w (§3.4), K vs Eπb⁴/4 (§3.1) and f0 at H1–H3 (Fig. 8C).
+///
+/// # Errors
+/// A library error of a computation, or [`Error::Numerical`] if a value comes out non-finite.
+pub fn comparisons(p: &Parameters) -> Result<Vec<Comparison>> {
+    let art = Whisker::artificial();
+    let rat = Whisker::rat_c1();
+    let sweep = fig6cd(p)?;
+    let t_plus: Vec<f64> = sweep.metrics.iter().map(|m| m.t_plus).collect();
+    let t_minus: Vec<f64> = sweep.metrics.iter().map(|m| m.t_minus).collect();
+    let tau_plus = delay_statistics(&t_plus)?.mean;
+    let tau_minus = delay_statistics(&t_minus)?.mean;
+    let fronts = fig5e(p)?;
+    let (va, vr) = (fronts[0].fit.speed, fronts[1].fit.speed);
+    let sigma_w = FreeWhisking::new(&rat, p.whisking, p.whisking_modes)?.sigma_w();
+    let v_range = format!(
+        "mean over V = {:.2}–{:.2} m/s",
+        p.velocities.first().copied().unwrap_or(f64::NAN),
+        p.velocities.last().copied().unwrap_or(f64::NAN)
+    );
+    let mut rows = vec![
+        Comparison {
+            key: "tau_t_mdot_plus_s",
+            quantity: "τ as t(Ṁ+), artificial, ε = 0.44".into(),
+            unit: "s",
+            paper: 4.5e-4,
+            tolerance: Tolerance::ErrorBar(0.4e-4),
+            ours: tau_plus,
+            note: format!("Fig. 6D; ours: time of the largest dM/dt at 25 kHz, {v_range}"),
+        },
+        Comparison {
+            key: "tau_t_mdot_minus_s",
+            quantity: "τ as t(Ṁ−), artificial, ε = 0.44".into(),
+            unit: "s",
+            paper: 4.5e-4,
+            tolerance: Tolerance::ErrorBar(0.4e-4),
+            ours: tau_minus,
+            note: format!("Fig. 6D; ours: time of the smallest dM/dt at 25 kHz, {v_range}"),
+        },
+        Comparison {
+            key: "delta_mdot_per_velocity_N",
+            quantity: "ρ of ΔṀ = ρV, artificial, ε = 0.44".into(),
+            unit: "N",
+            paper: 3.94,
+            tolerance: Tolerance::ErrorBar(0.07),
+            ours: sweep.fit.slope,
+            note:
+                "Fig. 6C; ours: fit through the origin of ΔṀ(V) from central differences at 25 kHz"
+                    .into(),
+        },
+        Comparison {
+            key: "wave_speed_artificial_m_per_s",
+            quantity: "V_w, artificial, ε = 0.21, V = 0.99 m/s".into(),
+            unit: "m/s",
+            paper: 33.0,
+            tolerance: Tolerance::ErrorBar(2.0),
+            ours: va,
+            note: format!(
+                "Fig. 5E; ours: line through the modal front (minimum of U) at 25 kHz, {} points",
+                fronts[0].time.len()
+            ),
+        },
+        Comparison {
+            key: "wave_speed_rat_c1_m_per_s",
+            quantity: "V_w, rat C1, ε = 0.19, V = 0.99 m/s".into(),
+            unit: "m/s",
+            paper: 13.0,
+            tolerance: Tolerance::ErrorBar(1.0),
+            ours: vr,
+            note: format!(
+                "Fig. 5E; ours: line through the modal front at 6 kHz, {} points",
+                fronts[1].time.len()
+            ),
+        },
+        Comparison {
+            key: "wave_speed_ratio_measured",
+            quantity: "V_w artificial / V_w rat C1 (measured)".into(),
+            unit: "1",
+            paper: 2.5,
+            tolerance: Tolerance::ErrorBar(0.3),
+            ours: va / vr,
+            note: "§3.3.1; ours: ratio of the two fitted model speeds".into(),
+        },
+        Comparison {
+            key: "wave_speed_ratio_expected",
+            quantity: "α√(E/ρ) artificial / rat C1 (expected ratio)".into(),
+            unit: "1",
+            paper: 2.7,
+            tolerance: Tolerance::Rounding(0.05),
+            ours: art.wave_speed_scale() / rat.wave_speed_scale(),
+            note: "§3.3.1, from Table 1; ours: the same scale from the presets".into(),
+        },
+        Comparison {
+            key: "sigma_w_rat_c1_Nm",
+            quantity: format!(
+                "σ_w, rat C1, {} Hz, {:.0}° free whisking",
+                p.whisking.frequency,
+                p.whisking.amplitude.to_degrees()
+            ),
+            unit: "N·m",
+            paper: 1e-7,
+            tolerance: Tolerance::Factor(2.0),
+            ours: sigma_w,
+            note: format!(
+                "§3.4 (“~10⁻⁷ N m”); ours: steady-state σ of Eq. 11, {} clamped–free modes",
+                p.whisking_modes
+            ),
+        },
+        Comparison {
+            key: "k_artificial_Nm2",
+            quantity: "K of M = K·C vs Eπb⁴/4, artificial".into(),
+            unit: "N·m²",
+            paper: 1.8e-4,
+            tolerance: Tolerance::ErrorBar(0.1e-4),
+            ours: art.bending_stiffness_base(),
+            note: "Fig. 3A (measured K); ours: Eπb⁴/4 of the preset (E = 1.19 GPa, b = 600 µm)"
+                .into(),
+        },
+    ];
+    for (i, (&d, h)) in p.f0_distances.iter().zip(["H1", "H2", "H3"]).enumerate() {
+        let eps = rat.contact_from_distance(d)?;
+        let modes = ModeSet::new(Boundary::ClampedPinned { contact: eps }, 1)?;
+        let f0 = rat.frequency_hz(modes.modes()[0].mu());
+        rows.push(Comparison {
+            key: ["f0_h1_hz", "f0_h2_hz", "f0_h3_hz"][i],
+            quantity: format!("f0, rat C1 pinned at {h} (d = {:.2} cm)", d * 100.0),
+            unit: "Hz",
+            paper: 300.0,
+            tolerance: Tolerance::Factor(2.0),
+            ours: f0,
+            note: "§3.4, Fig. 8C–D (“around 300 Hz”); ours: first clamped–pinned mode".into(),
+        });
+    }
+    if let Some(r) = rows.iter().find(|r| !r.ours.is_finite()) {
+        return Err(Error::Numerical {
+            context: "reproduce::comparisons",
+            detail: format!("{} came out as {}", r.key, r.ours),
+        });
+    }
+    Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip() {
+        for f in Figure::ALL {
+            assert_eq!(Figure::from_name(f.name()), Some(f));
+        }
+        assert_eq!(Figure::from_name(" FIG7 "), Some(Figure::Fig7));
+        assert_eq!(Figure::from_name("fig8"), None);
+    }
+
+    #[test]
+    fn tolerances_judge_as_documented() {
+        assert!(Tolerance::ErrorBar(0.1).agrees(1.0, 1.1));
+        assert!(!Tolerance::ErrorBar(0.1).agrees(1.0, 1.11));
+        assert!(Tolerance::Factor(2.0).agrees(1.0, 0.5));
+        assert!(!Tolerance::Factor(2.0).agrees(1.0, 2.01));
+        assert!(!Tolerance::Factor(2.0).agrees(1.0, -1.0));
+    }
+
+    #[test]
+    fn model_figures_follow_the_physics() {
+        let p = Parameters::quick();
+        // Eq. 12: the scaled model rates of both whiskers fall on the master curve.
+        let m = fig4d(&p).unwrap();
+        for pts in &m.points {
+            for (x, y) in pts.x.iter().zip(&pts.ordinate) {
+                let c = statics::master_curve(*x);
+                assert!((y / c - 1.0).abs() < 1e-9, "{} at x = {x}", pts.whisker);
+            }
+        }
+        // Fig. 6C: the model is linear, so ΔṀ = ρV holds exactly and the delays do not depend on V.
+        let s = fig6cd(&p).unwrap();
+        assert!(s.fit.r_squared > 1.0 - 1e-12, "{:?}", s.fit);
+        assert!(s.metrics.windows(2).all(|w| w[0].t_plus == w[1].t_plus));
+        // Fig. 6A: the quasi-static torque rate is Table 2's at ε = 0.44.
+        let t = fig6ab(&p).unwrap();
+        let expect = statics::torque_rate_fixed(&Whisker::artificial(), 0.44).unwrap() * 0.689;
+        let i = t.time.len() - 1;
+        assert!((t.torque_qs[i] / t.time[i] / expect - 1.0).abs() < 1e-9);
+    }
+}
