@@ -6,11 +6,13 @@
 //! high-speed recordings read frame by frame ([`video`]: Photron MRAW/CIH/CIHX, multi-page TIFF,
 //! image sequences), every output written atomically (a temporary file in the same folder, then a
 //! rename), so that an interrupted run never leaves a half-written file.
+//! The reproduction report (HTML with embedded figures, markdown) is [`report`].
 #![deny(missing_docs)]
 
 pub mod atomic;
 pub mod error;
 pub mod plot;
+pub mod report;
 pub mod table;
 pub mod video;
 pub mod whisker_toml;
