@@ -45,6 +45,8 @@ enum Command {
     Video(commands::video::Args),
     /// Track the whisker in a recording: sub-pixel profiles, and with --whisker U(s,t), C(t), M(t) (§2.2).
     Track(Box<commands::track::Args>),
+    /// Reproduce the paper's model-side figures and numbers into a report (HTML, markdown, JSON).
+    Reproduce(commands::reproduce::Args),
 }
 
 fn main() -> ExitCode {
@@ -61,6 +63,7 @@ fn main() -> ExitCode {
         Command::Spectrum(a) => commands::spectrum::run(a),
         Command::Video(a) => commands::video::run(a),
         Command::Track(a) => commands::track::run(a),
+        Command::Reproduce(a) => commands::reproduce::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

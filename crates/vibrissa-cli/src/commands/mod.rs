@@ -3,6 +3,7 @@
 pub mod detect;
 pub mod fit;
 pub mod modes;
+pub mod reproduce;
 pub mod shock;
 pub mod spectrum;
 pub mod statics;
