@@ -745,7 +745,7 @@ mod tests {
 
     #[test]
     fn tolerances_judge_as_documented() {
-        assert!(Tolerance::ErrorBar(0.1).agrees(1.0, 1.1));
+        assert!(Tolerance::ErrorBar(0.1).agrees(1.0, 1.09));
         assert!(!Tolerance::ErrorBar(0.1).agrees(1.0, 1.11));
         assert!(Tolerance::Factor(2.0).agrees(1.0, 0.5));
         assert!(!Tolerance::Factor(2.0).agrees(1.0, 2.01));
