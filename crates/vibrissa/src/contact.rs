@@ -119,6 +119,18 @@ pub struct WhiskingContact {
     psi: QuasiStaticShape,
 }
 
+fn check_angle(angle: f64, whisking: Whisking) -> Result<()> {
+    if angle.is_finite() && angle.abs() < whisking.amplitude {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            "angle",
+            angle,
+            format!("in (−φ0, φ0) = (−{0}, {0}) rad", whisking.amplitude),
+        ))
+    }
+}
+
 /// (V, V', s⁴V'', (s⁴V'')') of a mode at a point.
 #[derive(Debug, Clone, Copy)]
 struct Ends {
@@ -165,20 +177,48 @@ impl WhiskingContact {
         n_pinned: usize,
     ) -> Result<Self> {
         whisking.validate()?;
-        let eps = whisker.check_contact(contact)?;
-        if !(angle.is_finite() && angle.abs() < whisking.amplitude) {
-            return Err(Error::invalid(
-                "angle",
-                angle,
-                format!("in (−φ0, φ0) = (−{0}, {0}) rad", whisking.amplitude),
-            ));
-        }
         let free = ModeSet::new(
             Boundary::ClampedFree {
                 tip: whisker.s_tip(),
             },
             n_free,
         )?;
+        Self::with_free_modes(
+            whisker, whisking, contact, angle, placement, &free, n_pinned,
+        )
+    }
+
+    /// As [`WhiskingContact::new`] with the clamped–free modes given (computed once and shared by
+    /// several contacts, as the maps of Fig. 10 do): `free` must be the set of
+    /// `Boundary::ClampedFree { tip: whisker.s_tip() }`.
+    ///
+    /// # Errors
+    /// As [`WhiskingContact::new`], and [`Error::InvalidParameter`] (`free modes`) for a set of
+    /// another boundary.
+    pub fn with_free_modes(
+        whisker: &Whisker,
+        whisking: Whisking,
+        contact: f64,
+        angle: f64,
+        placement: Placement,
+        free: &ModeSet,
+        n_pinned: usize,
+    ) -> Result<Self> {
+        whisking.validate()?;
+        let eps = whisker.check_contact(contact)?;
+        check_angle(angle, whisking)?;
+        if free.boundary()
+            != (Boundary::ClampedFree {
+                tip: whisker.s_tip(),
+            })
+        {
+            return Err(Error::invalid(
+                "free modes",
+                format!("{:?}", free.boundary()),
+                format!("the clamped-free modes of tip {}", whisker.s_tip()),
+            ));
+        }
+        let free = free.clone();
         let pinned = ModeSet::new(Boundary::ClampedPinned { contact: eps }, n_pinned)?;
         let osc = |m: &Mode| Oscillator {
             omega: whisker.angular_frequency(m.mu()),
@@ -202,7 +242,7 @@ impl WhiskingContact {
             .iter()
             .map(|m| ends(m, eps))
             .collect::<Result<Vec<_>>>()?;
-        let mut overlap = Vec::with_capacity(n_pinned * n_free);
+        let mut overlap = Vec::with_capacity(n_pinned * free.len());
         for (vi, ve) in pinned.modes().iter().zip(&pin_end) {
             for (wj, we) in free.modes().iter().zip(&free_end_eps) {
                 let den = vi.mu().powi(2) - wj.mu().powi(2);
@@ -229,7 +269,7 @@ impl WhiskingContact {
             whisking,
             eps,
             phi_c: angle,
-            u_obj: -l * (1.0 - eps) * angle,
+            u_obj: 0.0,
             free_osc: free.modes().iter().map(osc).collect(),
             pin_osc: pinned.modes().iter().map(osc).collect(),
             free_force: free
@@ -254,17 +294,35 @@ impl WhiskingContact {
             phi,
             psi,
         };
+        engine.place(angle, placement);
+        Ok(engine)
+    }
+
+    /// Moves the object so that it is met at the base angle `angle` = φ_c (rad, in (−φ₀, φ₀)), placed
+    /// as `placement` says; everything that depends only on the whisker, the whisking and ε (the
+    /// modes, their overlaps and projections) is kept, so one engine serves a whole row of φ_c.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] (`angle`) outside (−φ₀, φ₀).
+    pub fn set_contact_angle(&mut self, angle: f64, placement: Placement) -> Result<()> {
+        check_angle(angle, self.whisking)?;
+        self.place(angle, placement);
+        Ok(())
+    }
+
+    fn place(&mut self, angle: f64, placement: Placement) {
+        self.phi_c = angle;
+        self.u_obj = -self.whisker.length() * (1.0 - self.eps) * angle;
         if placement == Placement::SteadyContact {
-            let t = engine.next_rigid_contact_time(0.0);
-            let q: Vec<f64> = engine
+            let t = self.next_rigid_contact_time(0.0);
+            let q: Vec<f64> = self
                 .free_osc
                 .iter()
-                .zip(&engine.free_force)
+                .zip(&self.free_force)
                 .map(|(o, f)| o.steady(f, t).0)
                 .collect();
-            engine.u_obj += engine.gap(t, &q);
+            self.u_obj += self.gap(t, &q);
         }
-        Ok(engine)
     }
 
     /// The contact coordinate ε.

@@ -15,6 +15,7 @@
 //! - [`fit`]: calibration and fits of measurements with standard errors (§3.1–3.3).
 //! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4, Fig. 8C–D).
 //! - [`detect`]: contact detection against the free-whisking threshold, τ_M and τ_M̃ (§3.4, Fig. 9–10).
+//! - [`map`]: maps of the detection times τ_M and τ_M̃ over contact ε × phase φ_c/φ₀ (§3.4, Fig. 10).
 //! - [`fem`]: finite elements of the cone: eigenmodes of Eq. 5 and static solutions of Eq. 4 (§2.3).
 //! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4).
 //! - [`track`]: whisker profiles, displacement, base curvature and torque from video frames (§2.2, §3.1).
@@ -35,6 +36,7 @@ pub mod detect;
 pub mod error;
 pub mod fem;
 pub mod fit;
+pub mod map;
 pub mod modes;
 pub mod oscillator;
 pub mod quadrature;
