@@ -39,6 +39,8 @@ enum Command {
     Fit(commands::fit::Args),
     /// Contact detection against the free-whisking threshold: sigma_w, sigma_M~, tau_M, tau_M~ (§3.4).
     Detect(commands::detect::Args),
+    /// Maps of the detection times tau_M and tau_M~ over contact x phase of the protraction (Fig. 10).
+    Map(Box<commands::map::Args>),
     /// PSD after contacts and in free whisking, peak frequencies, spectrogram (Fig. 8C-D).
     Spectrum(commands::spectrum::Args),
     /// Inspect a high-speed recording (Photron MRAW/CIH/CIHX, TIFF, images) or export its frames.
@@ -58,6 +60,7 @@ fn main() -> ExitCode {
         Command::Wavefront(a) => commands::wavefront::run(a),
         Command::Fit(a) => commands::fit::run(a),
         Command::Detect(a) => commands::detect::run(a),
+        Command::Map(a) => commands::map::run(a),
         Command::Spectrum(a) => commands::spectrum::run(a),
         Command::Video(a) => commands::video::run(a),
         Command::Track(a) => commands::track::run(a),

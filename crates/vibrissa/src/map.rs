@@ -24,12 +24,13 @@
 //!   onset (at least one cycle and at least [`WARM_UP_TIME_CONSTANTS`] time constants 1/(2πf_low) of
 //!   the filter's lowest cut-off), so that the causal filter, started from rest, has forgotten its
 //!   start. Before the onset the whisker is in steady free whisking, which is the same for every ε:
-//!   that part of the trace is the steady torque M_ss(t) = c₁ sin(Ωt + ψ) + c₂ cos(Ωt + ψ), computed
-//!   once per R from two evaluations of [`FreeWhisking::torque_steady`].
+//!   that part of the trace is the steady torque M_ss(t) = c₁ sin(Ωt + ψ) + c₂ cos(Ωt + ψ) (c₁, c₂
+//!   from two evaluations of [`FreeWhisking::torque_steady`]), sampled once per R and shared by every ε.
 //! - **Sampling**: the engine starts half a sample before t_c (in air, as it must), so the onset falls
 //!   between samples as in a recording; the trace is uniform at `rate` from the first warm-up sample.
-//! - **Shortened runs** (speed): a cell is first simulated for [`PROBE_S`] after the onset; only when
-//!   a detector has not fired by then is it run again to the end of the contact (or of the window).
+//! - **Shortened runs** (speed): a cell is first simulated for [`PROBE_S`] after the onset; while
+//!   a detector has not fired it is run again, [`PROBE_GROWTH`] times longer each time, up to the end
+//!   of the contact (or of the window).
 //!   The engine's samples, the causal filter and the noise do not depend on the run length, so the
 //!   result is the one of the full run.
 //! - **Caching**: the clamped–free modes are computed once; each ε builds its clamped–pinned modes and
@@ -60,6 +61,8 @@ pub const SIGMA_CYCLES: usize = 4;
 pub const WARM_UP_TIME_CONSTANTS: f64 = 10.0;
 /// Length of the first, short run after the onset (s).
 pub const PROBE_S: f64 = 4e-3;
+/// Each further run is this many times longer than the last, up to the end of the contact.
+pub const PROBE_GROWTH: f64 = 4.0;
 
 /// The settings of a map (the paper's with [`MapConfig::paper`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -355,6 +358,13 @@ impl DetectionMap {
                 None => groups.push((c.contact, vec![k])),
             }
         }
+        // The warm-up trace depends on the phase only: computed once per phase, by the first cell
+        // that needs it (every engine gives the same onset time for the same phase).
+        let mut phases: Vec<u64> = cells.iter().map(|c| c.phase.to_bits()).collect();
+        phases.sort_unstable();
+        phases.dedup();
+        let pre_cache: Vec<std::sync::OnceLock<Vec<f64>>> =
+            phases.iter().map(|_| std::sync::OnceLock::new()).collect();
         let done: Vec<Vec<(usize, CellResult)>> = groups
             .par_iter()
             .map(|(eps, members)| {
@@ -374,7 +384,14 @@ impl DetectionMap {
                     .map(|&k| {
                         let cell = cells[k];
                         engine.set_contact_angle(cell.phase * phi0, Placement::SteadyContact)?;
-                        let r = self.cell_with(&engine, cell)?;
+                        let slot = phases.binary_search(&cell.phase.to_bits()).map_err(|_| {
+                            Error::Numerical {
+                                context: "map",
+                                detail: "phase missing from the cache".into(),
+                            }
+                        })?;
+                        let pre = pre_cache[slot].get_or_init(|| self.warm_up_trace(&engine));
+                        let r = self.cell_with(&engine, cell, pre)?;
                         on_done(&r);
                         Ok((k, r))
                     })
@@ -408,8 +425,18 @@ impl DetectionMap {
             })
     }
 
-    /// The cell with an engine whose object is already placed for it.
-    fn cell_with(&self, engine: &WhiskingContact, cell: Cell) -> Result<CellResult> {
+    /// The steady free-whisking torque at the warm-up samples before the engine's first sample.
+    fn warm_up_trace(&self, engine: &WhiskingContact) -> Vec<f64> {
+        let fs = self.config.rate;
+        let t_e = engine.next_rigid_contact_time(0.0) - 0.5 / fs;
+        let n_pre = (self.n_warm as f64 * fs / self.config.whisking.frequency).ceil() as usize;
+        (0..n_pre)
+            .map(|j| self.steady_torque(t_e - (n_pre - j) as f64 / fs))
+            .collect()
+    }
+
+    /// The cell with an engine whose object is already placed for it, and its warm-up trace.
+    fn cell_with(&self, engine: &WhiskingContact, cell: Cell, pre: &[f64]) -> Result<CellResult> {
         let c = &self.config;
         let fs = c.rate;
         let w = c.whisking;
@@ -423,10 +450,7 @@ impl DetectionMap {
             None => contact_len,
         } + 0.5 / fs
             + 2.0 / fs;
-        let n_pre = (self.n_warm as f64 * fs / w.frequency).ceil() as usize;
-        let pre: Vec<f64> = (0..n_pre)
-            .map(|j| self.steady_torque(t_e - (n_pre - j) as f64 / fs))
-            .collect();
+        let n_pre = pre.len();
         let level_total = c.factor * self.sigma_w;
         let level_filtered = c.factor * self.sigma_filtered;
         let mut duration = PROBE_S.min(full);
@@ -439,7 +463,7 @@ impl DetectionMap {
                 .map(|e| e.time)
             else {
                 if duration < full {
-                    duration = full;
+                    duration = (PROBE_GROWTH * duration).min(full);
                     continue;
                 }
                 return Err(Error::Numerical {
@@ -455,7 +479,8 @@ impl DetectionMap {
                 .iter()
                 .find(|e| e.kind == EventKind::Detach)
                 .map(|e| e.time);
-            let mut trace = pre.clone();
+            let mut trace = Vec::with_capacity(n_pre + run.torque.len());
+            trace.extend_from_slice(pre);
             trace.extend_from_slice(&run.torque);
             self.add_noise(&mut trace, cell.index.wrapping_add(1));
             let filtered = sosfilt(&self.sos, &trace);
@@ -476,7 +501,7 @@ impl DetectionMap {
                     tau_filtered_s,
                 });
             }
-            duration = full;
+            duration = (PROBE_GROWTH * duration).min(full);
         }
     }
 }

@@ -2,6 +2,7 @@
 
 pub mod detect;
 pub mod fit;
+pub mod map;
 pub mod modes;
 pub mod shock;
 pub mod spectrum;

@@ -1,0 +1,419 @@
+//! `vibrissa map`: the detection-time maps τ_M(ε, φ_c/φ₀) and τ_M̃(ε, φ_c/φ₀) of Fig. 10 (§3.4).
+//!
+//! The CSV has one row per cell, contact-major (all phases of the first contact, then the next):
+//! `contact,phase,tau_total_s,tau_filtered_s`, an undetected cell having an empty τ field.
+//! `--shard i/n` (1 ≤ i ≤ n) computes the i-th of n contiguous blocks of cells, so that the shards'
+//! files, concatenated without their headers in shard order, are the whole map's file.
+//! Resumption: the rows already in `--out` and in its sidecar `OUT.partial` (appended and flushed
+//! row by row while computing) are kept as they are and only the missing cells are computed; the
+//! final file is written atomically and the sidecar removed. Resumed rows are trusted: resume with
+//! the same flags.
+
+use crate::cli_error::usage;
+use crate::output::{emit, num};
+use crate::whisker_arg::WhiskerArgs;
+use anyhow::Context;
+use serde_json::json;
+use std::collections::HashMap;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use vibrissa::map::{Cell, CellResult, DetectionMap, Grid, MapConfig, TauSummary};
+use vibrissa::signal::{Band, FilterSpec};
+use vibrissa::whisking::Whisking;
+use vibrissa_io::plot::{Heatmap, save_heatmap};
+use vibrissa_io::table::format_number;
+
+/// `START:END:COUNT`: COUNT evenly spaced values from START to END inclusive.
+fn range(s: &str) -> Result<(f64, f64, usize), String> {
+    let parts: Vec<&str> = s.split(':').collect();
+    if parts.len() != 3 {
+        return Err(format!("'{s}' is not START:END:COUNT, e.g. 0.1:0.9:41"));
+    }
+    let a = crate::units::number(parts[0])?;
+    let b = crate::units::number(parts[1])?;
+    let n: usize = parts[2]
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{}' is not a count of values", parts[2]))?;
+    if n == 0 || n > 100_000 {
+        return Err(format!("count {n} must be in 1..=100000"));
+    }
+    if n > 1 && !(b > a) {
+        return Err(format!("END {b} must be above START {a}"));
+    }
+    Ok((a, b, n))
+}
+
+/// `i/n` with 1 ≤ i ≤ n.
+fn shard(s: &str) -> Result<(usize, usize), String> {
+    let (i, n) = s
+        .split_once('/')
+        .ok_or_else(|| format!("'{s}' is not i/n, e.g. 1/4"))?;
+    let i: usize = i.trim().parse().map_err(|_| format!("'{s}' is not i/n"))?;
+    let n: usize = n.trim().parse().map_err(|_| format!("'{s}' is not i/n"))?;
+    if n == 0 || i == 0 || i > n {
+        return Err(format!("'{s}': need 1 <= i <= n"));
+    }
+    Ok((i, n))
+}
+
+fn torque(s: &str) -> Result<f64, String> {
+    crate::units::parse(s, crate::units::Dim::Torque)
+}
+
+/// Flags of `vibrissa map`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    whisker: WhiskerArgs,
+    /// Contacts ε: START:END:COUNT, inside (s_tip, 1).
+    #[arg(long, value_name = "START:END:COUNT", default_value = "0.1:0.9:41", value_parser = range, allow_hyphen_values = true)]
+    contact: (f64, f64, usize),
+    /// Phases R = phi_c/phi0: START:END:COUNT, inside (-1, 1) (-1: start of the protraction).
+    #[arg(long, value_name = "START:END:COUNT", default_value = "-0.95:0.95:39", value_parser = range, allow_hyphen_values = true)]
+    phase: (f64, f64, usize),
+    /// Number of clamped-free and of clamped-pinned modes.
+    #[arg(long, default_value_t = 20)]
+    modes: usize,
+    /// Sampling rate of the torque (Hz; `50kHz`).
+    #[arg(long, default_value = "50kHz", value_parser = crate::units::frequency)]
+    rate: f64,
+    /// Whisking frequency f_w (Hz).
+    #[arg(long, default_value = "15", value_parser = crate::units::frequency)]
+    frequency: f64,
+    /// Whisking amplitude phi0 (rad; `10deg`).
+    #[arg(long, default_value = "10deg", value_parser = crate::units::angle)]
+    amplitude: f64,
+    /// Pass band of the causal Butterworth band-pass, LOW:HIGH (Hz).
+    #[arg(long, value_name = "LOW:HIGH", default_value = "80:1000", value_parser = crate::commands::detect::band)]
+    band: (f64, f64),
+    /// Order of the band-pass.
+    #[arg(long, default_value_t = 1)]
+    order: usize,
+    /// Threshold factor k: detected when M > k sigma.
+    #[arg(long, default_value = "3", value_parser = crate::units::number, allow_hyphen_values = true)]
+    threshold: f64,
+    /// Longest detection delay searched after the onset (s; `20ms`); default: until the contact ends.
+    #[arg(long, value_parser = crate::units::time, allow_hyphen_values = true)]
+    window: Option<f64>,
+    /// RMS of white sensor noise added to the torque (N m; `2e-8`), seeded by --seed.
+    #[arg(long, default_value = "0", value_parser = torque, allow_hyphen_values = true)]
+    noise: f64,
+    /// Seed of the noise.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Compute only the i-th of n contiguous blocks of cells (1 <= i <= n).
+    #[arg(long, value_name = "i/n", value_parser = shard)]
+    shard: Option<(usize, usize)>,
+    /// The map's table (.csv); resumed if it or OUT.partial holds rows.
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+    /// Heatmaps: `map.png` writes map_total.png and map_filtered.png (colour in ms, white: undetected).
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+    /// Print a JSON summary.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The key of a cell: its (contact, phase) bits.
+fn key(contact: f64, phase: f64) -> (u64, u64) {
+    (contact.to_bits(), phase.to_bits())
+}
+
+fn row(r: &CellResult) -> String {
+    let f = |t: Option<f64>| t.map(format_number).unwrap_or_default();
+    format!(
+        "{},{},{},{}\n",
+        format_number(r.cell.contact),
+        format_number(r.cell.phase),
+        f(r.tau_total_s),
+        f(r.tau_filtered_s)
+    )
+}
+
+const HEADER: &str = "contact,phase,tau_total_s,tau_filtered_s";
+
+/// Reads the complete rows of a map file (header optional, a last line without newline ignored: it
+/// may be cut by an interruption).
+fn read_rows(
+    path: &Path,
+    into: &mut HashMap<(u64, u64), (Option<f64>, Option<f64>)>,
+) -> anyhow::Result<()> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
+    };
+    let complete = match text.rfind('\n') {
+        Some(i) => &text[..=i],
+        None => "",
+    };
+    for (n, line) in complete.lines().enumerate() {
+        if line.trim().is_empty() || line == HEADER {
+            continue;
+        }
+        let f: Vec<&str> = line.split(',').collect();
+        let bad = || {
+            usage(format!(
+                "{}: line {} is not a map row: '{line}'",
+                path.display(),
+                n + 1
+            ))
+        };
+        if f.len() != 4 {
+            return Err(bad());
+        }
+        let num = |s: &str| s.parse::<f64>().map_err(|_| bad());
+        let opt = |s: &str| {
+            if s.is_empty() {
+                Ok(None)
+            } else {
+                num(s).map(Some)
+            }
+        };
+        into.insert(key(num(f[0])?, num(f[1])?), (opt(f[2])?, opt(f[3])?));
+    }
+    Ok(())
+}
+
+pub fn run(a: &Args) -> anyhow::Result<()> {
+    let w = a.whisker.load()?;
+    let config = MapConfig {
+        whisking: Whisking {
+            amplitude: a.amplitude,
+            frequency: a.frequency,
+            phase: 0.0,
+        },
+        n_free: a.modes,
+        n_pinned: a.modes,
+        rate: a.rate,
+        filter: FilterSpec {
+            order: a.order,
+            band: Band::Bandpass(a.band.0, a.band.1),
+            zero_phase: false,
+        },
+        factor: a.threshold,
+        max_delay_s: a.window,
+        noise_rms: a.noise,
+        seed: a.seed,
+    };
+    let grid = Grid {
+        contacts: Grid::linspace(a.contact.0, a.contact.1, a.contact.2),
+        phases: Grid::linspace(a.phase.0, a.phase.1, a.phase.2),
+    };
+    if grid.len() > 10_000_000 {
+        return Err(usage(format!("{} cells: at most 1e7", grid.len())));
+    }
+    if vibrissa_io::table::extension(&a.out).as_deref() != Some("csv") {
+        return Err(usage(format!(
+            "--out {}: must be a .csv file",
+            a.out.display()
+        )));
+    }
+    if a.plot.is_some() && a.shard.is_some() {
+        return Err(usage(
+            "--plot needs the whole map: not with --shard (plot the merged file)",
+        ));
+    }
+    let map = DetectionMap::new(&w, config)?;
+    // Validate the corners before any work (exit 2 naming the flag).
+    for &e in &[a.contact.0, a.contact.1] {
+        map.check_cell(e, 0.0)
+            .map_err(|err| usage(format!("--contact: {err}")))?;
+    }
+    for &r in &[a.phase.0, a.phase.1] {
+        map.check_cell(0.5 * (1.0 + w.s_tip()), r)
+            .map_err(|err| usage(format!("--phase: {err}")))?;
+    }
+    let all = grid.cells();
+    let cells: Vec<Cell> = match a.shard {
+        None => all,
+        Some((i, n)) => {
+            let (lo, hi) = ((i - 1) * all.len() / n, i * all.len() / n);
+            all[lo..hi].to_vec()
+        }
+    };
+
+    let partial = PathBuf::from(format!("{}.partial", a.out.display()));
+    let mut done = HashMap::new();
+    read_rows(&a.out, &mut done)?;
+    read_rows(&partial, &mut done)?;
+    let todo: Vec<Cell> = cells
+        .iter()
+        .filter(|c| !done.contains_key(&key(c.contact, c.phase)))
+        .copied()
+        .collect();
+
+    if !todo.is_empty() {
+        let mut file = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&partial)
+            .with_context(|| format!("cannot open {}", partial.display()))?;
+        // A cut last line from an interruption: start on a fresh line.
+        if std::fs::read(&partial).is_ok_and(|b| b.last().is_some_and(|&c| c != b'\n')) {
+            file.write_all(b"\n")?;
+        }
+        let sidecar = Mutex::new((file, None::<std::io::Error>));
+        let bar = if std::io::stderr().is_terminal() {
+            indicatif::ProgressBar::new(todo.len() as u64)
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cells, {eta} left")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        let on_done = |r: &CellResult| {
+            if let Ok(mut g) = sidecar.lock() {
+                if g.1.is_none() {
+                    let line = row(r);
+                    if let Err(e) = g.0.write_all(line.as_bytes()).and_then(|()| g.0.flush()) {
+                        g.1 = Some(e);
+                    }
+                }
+            }
+            bar.inc(1);
+        };
+        let results = map.compute(&todo, &on_done)?;
+        bar.finish_and_clear();
+        let (_, err) = sidecar
+            .into_inner()
+            .map_err(|_| anyhow::anyhow!("checkpoint lock poisoned"))?;
+        if let Some(e) = err {
+            return Err(e).with_context(|| format!("cannot write {}", partial.display()));
+        }
+        for r in results {
+            done.insert(
+                key(r.cell.contact, r.cell.phase),
+                (r.tau_total_s, r.tau_filtered_s),
+            );
+        }
+    }
+
+    let rows: Vec<CellResult> = cells
+        .iter()
+        .map(|&cell| {
+            let (t, f) = done[&key(cell.contact, cell.phase)];
+            CellResult {
+                cell,
+                tau_total_s: t,
+                tau_filtered_s: f,
+            }
+        })
+        .collect();
+    vibrissa_io::write_atomic(&a.out, |wr| {
+        writeln!(wr, "{HEADER}")?;
+        for r in &rows {
+            wr.write_all(row(r).as_bytes())?;
+        }
+        Ok(())
+    })?;
+    if partial.exists() {
+        std::fs::remove_file(&partial)
+            .with_context(|| format!("cannot remove {}", partial.display()))?;
+    }
+
+    if let Some(p) = &a.plot {
+        plot(p, &grid, &rows)?;
+    }
+
+    let total = TauSummary::of(rows.iter().map(|r| r.tau_total_s));
+    let filtered = TauSummary::of(rows.iter().map(|r| r.tau_filtered_s));
+    let stats = |s: &TauSummary| {
+        json!({
+            "detected": s.detected,
+            "median_s": num(s.median_s),
+            "iqr_s": num(s.iqr_s),
+            "std_s": num(s.std_s),
+        })
+    };
+    let v = json!({
+        "cells": rows.len(),
+        "computed": todo.len(),
+        "detected_fraction_total": num(total.detected_fraction),
+        "detected_fraction_filtered": num(filtered.detected_fraction),
+        "tau_total": stats(&total),
+        "tau_filtered": stats(&filtered),
+        "sigma_w_Nm": num(map.sigma_w()),
+        "sigma_filtered_Nm": num(map.sigma_filtered()),
+        "threshold": a.threshold,
+        "band_hz": [a.band.0, a.band.1],
+        "order": a.order,
+        "noise_Nm": num(a.noise),
+        "modes": a.modes,
+        "rate_hz": num(a.rate),
+    });
+    let ms = |x: f64| x * 1e3;
+    let text = format!(
+        "{} cells ({} computed), sigma_w = {:.4e} N m, sigma_M~ = {:.4e} N m\n\
+         total torque   : detected {:.3}, median {:.3} ms, IQR {:.3} ms, std {:.3} ms\n\
+         filtered torque: detected {:.3}, median {:.3} ms, IQR {:.3} ms, std {:.3} ms\n",
+        rows.len(),
+        todo.len(),
+        map.sigma_w(),
+        map.sigma_filtered(),
+        total.detected_fraction,
+        ms(total.median_s),
+        ms(total.iqr_s),
+        ms(total.std_s),
+        filtered.detected_fraction,
+        ms(filtered.median_s),
+        ms(filtered.iqr_s),
+        ms(filtered.std_s),
+    );
+    emit(a.json, &v, &text)
+}
+
+/// `map.png` → `map_total.png`, `map_filtered.png`, one colour range (ms) for both.
+fn plot(path: &Path, grid: &Grid, rows: &[CellResult]) -> anyhow::Result<()> {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "map".into());
+    let ext = path
+        .extension()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "png".into());
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let (nc, np) = (grid.contacts.len(), grid.phases.len());
+    // x = ε (nx = nc), y = R (ny = np): z[ip * nc + ic]; rows are contact-major (ic * np + ip).
+    let z = |pick: fn(&CellResult) -> Option<f64>| {
+        let mut z = vec![f64::NAN; nc * np];
+        for (k, r) in rows.iter().enumerate() {
+            let (ic, ip) = (k / np, k % np);
+            z[ip * nc + ic] = pick(r).map_or(f64::NAN, |t| t * 1e3);
+        }
+        z
+    };
+    let zt = z(|r| r.tau_total_s);
+    let zf = z(|r| r.tau_filtered_s);
+    let finite = zt.iter().chain(&zf).copied().filter(|v| v.is_finite());
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    let range = if lo.is_finite() {
+        Some((lo, if hi > lo { hi } else { lo + 1e-3 }))
+    } else {
+        None
+    };
+    for (name, title, z) in [
+        ("total", "tau_M: M > k sigma_w", zt),
+        ("filtered", "tau_M~: M~ > k sigma_M~", zf),
+    ] {
+        let mut h = Heatmap::new(
+            title,
+            "contact epsilon",
+            "phi_c / phi0",
+            "tau (ms)",
+            grid.contacts.clone(),
+            grid.phases.clone(),
+            z,
+        );
+        h.z_range = range;
+        save_heatmap(&dir.join(format!("{stem}_{name}.{ext}")), &h)?;
+    }
+    Ok(())
+}
