@@ -39,7 +39,7 @@ fn range(s: &str) -> Result<(f64, f64, usize), String> {
     if n == 0 || n > 100_000 {
         return Err(format!("count {n} must be in 1..=100000"));
     }
-    if n > 1 && !(b > a) {
+    if n > 1 && (b <= a || b.is_nan() || a.is_nan()) {
         return Err(format!("END {b} must be above START {a}"));
     }
     Ok((a, b, n))
@@ -133,14 +133,14 @@ fn row(r: &CellResult) -> String {
     )
 }
 
+/// Rows read back: (contact, phase) bits → (τ_M, τ_M̃).
+type Rows = HashMap<(u64, u64), (Option<f64>, Option<f64>)>;
+
 const HEADER: &str = "contact,phase,tau_total_s,tau_filtered_s";
 
 /// Reads the complete rows of a map file (header optional, a last line without newline ignored: it
 /// may be cut by an interruption).
-fn read_rows(
-    path: &Path,
-    into: &mut HashMap<(u64, u64), (Option<f64>, Option<f64>)>,
-) -> anyhow::Result<()> {
+fn read_rows(path: &Path, into: &mut Rows) -> anyhow::Result<()> {
     let text = match std::fs::read_to_string(path) {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
