@@ -169,31 +169,13 @@ pub fn barycenters(
     match axis {
         Axis::X => {
             let n = roi.x1 - roi.x0;
-            let mut best = vec![f32::NEG_INFINITY; n];
             let mut arg = vec![roi.y0; n];
-            let mut sig = vec![0.0f32; n];
-            for y in roi.y0..roi.y1 {
-                // Two simple loops that the compiler vectorizes: the row's signal, then the running
-                // maximum of each column.
-                let row = &frame.row(y)[roi.x0..roi.x1];
-                match background {
-                    Some(b) => {
-                        let bg = &b.row(y)[roi.x0..roi.x1];
-                        for ((s, &v), &b) in sig.iter_mut().zip(row).zip(bg) {
-                            *s = sign * (v as f32 - b);
-                        }
-                    }
-                    None => {
-                        for (s, &v) in sig.iter_mut().zip(row) {
-                            *s = sign * v as f32;
-                        }
-                    }
+            match background {
+                // The usual case: stored integers compared as integers (no background to subtract).
+                None if roi.y1 - roi.y0 <= 1 << 16 => {
+                    column_peaks_integer(frame, roi, options.polarity, &mut arg)
                 }
-                for ((b, a), &s) in best.iter_mut().zip(arg.iter_mut()).zip(&sig) {
-                    let better = s > *b;
-                    *b = if better { s } else { *b };
-                    *a = if better { y } else { *a };
-                }
+                _ => column_peaks_float(frame, background, roi, sign, &mut arg),
             }
             for (i, &peak) in arg.iter().enumerate() {
                 let lo = peak.saturating_sub(h).max(roi.y0);
@@ -220,4 +202,72 @@ pub fn barycenters(
         }
     }
     Ok(())
+}
+
+/// The row of the first maximum of `sign·(frame − background)` in each column of `roi`, into
+/// `arg` (one per column).
+fn column_peaks_float(
+    frame: &Frame,
+    background: Option<&Background>,
+    roi: &Roi,
+    sign: f32,
+    arg: &mut [usize],
+) {
+    let n = roi.x1 - roi.x0;
+    let mut best = vec![f32::NEG_INFINITY; n];
+    let mut sig = vec![0.0f32; n];
+    for y in roi.y0..roi.y1 {
+        // Two simple loops that the compiler vectorizes: the row's signal, then the running
+        // maximum of each column.
+        let row = &frame.row(y)[roi.x0..roi.x1];
+        match background {
+            Some(b) => {
+                let bg = &b.row(y)[roi.x0..roi.x1];
+                for ((s, &v), &b) in sig.iter_mut().zip(row).zip(bg) {
+                    *s = sign * (v as f32 - b);
+                }
+            }
+            None => {
+                for (s, &v) in sig.iter_mut().zip(row) {
+                    *s = sign * v as f32;
+                }
+            }
+        }
+        for ((b, a), &s) in best.iter_mut().zip(arg.iter_mut()).zip(&sig) {
+            let better = s > *b;
+            *b = if better { s } else { *b };
+            *a = if better { y } else { *a };
+        }
+    }
+}
+
+/// [`column_peaks_float`] without a background, on the stored integers: the same first maximum
+/// (`sign·v` and `v` or `!v` order the samples alike), found in 16-bit lanes. The region must be at
+/// most 2¹⁶ rows high.
+fn column_peaks_integer(frame: &Frame, roi: &Roi, polarity: Polarity, arg: &mut [usize]) {
+    let n = roi.x1 - roi.x0;
+    // `!v` reverses the order of u16 values: the brightest of `!v` is the darkest of `v`.
+    let flip: u16 = match polarity {
+        Polarity::Bright => 0,
+        Polarity::Dark => u16::MAX,
+    };
+    // Row y0 is the first candidate of every column (as with a best of −∞), so a best of 0 at
+    // row offset 0 is the same start: later rows replace it only when strictly brighter.
+    let mut best = vec![0u16; n];
+    let mut rel = vec![0u16; n];
+    for (k, y) in (roi.y0..roi.y1).enumerate() {
+        let row = &frame.row(y)[roi.x0..roi.x1];
+        let k = k as u16;
+        for ((b, a), &v) in best.iter_mut().zip(rel.iter_mut()).zip(row) {
+            // Branch-free lane selects (a mask of all ones where the sample is brighter), which the
+            // compiler turns into 16-bit vector compares and blends.
+            let s = v ^ flip;
+            let mask = ((s > *b) as u16).wrapping_neg();
+            *b = (*b & !mask) | (s & mask);
+            *a = (*a & !mask) | (k & mask);
+        }
+    }
+    for (a, &r) in arg.iter_mut().zip(&rel) {
+        *a = roi.y0 + r as usize;
+    }
 }

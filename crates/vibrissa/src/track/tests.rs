@@ -227,3 +227,38 @@ fn median_background_and_bad_inputs() {
     };
     assert!(Tracker::new(config, 20, 20).is_err());
 }
+
+#[test]
+fn integer_peaks_match_the_float_path() {
+    // Random 8- and 16-bit frames with many ties: without a background the integer search must
+    // pick the same first extreme as the float search (taken with an all-zero background).
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    for &(max, polarity) in &[
+        (255u16, Polarity::Bright),
+        (255, Polarity::Dark),
+        (3, Polarity::Bright),
+        (u16::MAX, Polarity::Dark),
+    ] {
+        let (w, h) = (67, 45);
+        let px = (0..w * h).map(|_| rng.random_range(0..=max)).collect();
+        let f = Frame::from_pixels(w, h, px).unwrap();
+        let zero = Background::from_frame(&Frame::new(w, h));
+        let roi = Roi::new(3, 2, 61, 44, w, h).unwrap();
+        let opts = BarycenterOptions {
+            polarity,
+            half_window: 3,
+            min_contrast: 1.0,
+        };
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        barycenters(&f, None, &roi, Axis::X, &opts, &mut a).unwrap();
+        barycenters(&f, Some(&zero), &roi, Axis::X, &opts, &mut b).unwrap();
+        assert_eq!(a.len(), 58);
+        for (x, (p, q)) in a.iter().zip(&b).enumerate() {
+            assert!(
+                p.to_bits() == q.to_bits(),
+                "{max} {polarity:?} x = {x}: {p} vs {q}"
+            );
+        }
+    }
+}
