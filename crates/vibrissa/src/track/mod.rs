@@ -4,19 +4,22 @@
 //!
 //! [`Tracker`] holds the region, base and direction and tracks frames (in parallel over a batch);
 //! [`CurvatureModel`] turns a profile and a reference into U(s), C and M for a given whisker;
-//! [`wavefront`] follows the minimum of the deflection after a shock (§3.3.1).
+//! [`wavefront`] follows the minimum of the deflection after a shock (§3.3.1); [`whisking`] removes
+//! the rigid motion of a whisking experiment by sine fits (§2.2, second bullet).
 
 pub mod background;
 pub mod barycenter;
 pub mod frame;
 pub mod profile;
 pub mod wavefront;
+pub mod whisking;
 
 pub use background::{Background, Polarity};
 pub use barycenter::{Axis, BarycenterOptions, Direction, Roi, barycenters};
 pub use frame::Frame;
 pub use profile::{ClampedCubic, Geometry, arc_profile, mean_profile, sliding_mean};
 pub use wavefront::front_position;
+pub use whisking::{ProfileSeries, PulsationRanges, SineFit, WhiskingCorrection};
 
 use crate::error::{Error, Result};
 use crate::whisker::Whisker;

@@ -183,7 +183,7 @@ impl ClampedCubic {
 }
 
 /// Solves the 3×3 system `m x = b` by Gaussian elimination with partial pivoting.
-fn solve3(mut m: [[f64; 3]; 3], mut b: [f64; 3]) -> Option<[f64; 3]> {
+pub(crate) fn solve3(mut m: [[f64; 3]; 3], mut b: [f64; 3]) -> Option<[f64; 3]> {
     let norm = m.iter().flatten().fold(0.0f64, |s, v| s.max(v.abs()));
     for col in 0..3 {
         let piv = (col..3).max_by(|&i, &j| m[i][col].abs().total_cmp(&m[j][col].abs()))?;
