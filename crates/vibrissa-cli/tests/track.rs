@@ -56,6 +56,7 @@ fn track_recovers_positions_and_base_curvature() {
     meta.fps = Some(1000.0);
     mraw::write_mraw(&cih, &meta, (0..6).map(render)).unwrap();
     let out = dir.join("profiles.npz");
+    let plot = dir.join("profiles.png");
     let o = Command::new(env!("CARGO_BIN_EXE_vibrissa"))
         .args([
             "track",
@@ -75,6 +76,8 @@ fn track_recovers_positions_and_base_curvature() {
             "--out",
             out.to_str().unwrap(),
             "--json",
+            "--plot",
+            plot.to_str().unwrap(),
         ])
         .output()
         .unwrap();
@@ -117,6 +120,17 @@ fn track_recovers_positions_and_base_curvature() {
     assert_eq!(s[[0]], 1.0);
     let u = array(&mut npz, "U_m");
     assert_eq!(u.shape()[0], 6);
+    // --plot: the profiles, C(t) and M(t) as decodable PNG images.
+    for name in [
+        "profiles.png",
+        "profiles-curvature.png",
+        "profiles-torque.png",
+    ] {
+        let bytes = std::fs::read(dir.join(name)).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{name}");
+        let img = image::load_from_memory(&bytes).unwrap();
+        assert!(img.width() > 100 && img.height() > 100, "{name}");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

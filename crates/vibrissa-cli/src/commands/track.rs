@@ -6,18 +6,21 @@ use crate::cli_error::usage;
 use crate::output::{emit, num};
 use crate::whisker_arg::WhiskerArgs;
 use serde_json::json;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use vibrissa::track::{
     Background, BarycenterOptions, CurvatureModel, Direction, Frame, Geometry, Polarity, Roi,
     TrackConfig, Tracker, mean_profile,
 };
 use vibrissa_io::NamedArray;
+use vibrissa_io::plot::{LinePlot, Series, save_line_plot};
 use vibrissa_io::video::{FrameSource, for_each_frame};
 
 /// Frames tracked at once (in parallel); memory holds this many frames, whatever the recording's length.
 const BATCH: usize = 64;
 /// Frames sampled for a median background.
 const MEDIAN_FRAMES: usize = 25;
+/// Profiles drawn by --plot.
+const PLOT_PROFILES: usize = 5;
 
 /// Bright whisker on dark, or dark on bright.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -82,6 +85,11 @@ pub struct Args {
     /// Output .npz file.
     #[arg(long)]
     out: PathBuf,
+    /// Plot (PNG or SVG by extension): up to 5 profiles spread over the tracked frames and, with
+    /// --whisker, the base curvature C(t) and torque M(t) beside it, in FILE-curvature.EXT and
+    /// FILE-torque.EXT.
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
     /// Print a JSON summary.
     #[arg(long)]
     json: bool,
@@ -168,6 +176,59 @@ fn read_frame(src: &mut dyn FrameSource, index: usize) -> anyhow::Result<Frame> 
         Ok(())
     })?;
     Ok(out)
+}
+
+/// `path` with `-suffix` before its extension.
+fn sibling(path: &Path, suffix: &str) -> PathBuf {
+    let stem = path.file_stem().unwrap_or_default().to_string_lossy();
+    let name = match path.extension() {
+        Some(e) => format!("{stem}-{suffix}.{}", e.to_string_lossy()),
+        None => format!("{stem}-{suffix}"),
+    };
+    path.with_file_name(name)
+}
+
+/// The --plot files: the profiles (transverse position against arc length from the base), and
+/// C(t) and M(t) when a whisker was given.
+fn plots(
+    path: &Path,
+    profiles: &[(usize, Vec<f64>)],
+    grid_px: &[f64],
+    pixel_m: Option<f64>,
+    times: &[f64],
+    t_label: &str,
+    base: Option<(&[f64], &[f64])>,
+) -> anyhow::Result<()> {
+    let (scale, unit) = match pixel_m {
+        Some(p) => (p * 1e3, "mm"),
+        None => (1.0, "px"),
+    };
+    let arc: Vec<f64> = grid_px.iter().map(|g| g * scale).collect();
+    let mut p = LinePlot::new(
+        "Whisker profiles",
+        &format!("arc length from the base ({unit})"),
+        &format!("transverse position ({unit})"),
+    );
+    for (i, prof) in profiles {
+        let y = prof.iter().map(|v| v * scale).collect();
+        p = p.with(Series::line(&format!("frame {i}"), arc.clone(), y));
+    }
+    save_line_plot(path, &p)?;
+    if let Some((c, m)) = base {
+        let pc = LinePlot::new("Base curvature", t_label, "C (1/m)").with(Series::line(
+            "C",
+            times.to_vec(),
+            c.to_vec(),
+        ));
+        save_line_plot(&sibling(path, "curvature"), &pc)?;
+        let pm = LinePlot::new("Base torque M = K C", t_label, "M (N m)").with(Series::line(
+            "M",
+            times.to_vec(),
+            m.to_vec(),
+        ));
+        save_line_plot(&sibling(path, "torque"), &pm)?;
+    }
+    Ok(())
 }
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
@@ -286,10 +347,22 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     let mut curvature = Vec::new();
     let mut torque = Vec::new();
     let mut profile = Vec::new();
+    // Frames whose profile is plotted: up to PLOT_PROFILES spread over the range.
+    let plotted: Vec<usize> = match &a.plot {
+        Some(_) => {
+            let k = PLOT_PROFILES.min(range.len());
+            (0..k).map(|j| range.start + j * range.len() / k).collect()
+        }
+        None => Vec::new(),
+    };
+    let mut plot_profiles: Vec<(usize, Vec<f64>)> = Vec::new();
     track_range(src.as_mut(), &tracker, bg, range.clone(), |i, pos| {
         positions.extend_from_slice(pos);
-        if model.is_some() || shock_profile.is_some() {
+        if model.is_some() || shock_profile.is_some() || !plotted.is_empty() {
             tracker.profile(pos, &mut profile);
+        }
+        if plotted.contains(&i) {
+            plot_profiles.push((i, profile.clone()));
         }
         if let (Some(sp), Some(k)) = (&shock_profile, a.shock)
             && i >= k
@@ -353,6 +426,28 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         arrays.push(arr(name, vec![nfront], front_pos));
     }
     vibrissa_io::write_npz(&a.out, &arrays)?;
+    if let Some(path) = &a.plot {
+        let times: Vec<f64> = range
+            .clone()
+            .map(|i| meta.time_s(i).unwrap_or(i as f64))
+            .collect();
+        let t_label = if meta.fps.is_some() {
+            "time (s)"
+        } else {
+            "frame"
+        };
+        plots(
+            path,
+            &plot_profiles,
+            &grid,
+            model.as_ref().map(|m| m.pixel_size_m).or(pixel),
+            &times,
+            t_label,
+            model
+                .as_ref()
+                .map(|_| (curvature.as_slice(), torque.as_slice())),
+        )?;
+    }
 
     let tracked = positions.iter().filter(|v| v.is_finite()).count();
     let fraction = tracked as f64 / positions.len().max(1) as f64;
