@@ -18,7 +18,7 @@ use crate::shock::{Shock, ShockKind};
 use crate::shock_metrics::{Sampling, ShockMetrics, ShockWindow, shock_metrics};
 use crate::signal::central_difference;
 use crate::statics;
-use crate::wavefront::shock_front_track;
+use crate::wavefront::camera_front_track;
 use crate::whisker::Whisker;
 use crate::whisking::{FreeWhisking, Whisking};
 
@@ -405,17 +405,7 @@ fn front(
         },
         p.front_modes,
     )?;
-    let d0 = w.distance_from_contact(contact);
-    let horizon = (2.0 * d0 / w.wave_speed_scale()).min(400.0 / rate);
-    let frames = ((horizon * rate).ceil() as usize).max(3);
-    let times: Vec<f64> = (1..=frames).map(|k| k as f64 / rate).collect();
-    let mut track = shock_front_track(&shock, w.length(), &times, p.front_points)?;
-    if let Some(cut) = track
-        .iter()
-        .position(|q| q.distance < p.front_stop_fraction * d0)
-    {
-        track.truncate(cut);
-    }
+    let track = camera_front_track(&shock, w, rate, p.front_points, p.front_stop_fraction)?;
     let time: Vec<f64> = track.iter().map(|q| q.time).collect();
     let distance: Vec<f64> = track.iter().map(|q| q.distance).collect();
     let fit = wave_speed(&time, &distance)?;

@@ -84,6 +84,34 @@ pub fn shock_front_track(
     Ok(out)
 }
 
+/// The front of a fixed-whisker shock as a camera at `rate` (Hz) would follow it: one point per frame
+/// after the shock, for at most twice the time the scale speed α√(E/ρ) takes to cross the contact
+/// distance d0 (and at most 400 frames), stopped once the front is closer to the base than
+/// `stop_fraction`·d0. Shared by `vibrissa wavefront` and the reproduction report.
+pub fn camera_front_track(
+    shock: &Shock,
+    whisker: &crate::Whisker,
+    rate: f64,
+    points: usize,
+    stop_fraction: f64,
+) -> Result<Vec<FrontPoint>> {
+    if !(rate.is_finite() && rate > 0.0) {
+        return Err(Error::invalid("rate", rate, "finite and > 0 Hz"));
+    }
+    if !(stop_fraction.is_finite() && stop_fraction > 0.0 && stop_fraction < 1.0) {
+        return Err(Error::invalid("stop_fraction", stop_fraction, "in (0, 1)"));
+    }
+    let d0 = whisker.distance_from_contact(shock.contact());
+    let horizon = (2.0 * d0 / whisker.wave_speed_scale()).min(400.0 / rate);
+    let frames = ((horizon * rate).ceil() as usize).max(3);
+    let times: Vec<f64> = (1..=frames).map(|k| k as f64 / rate).collect();
+    let mut track = shock_front_track(shock, whisker.length(), &times, points)?;
+    if let Some(cut) = track.iter().position(|q| q.distance < stop_fraction * d0) {
+        track.truncate(cut);
+    }
+    Ok(track)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

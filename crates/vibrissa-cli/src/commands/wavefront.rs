@@ -7,7 +7,7 @@ use serde_json::json;
 use std::path::PathBuf;
 use vibrissa::fit::wave_speed::wave_speed;
 use vibrissa::shock::{Shock, ShockKind};
-use vibrissa::wavefront::shock_front_track;
+use vibrissa::wavefront::camera_front_track;
 use vibrissa_io::{Table, write_table};
 
 /// Flags of `vibrissa wavefront`.
@@ -70,15 +70,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         a.modes,
     )?;
     let d0 = w.distance_from_contact(shock.contact());
-    // Times: one per frame, until the front is near the base (at most twice the time the scale speed
-    // α√(E/ρ) takes to cross d0, or 400 frames).
-    let horizon = (2.0 * d0 / w.wave_speed_scale()).min(400.0 / a.rate);
-    let frames = ((horizon * a.rate).ceil() as usize).max(3);
-    let times: Vec<f64> = (1..=frames).map(|k| k as f64 / a.rate).collect();
-    let mut track = shock_front_track(&shock, w.length(), &times, a.points)?;
-    if let Some(cut) = track.iter().position(|p| p.distance < a.stop_fraction * d0) {
-        track.truncate(cut);
-    }
+    let track = camera_front_track(&shock, &w, a.rate, a.points, a.stop_fraction)?;
     let (from, to) = match &a.window {
         None => (0.0, f64::INFINITY),
         Some(text) => {
