@@ -18,6 +18,8 @@
 //! - [`map`]: maps of the detection times τ_M and τ_M̃ over contact ε × phase φ_c/φ₀ (§3.4, Fig. 10).
 //! - [`fem`]: finite elements of the cone: eigenmodes of Eq. 5 and static solutions of Eq. 4 (§2.3).
 //! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4).
+//! - [`simulate`]: the time-domain finite-element simulator: any base motion, fixed and moving objects,
+//!   contact and release (Fig. 1C, Fig. 8A).
 //! - [`track`]: whisker profiles, displacement, base curvature and torque from video frames (§2.2, §3.1).
 //! - [`reproduce`]: the data of the model-side figures (Table 2, Fig. 4–7) and the paper's numbers beside ours.
 //!
@@ -45,6 +47,7 @@ pub mod reproduce;
 pub mod shock;
 pub mod shock_metrics;
 pub mod signal;
+pub mod simulate;
 pub mod statics;
 pub mod track;
 pub mod wavefront;

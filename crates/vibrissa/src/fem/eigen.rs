@@ -60,13 +60,6 @@ pub fn eigenmodes_on(
         ));
     }
     let full = Assembly::new(&mesh, modulus)?;
-    let reduced = full.restrict(&free);
-    // The reaction row of the clamped slope dof V'(1) (see `FemModes::base_curvature`).
-    let slope = mesh.n_dofs() - 2;
-    let reaction_k: Vec<f64> = (0..mesh.n_dofs())
-        .map(|j| full.stiffness[(slope, j)])
-        .collect();
-    let reaction_m: Vec<f64> = (0..mesh.n_dofs()).map(|j| full.mass[(slope, j)]).collect();
     let e1 = modulus.at(1.0);
     if !(e1.is_finite() && e1 > 0.0) {
         return Err(Error::invalid(
@@ -75,7 +68,53 @@ pub fn eigenmodes_on(
             "finite and > 0",
         ));
     }
+    let (mu, vectors) = restricted_eigen(&full, &free, count)?;
+    // The reaction row of the clamped slope dof V'(1) (see `FemModes::base_curvature`).
+    let slope = mesh.n_dofs() - 2;
+    let base_curvature = mu
+        .iter()
+        .zip(&vectors)
+        .map(|(m, v)| {
+            let lambda = m * m;
+            (0..v.len())
+                .map(|j| (full.stiffness[(slope, j)] - lambda * full.mass[(slope, j)]) * v[j])
+                .sum::<f64>()
+                / e1
+        })
+        .collect();
+    Ok(FemModes {
+        mesh,
+        boundary,
+        mu,
+        vectors,
+        base_curvature,
+    })
+}
+
+/// The lowest `count` eigenpairs of K v = μ² M v restricted to the degrees of freedom `free` (the
+/// others held at 0): eigenvalues μ ascending, and full-length nodal vectors (zero on the constrained
+/// dofs) normalized by vᵀMv = 1, signed so that the last dof (V''(1) on every mesh) is ≥ 0. Any set of
+/// constrained dofs works: the clamped–pinned and clamped–free problems of [`eigenmodes_on`], and the
+/// simulator's interior pins ([`crate::simulate`]).
+///
+/// The problem is reduced with the Cholesky factor of K, K = LLᵀ, to the standard symmetric problem
+/// L⁻¹ M L⁻ᵀ y = (1/λ) y, whose largest eigenvalues are the ones sought (see [`eigenmodes_on`] for
+/// why this ordering keeps the low modes accurate).
+pub fn restricted_eigen(
+    full: &Assembly,
+    free: &[usize],
+    count: usize,
+) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
     let nf = free.len();
+    let n_dofs = full.stiffness.nrows();
+    if count == 0 || count > nf {
+        return Err(Error::invalid(
+            "mode count",
+            count,
+            format!("in [1, {nf}] (the unconstrained degrees of freedom)"),
+        ));
+    }
+    let reduced = full.restrict(free);
     // Equilibrate: D = diag(K)^(-1/2), K̃ = DKD, M̃ = DMD (same eigenvalues, x = D x̃).
     let d: Vec<f64> = (0..nf)
         .map(|i| 1.0 / reduced.stiffness[(i, i)].sqrt())
@@ -103,7 +142,6 @@ pub fn eigenmodes_on(
     let u = evd.U();
     let mut mu = Vec::with_capacity(count);
     let mut vectors = Vec::with_capacity(count);
-    let mut base_curvature = Vec::with_capacity(count);
     for c in (nf - count..nf).rev() {
         let t = theta[c];
         if !(t > 0.0 && t.is_finite()) {
@@ -121,27 +159,20 @@ pub fn eigenmodes_on(
         let mx = m * &x;
         let norm2: f64 = (0..nf).map(|i| x[(i, 0)] * mx[(i, 0)]).sum();
         // The last unconstrained dof is V''(1).
-        let sign = if x[(nf - 1, 0)] < 0.0 { -1.0 } else { 1.0 };
+        let sign = if free.last() == Some(&(n_dofs - 1)) && x[(nf - 1, 0)] < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
         let scale = sign / norm2.sqrt();
-        let mut vector = vec![0.0; mesh.n_dofs()];
+        let mut vector = vec![0.0; n_dofs];
         for (i, &d) in free.iter().enumerate() {
             vector[d] = scale * x[(i, 0)];
         }
-        let lambda = 1.0 / t;
-        let reaction: f64 = (0..vector.len())
-            .map(|j| (reaction_k[j] - lambda * reaction_m[j]) * vector[j])
-            .sum();
-        base_curvature.push(reaction / e1);
-        mu.push(lambda.sqrt());
+        mu.push((1.0 / t).sqrt());
         vectors.push(vector);
     }
-    Ok(FemModes {
-        mesh,
-        boundary,
-        mu,
-        vectors,
-        base_curvature,
-    })
+    Ok((mu, vectors))
 }
 
 impl FemModes {
