@@ -33,6 +33,8 @@ enum Command {
     Whisk(commands::whisk::Args),
     /// Base torque after a shock (Eq. 6-7) and the dynamic signature of Fig. 6-7.
     Shock(commands::shock::Args),
+    /// Run a time-domain experiment from a TOML file: base motion, objects, contacts and releases (FEM).
+    Simulate(commands::simulate::Args),
     /// The deflection wave front after a shock and its speed (Fig. 5).
     Wavefront(commands::wavefront::Args),
     /// Fits and calibration from measured tables: K, Table 2 law, damping, shocks, wave speed (§3.1-3.3).
@@ -59,6 +61,7 @@ fn main() -> ExitCode {
         Command::Modes(a) => commands::modes::run(a),
         Command::Whisk(a) => commands::whisk::run(a),
         Command::Shock(a) => commands::shock::run(a),
+        Command::Simulate(a) => commands::simulate::run(a),
         Command::Wavefront(a) => commands::wavefront::run(a),
         Command::Fit(a) => commands::fit::run(a),
         Command::Detect(a) => commands::detect::run(a),

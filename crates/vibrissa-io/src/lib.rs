@@ -11,6 +11,7 @@
 
 pub mod atomic;
 pub mod error;
+pub mod experiment_toml;
 pub mod plot;
 pub mod report;
 pub mod table;

@@ -6,6 +6,7 @@ pub mod map;
 pub mod modes;
 pub mod reproduce;
 pub mod shock;
+pub mod simulate;
 pub mod spectrum;
 pub mod statics;
 pub mod track;

@@ -1,0 +1,153 @@
+//! `vibrissa simulate` as a user runs it: every example of examples/ parses and runs (short versions),
+//! the outputs have the documented columns and files, and bad files fail with exit 2 naming the key.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn vibrissa(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_vibrissa"))
+        .args(args)
+        .output()
+        .expect("run vibrissa");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn examples() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("vibrissa-simulate-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Each example named in the issue exists; each runs when shortened (duration and rate replaced so
+/// the test stays fast), and writes the table with the documented header and the events.
+#[test]
+fn every_example_runs() {
+    let names = [
+        "fixed-shock-slow",
+        "fixed-shock-fast",
+        "rotating",
+        "free-whisking",
+        "approach-H1",
+        "approach-H2",
+        "approach-H3",
+    ];
+    for name in names {
+        let text = std::fs::read_to_string(examples().join(format!("{name}.toml")))
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let short: String = text
+            .lines()
+            .map(|l| {
+                if l.starts_with("duration_s") {
+                    "duration_s = 0.02".to_string()
+                } else if l.starts_with("rate_hz") {
+                    "rate_hz = 5000".to_string()
+                } else if l.starts_with("profiles_s") {
+                    "profiles_s = [0.01]".to_string()
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        let dir = tmp(name);
+        let exp = dir.join("exp.toml");
+        std::fs::write(&exp, short).unwrap();
+        let out = dir.join("out");
+        let (code, stdout, err) = vibrissa(&[
+            "simulate",
+            exp.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{name}: {err}");
+        let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+        assert_eq!(summary["samples"], 101, "{name}");
+        let csv = std::fs::read_to_string(out.join("simulation.csv")).unwrap();
+        let header = csv.lines().next().unwrap();
+        let expected = if name == "free-whisking" {
+            "time_s,angle_rad,torque_Nm,curvature_per_m"
+        } else {
+            "time_s,angle_rad,torque_Nm,curvature_per_m,contact_force_N"
+        };
+        assert_eq!(header, expected, "{name}");
+        assert_eq!(csv.lines().count(), 102, "{name}");
+        let events: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("events.json")).unwrap())
+                .unwrap();
+        assert!(events.is_array());
+        assert!(out.join("plot.png").exists(), "{name}: plot");
+        if name.starts_with("fixed-shock") {
+            assert!(out.join("profiles.npz").exists(), "{name}: profiles");
+        }
+    }
+}
+
+/// The fast shock: the indenter meets the whisker at 0.1 mm / 0.86 m/s = 0.116 ms, the first event.
+#[test]
+fn the_fast_shock_contact_is_where_the_indenter_arrives() {
+    let dir = tmp("fast");
+    let out = dir.join("out");
+    let (code, _, err) = vibrissa(&[
+        "simulate",
+        examples().join("fixed-shock-fast.toml").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let events: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("events.json")).unwrap()).unwrap();
+    let first = &events[0];
+    assert_eq!(first["kind"], "contact");
+    let t = first["time_s"].as_f64().unwrap();
+    assert!((t - 1e-4 / 0.86).abs() < 1e-9, "{t}");
+}
+
+#[test]
+fn bad_experiment_files_exit_2_naming_the_key() {
+    let dir = tmp("bad");
+    let cases = [
+        (
+            "duration_s = 1\nrate_hz = 1000\n[whisker]\npreset = \"rat-c1\"\n[base]\nmotion = \"fixed\"\nspeed = 3\n",
+            "speed",
+        ),
+        (
+            "duration_s = 1\nrate_hz = 1000\n[whisker]\npreset = \"rat-c2\"\n[base]\nmotion = \"fixed\"\n",
+            "rat-c2",
+        ),
+        (
+            "duration_s = 1\nrate_hz = 1000\n[whisker]\npreset = \"rat-c1\"\n[base]\nmotion = \"fixed\"\n[[object]]\ndistance_m = 0.5\nangle_deg = 1\n",
+            "object 1 distance",
+        ),
+        (
+            "duration_s = -1\nrate_hz = 1000\n[whisker]\npreset = \"rat-c1\"\n[base]\nmotion = \"fixed\"\n",
+            "duration",
+        ),
+        (
+            "duration_s = 1\nrate_hz = 1000\n[whisker]\npreset = \"rat-c1\"\n[base]\nmotion = \"table\"\nfile = \"missing.csv\"\n",
+            "missing.csv",
+        ),
+    ];
+    for (i, (text, key)) in cases.iter().enumerate() {
+        let exp = dir.join(format!("bad{i}.toml"));
+        std::fs::write(&exp, text).unwrap();
+        let (code, _, err) = vibrissa(&[
+            "simulate",
+            exp.to_str().unwrap(),
+            "--out",
+            dir.join("out").to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "case {i}: {err}");
+        assert!(err.contains(key), "case {i}: {err}");
+        assert!(!err.contains("panicked"), "case {i}: {err}");
+    }
+}
