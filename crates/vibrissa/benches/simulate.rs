@@ -1,0 +1,46 @@
+//! Speed of the time-domain simulator (issue 4 target: 1 s of whisking with contacts, 100 elements,
+//! output at 50 kHz, under 0.1 s on one core). `cargo bench -p vibrissa --bench simulate`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use vibrissa::Whisker;
+use vibrissa::simulate::{BaseMotion, Experiment, Model, Object, simulate};
+use vibrissa::whisking::Whisking;
+
+/// approach-H2 of examples/, over 1 s: free whisking, then an approaching wedge and repeated contacts.
+fn approach(duration: f64) -> Experiment {
+    let wk = Whisking::paper();
+    let d = 0.026;
+    Experiment {
+        whisker: Whisker::rat_c1(),
+        base: BaseMotion::Whisking(wk),
+        objects: vec![Object {
+            velocity: d * 3f64.to_radians() / 0.18,
+            stop: Some(-d * 5f64.to_radians()),
+            ..Object::fixed_at_angle(d, 13f64.to_radians())
+        }],
+        duration,
+        rate: 50_000.0,
+        model: Model::default(),
+        snapshots: Vec::new(),
+        profile_points: 0,
+        energy: false,
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let exp = approach(1.0);
+    let mut g = c.benchmark_group("simulate");
+    g.sample_size(10);
+    g.bench_function("approach_1s_100el_50kHz", |b| {
+        b.iter(|| black_box(simulate(black_box(&exp)).unwrap()))
+    });
+    let short = approach(0.001);
+    g.bench_function("setup_only_1ms", |b| {
+        b.iter(|| black_box(simulate(black_box(&short)).unwrap()))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
