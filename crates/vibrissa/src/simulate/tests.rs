@@ -426,3 +426,43 @@ fn bad_input_names_the_parameter() {
     e.profile_points = 10;
     assert_eq!(name(e), "snapshot time 1");
 }
+
+/// A Young's modulus varying along the whisker (Quist et al. 2011), against the quasi-static solution
+/// of (e s⁴U'')'' = 0 computed independently: the moment m(s) = e s⁴U'' is linear, zero at the pinned
+/// contact ε, and U(ε) = ∫_ε^1 (s − ε)U''(s) ds = 1 fixes it: U''(1) = (1 − ε)/∫_ε^1 (s − ε)²/(e s⁴) ds
+/// (Gauss–Legendre, 64 points). For e ≡ 1 this is Table 2's fixed rate.
+#[test]
+fn varying_modulus_changes_the_quasi_static_rate_as_the_beam_equation_says() {
+    let w = Whisker::artificial();
+    let eps = 0.44;
+    let d = w.distance_from_contact(eps);
+    let ratio = 0.4;
+    let e = move |s: f64| ratio + (1.0 - ratio) * s;
+    let (x, wt) = crate::quadrature::gauss_legendre(64);
+    let integral: f64 = x
+        .iter()
+        .zip(&wt)
+        .map(|(&xi, &wi)| {
+            // The rule is on [−1, 1].
+            let s = eps + 0.5 * (1.0 - eps) * (xi + 1.0);
+            0.5 * wi * (1.0 - eps) * (s - eps).powi(2) / (e(s) * s.powi(4))
+        })
+        .sum();
+    let d2u = (1.0 - eps) / integral;
+    let v = 1e-4;
+    let mut exp = experiment(
+        w,
+        BaseMotion::Fixed { angle: 0.0 },
+        vec![indenter(d, v, false)],
+        0.2,
+        1000.0,
+    );
+    exp.model.modulus = Modulus::profile(e);
+    let sim = simulate(&exp).unwrap();
+    let n = sim.time.len() - 1;
+    let expected = w.torque_per_d2u() * d2u * v * sim.time[n];
+    assert!((sim.torque[n] / expected - 1.0).abs() < 1e-3, "{} vs {expected}", sim.torque[n]);
+    // And it differs from the uniform whisker's rate by much more than that.
+    let uniform = statics::torque_rate_fixed(&w, eps).unwrap() * v * sim.time[n];
+    assert!((sim.torque[n] / uniform - 1.0).abs() > 0.05);
+}
