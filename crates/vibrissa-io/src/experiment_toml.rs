@@ -30,6 +30,8 @@
 //! max_frequency_hz = 25000   # default: rate_hz/2
 //! start = "steady"     # or "rest"
 //! modulus_tip_ratio = 1.0    # E(tip)/E(base), linear in s (Quist et al. 2011 report a base-to-tip change)
+//! follicle_stiffness_nm_per_rad = 1e-4   # optional: an elastic follicle instead of the clamp
+//! follicle_damping_nms_per_rad = 0.0     # its dashpot (applied mode by mode)
 //!
 //! [output]             # optional
 //! format = "csv"       # or "npy"
@@ -47,7 +49,7 @@ use crate::whisker_toml::{WhiskerSpec, read_whisker};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use vibrissa::fem::Modulus;
-use vibrissa::simulate::{BaseMotion, Experiment, Model, Object, Side, Start};
+use vibrissa::simulate::{BaseMotion, Experiment, Follicle, Model, Object, Side, Start};
 use vibrissa::whisking::Whisking;
 use vibrissa::{Tip, Whisker};
 
@@ -118,6 +120,8 @@ struct ModelSection {
     event_step_s: Option<f64>,
     start: Option<String>,
     modulus_tip_ratio: Option<f64>,
+    follicle_stiffness_nm_per_rad: Option<f64>,
+    follicle_damping_nms_per_rad: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -250,6 +254,25 @@ pub fn parse_experiment(text: &str, origin: &Path) -> Result<ExperimentFile, IoE
         }
         if r != 1.0 {
             model.modulus = Modulus::profile(move |s| r + (1.0 - r) * s);
+        }
+    }
+    match (
+        m.follicle_stiffness_nm_per_rad,
+        m.follicle_damping_nms_per_rad,
+    ) {
+        (None, None) => {}
+        (Some(k), c) => {
+            model.follicle = Some(Follicle {
+                stiffness: k,
+                damping: c.unwrap_or(0.0),
+            })
+        }
+        (None, Some(_)) => {
+            return Err(required(
+                origin,
+                "model.follicle_stiffness_nm_per_rad",
+                "a follicle dashpot needs the follicle's spring",
+            ));
         }
     }
     let o = &file.output;

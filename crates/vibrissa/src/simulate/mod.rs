@@ -95,6 +95,21 @@ pub struct Model {
     pub start: Start,
     /// Young's modulus relative to its base value along the whisker (default uniform).
     pub modulus: Modulus,
+    /// An elastic follicle instead of the rigid clamp (default none).
+    pub follicle: Option<Follicle>,
+}
+
+/// An elastic follicle (§4.2): a rotational spring and dashpot between the whisker's base and the
+/// prescribed angle φ(t), instead of the rigid clamp. The base stays fixed in position. The torque is
+/// then the one the follicle transmits, k_f(φ − θ_base) (plus the dashpot). The dashpot is applied
+/// mode by mode (its diagonal part in each set's modes, ζᵢ = ζ + c_f L V₀ᵢ²/(2EI(1)kμᵢ) with V₀ᵢ the
+/// mode's base slope): exact for one mode, an approximation when it couples modes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Follicle {
+    /// Rotational stiffness k_f (N·m/rad), > 0.
+    pub stiffness: f64,
+    /// Rotational damping c_f (N·m·s/rad), ≥ 0.
+    pub damping: f64,
 }
 
 impl Default for Model {
@@ -106,6 +121,7 @@ impl Default for Model {
             event_step: None,
             start: Start::Steady,
             modulus: Modulus::Uniform,
+            follicle: None,
         }
     }
 }
@@ -222,6 +238,8 @@ struct SetData {
     mask: u64,
     /// ωᵢ (rad/s).
     omega: Vec<f64>,
+    /// ζᵢ (the whisker's, plus the follicle dashpot's share).
+    zeta: Vec<f64>,
     /// Poles λᵢ = −ζωᵢ + iωᵢ√(1 − ζ²).
     lambda: Vec<Complex64>,
     /// e^{λᵢΔt} for one output step.
@@ -380,7 +398,25 @@ impl<'a> Runner<'a> {
             max_modes: exp.model.max_modes,
         };
         let n_obj = exp.objects.len();
-        let reduced = ReducedModel::new(&mesh, &asm, &nodes, select)?;
+        let follicle = match exp.model.follicle {
+            None => None,
+            Some(f) => {
+                check_positive("follicle stiffness", f.stiffness, "N·m/rad")?;
+                if !(f.damping.is_finite() && f.damping >= 0.0) {
+                    return Err(Error::invalid(
+                        "follicle damping",
+                        f.damping,
+                        "finite and ≥ 0 N·m·s/rad",
+                    ));
+                }
+                let scale = w.length() / w.bending_stiffness_base();
+                Some(system::FollicleUnits {
+                    stiffness: f.stiffness * scale,
+                    damping: f.damping * scale,
+                })
+            }
+        };
+        let reduced = ReducedModel::new(&mesh, &asm, &nodes, select, follicle)?;
         // Events are looked for at four checks per period of the highest mode of the basis (at least
         // one per output sample, see `Model::event_step`), so that contacts and bounces shorter than
         // the output step are seen.
@@ -454,7 +490,7 @@ impl<'a> Runner<'a> {
         let set = &self.set;
         (0..set.sys.modes())
             .map(|i| {
-                let (w, z) = (set.omega[i], self.zeta);
+                let (w, z) = (set.omega[i], set.zeta[i]);
                 let c = set.sys.coupling[i][0];
                 // Forcing −c g̈ = α + β τ + Im[c Ω² P e^{iΩt}].
                 let alpha = -c * 2.0 * p.poly[2];
@@ -985,9 +1021,24 @@ fn build_set(
     let active: Vec<usize> = (0..n_objects).filter(|i| mask >> i & 1 == 1).collect();
     let sys = ConstrainedSystem::new(reduced, &active)?;
     let omega: Vec<f64> = sys.mu.iter().map(|m| m / k).collect();
+    // The follicle dashpot's diagonal share: V₀ᵢ c̃ V₀ᵢ q̇ᵢ / k² = 2Δζᵢωᵢ q̇ᵢ.
+    let zetas: Vec<f64> = sys
+        .mu
+        .iter()
+        .zip(&sys.vectors)
+        .map(|(mu, v)| zeta + reduced.follicle_damping * v[0] * v[0] / (2.0 * k * mu))
+        .collect();
+    if let Some(z) = zetas.iter().find(|z| !(**z < 1.0)) {
+        return Err(Error::invalid(
+            "follicle damping",
+            format!("a modal damping ratio of {z}"),
+            "small enough that every mode stays underdamped (ζ < 1)",
+        ));
+    }
     let lambda: Vec<Complex64> = omega
         .iter()
-        .map(|&w| Complex64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt()))
+        .zip(&zetas)
+        .map(|(&w, &z)| Complex64::new(-z * w, w * (1.0 - z * z).sqrt()))
         .collect();
     let step = lambda.iter().map(|l| (l * dt).exp()).collect();
     // U at object o's node is the coordinate x_{1+o}.
@@ -1014,6 +1065,7 @@ fn build_set(
         sys,
         mask,
         omega,
+        zeta: zetas,
         lambda,
         step,
         node_mode,

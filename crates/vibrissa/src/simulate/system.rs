@@ -84,6 +84,21 @@ pub struct ReducedModel {
     pub free_modes: usize,
     /// The largest μ of those modes.
     pub highest_mu: f64,
+    /// The prescribed base coordinate: 0 (U'(1), clamped base) or the last one (the follicle's anchor).
+    pub base: usize,
+    /// The follicle dashpot c̃ = c_f L/EI(1) (s), 0 without follicle.
+    pub follicle_damping: f64,
+}
+
+/// An elastic follicle in the reduced model's units: stiffness κ = k_f L/EI(1) and dashpot
+/// c̃ = c_f L/EI(1) (s), for a rotational spring k_f (N·m/rad) and dashpot c_f (N·m·s/rad) between the
+/// whisker's base slope and the prescribed angle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FollicleUnits {
+    /// κ.
+    pub stiffness: f64,
+    /// c̃.
+    pub damping: f64,
 }
 
 /// Product of a banded FEM matrix (half-bandwidth 5) with a vector.
@@ -136,12 +151,15 @@ fn liftings(k: &Mat<f64>, prescribed: &[usize], held: &[usize]) -> Result<Vec<Ve
 
 impl ReducedModel {
     /// The subspace for objects at the mesh nodes `object_nodes`, with the clamped–free modes
-    /// selected by `select`.
+    /// selected by `select`. With a `follicle`, the base slope x₀ becomes free and a last coordinate,
+    /// the anchor g = Lφ, is tied to it by the spring ½κ(x₀ − g)² (the anchor has no mass; it is always
+    /// prescribed).
     pub fn new(
         mesh: &Mesh,
         asm: &Assembly,
         object_nodes: &[usize],
         select: ModeSelection,
+        follicle: Option<FollicleUnits>,
     ) -> Result<Self> {
         let n = mesh.n_dofs();
         let base_value = n - NODE_DOFS;
@@ -176,18 +194,41 @@ impl ReducedModel {
             .map(|b| banded_mat_vec(&asm.stiffness, b))
             .collect();
         let mb: Vec<Vec<f64>> = basis.iter().map(|b| banded_mat_vec(&asm.mass, b)).collect();
-        let stiffness = Mat::from_fn(m, m, |i, j| {
+        let mut stiffness = Mat::from_fn(m, m, |i, j| {
             0.5 * (dot(&basis[i], &kb[j]) + dot(&basis[j], &kb[i]))
         });
-        let mass = Mat::from_fn(m, m, |i, j| {
+        let mut mass = Mat::from_fn(m, m, |i, j| {
             0.5 * (dot(&basis[i], &mb[j]) + dot(&basis[j], &mb[i]))
         });
+        let (mut base, mut follicle_damping) = (0, 0.0);
+        if let Some(f) = follicle {
+            let grow = |a: &Mat<f64>| {
+                Mat::from_fn(
+                    m + 1,
+                    m + 1,
+                    |i, j| {
+                        if i < m && j < m { a[(i, j)] } else { 0.0 }
+                    },
+                )
+            };
+            stiffness = grow(&stiffness);
+            mass = grow(&mass);
+            stiffness[(0, 0)] += f.stiffness;
+            stiffness[(0, m)] -= f.stiffness;
+            stiffness[(m, 0)] -= f.stiffness;
+            stiffness[(m, m)] += f.stiffness;
+            basis.push(vec![0.0; basis[0].len()]);
+            base = m;
+            follicle_damping = f.damping;
+        }
         Ok(ReducedModel {
             basis,
             stiffness,
             mass,
             free_modes: kept,
             highest_mu: mu_all[kept - 1],
+            base,
+            follicle_damping,
         })
     }
 
@@ -217,7 +258,8 @@ impl ReducedModel {
 /// The reduced whisker under one set of active contacts.
 #[derive(Debug, Clone)]
 pub struct ConstrainedSystem {
-    /// The prescribed coordinates: [0] the base slope U'(1) (g = Lφ), then x_{1+k} of each active object.
+    /// The prescribed coordinates: the base (U'(1) = Lφ, or the follicle's anchor), then x_{1+k} of
+    /// each active object.
     pub prescribed: Vec<usize>,
     /// Object index of each prescribed coordinate after the base (`prescribed[c + 1]`).
     pub objects: Vec<usize>,
@@ -254,7 +296,7 @@ impl ConstrainedSystem {
     /// into the model's objects) prescribed; all its modes are kept.
     pub fn new(model: &ReducedModel, active: &[usize]) -> Result<Self> {
         let m = model.len();
-        let mut prescribed = vec![0];
+        let mut prescribed = vec![model.base];
         prescribed.extend(active.iter().map(|&o| 1 + o));
         let objects = active.to_vec();
         let k = &model.stiffness;

@@ -65,7 +65,7 @@ fn pinned_modes_of_the_reduced_basis_are_the_exact_contact_modes() {
         max_mu: f64::INFINITY,
         max_modes: 60,
     };
-    let reduced = ReducedModel::new(&mesh_nodes.0, &asm, &mesh_nodes.1, select).unwrap();
+    let reduced = ReducedModel::new(&mesh_nodes.0, &asm, &mesh_nodes.1, select, None).unwrap();
     let pinned = ConstrainedSystem::new(&reduced, &[0]).unwrap();
     let exact =
         crate::modes::ModeSet::new(crate::modes::Boundary::ClampedPinned { contact: eps }, 10)
@@ -461,8 +461,81 @@ fn varying_modulus_changes_the_quasi_static_rate_as_the_beam_equation_says() {
     let sim = simulate(&exp).unwrap();
     let n = sim.time.len() - 1;
     let expected = w.torque_per_d2u() * d2u * v * sim.time[n];
-    assert!((sim.torque[n] / expected - 1.0).abs() < 1e-3, "{} vs {expected}", sim.torque[n]);
+    assert!(
+        (sim.torque[n] / expected - 1.0).abs() < 1e-3,
+        "{} vs {expected}",
+        sim.torque[n]
+    );
     // And it differs from the uniform whisker's rate by much more than that.
     let uniform = statics::torque_rate_fixed(&w, eps).unwrap() * v * sim.time[n];
     assert!((sim.torque[n] / uniform - 1.0).abs() > 0.05);
+}
+
+/// The elastic follicle, against three limits: a very stiff one is the clamp; a very soft one turns
+/// the whisker as a rigid rod on a torsional spring, f = √(k_f/I_base)/2π; and quasi-statically the
+/// follicle's compliance adds in series with the whisker's, M/y = 1/(1/r + d/k_f) with r Table 2's
+/// fixed rate (the moment balance M = F·d holds at the base).
+#[test]
+fn elastic_follicle_limits() {
+    let w = Whisker::artificial();
+    let eps = 0.44;
+    let d = w.distance_from_contact(eps);
+    let ei_l = w.bending_stiffness_base() / w.length();
+    let push = |follicle: Option<Follicle>, release: bool| {
+        let mut e = experiment(
+            w,
+            BaseMotion::Fixed { angle: 0.0 },
+            vec![indenter(d, 1e-4, release)],
+            0.2,
+            1000.0,
+        );
+        e.model.follicle = follicle;
+        simulate(&e).unwrap()
+    };
+    let clamped = push(None, false);
+    let stiff = push(
+        Some(Follicle {
+            stiffness: 1e7 * ei_l,
+            damping: 0.0,
+        }),
+        false,
+    );
+    let n = clamped.time.len() - 1;
+    assert!((stiff.torque[n] / clamped.torque[n] - 1.0).abs() < 1e-4);
+    // Series compliance.
+    let kf = 0.5 * ei_l;
+    let soft = push(
+        Some(Follicle {
+            stiffness: kf,
+            damping: 0.0,
+        }),
+        false,
+    );
+    let r = statics::torque_rate_fixed(&w, eps).unwrap();
+    let y = 1e-4 * soft.time[n];
+    let expected = y / (1.0 / r + d / kf);
+    assert!(
+        (soft.torque[n] / expected - 1.0).abs() < 1e-3,
+        "{} vs {expected}",
+        soft.torque[n]
+    );
+    assert!((soft.force[0][n] * d / soft.torque[n] - 1.0).abs() < 1e-3);
+    // A soft follicle: the lowest free mode is the rigid rod on the spring.
+    let kf = 1e-4 * ei_l;
+    let mesh = Mesh::graded(w.s_tip(), 100).unwrap();
+    let asm = Assembly::new(&mesh, &Modulus::Uniform).unwrap();
+    let select = ModeSelection {
+        max_mu: f64::INFINITY,
+        max_modes: 20,
+    };
+    let scale = w.length() / w.bending_stiffness_base();
+    let units = system::FollicleUnits {
+        stiffness: kf * scale,
+        damping: 0.0,
+    };
+    let reduced = ReducedModel::new(&mesh, &asm, &[], select, Some(units)).unwrap();
+    let free = ConstrainedSystem::new(&reduced, &[]).unwrap();
+    let f0 = w.frequency_hz(free.mu[0]);
+    let rod = (kf / w.rotational_inertia_base()).sqrt() / (2.0 * std::f64::consts::PI);
+    assert!((f0 / rod - 1.0).abs() < 1e-3, "{f0} vs {rod}");
 }
