@@ -1028,7 +1028,7 @@ fn build_set(
         .zip(&sys.vectors)
         .map(|(mu, v)| zeta + reduced.follicle_damping * v[0] * v[0] / (2.0 * k * mu))
         .collect();
-    if let Some(z) = zetas.iter().find(|z| !(**z < 1.0)) {
+    if let Some(z) = zetas.iter().find(|z| z.is_nan() || **z >= 1.0) {
         return Err(Error::invalid(
             "follicle damping",
             format!("a modal damping ratio of {z}"),

@@ -300,7 +300,7 @@ impl Object {
             Some(stop) => {
                 check_finite("object stop", stop)?;
                 let travel = (stop - y0) / self.velocity;
-                if !(travel > 0.0) {
+                if travel.is_nan() || travel <= 0.0 {
                     return Err(Error::invalid(
                         "object stop",
                         stop,
