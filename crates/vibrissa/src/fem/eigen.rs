@@ -105,6 +105,17 @@ pub fn restricted_eigen(
     free: &[usize],
     count: usize,
 ) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
+    restricted_eigen_below(full, free, count, f64::INFINITY)
+}
+
+/// [`restricted_eigen`] keeping only the eigenpairs with μ ≤ `max_mu` (at least the first): the
+/// eigenvectors beyond are never formed.
+pub fn restricted_eigen_below(
+    full: &Assembly,
+    free: &[usize],
+    count: usize,
+    max_mu: f64,
+) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
     let nf = free.len();
     let n_dofs = full.stiffness.nrows();
     if count == 0 || count > nf {
@@ -144,6 +155,9 @@ pub fn restricted_eigen(
     let mut vectors = Vec::with_capacity(count);
     for c in (nf - count..nf).rev() {
         let t = theta[c];
+        if !mu.is_empty() && (1.0 / t).sqrt() > max_mu {
+            break;
+        }
         if !(t > 0.0 && t.is_finite()) {
             return Err(Error::Numerical {
                 context: "fem::eigenmodes",

@@ -7,7 +7,7 @@
 
 use crate::error::{Error, Result};
 use crate::fem::assembly::Assembly;
-use crate::fem::eigen::restricted_eigen;
+use crate::fem::eigen::{restricted_eigen, restricted_eigen_below};
 use crate::fem::mesh::{Mesh, NODE_DOFS};
 use faer::{Mat, Side as FaerSide};
 
@@ -171,12 +171,8 @@ impl ReducedModel {
             .filter(|&d| d != base_value && d != base_slope)
             .collect();
         let want = select.max_modes.clamp(1, free.len());
-        let (mu_all, vec_all) = restricted_eigen(asm, &free, want)?;
-        let kept = mu_all
-            .iter()
-            .take_while(|&&mu| mu <= select.max_mu)
-            .count()
-            .max(1);
+        let (mu_all, vec_all) = restricted_eigen_below(asm, &free, want, select.max_mu)?;
+        let kept = mu_all.len();
         let mut basis = psi.clone();
         for v in vec_all.into_iter().take(kept) {
             let mut w = v.clone();
