@@ -4,28 +4,20 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use vibrissa::Whisker;
-use vibrissa::simulate::{BaseMotion, Experiment, Model, Object, simulate};
+use vibrissa::simulate::{Experiment, experiments, simulate};
 use vibrissa::whisking::Whisking;
 
 /// approach-H2 of examples/, over 1 s: free whisking, then an approaching wedge and repeated contacts.
 fn approach(duration: f64) -> Experiment {
     let wk = Whisking::paper();
-    let d = 0.026;
-    Experiment {
-        whisker: Whisker::rat_c1(),
-        base: BaseMotion::Whisking(wk),
-        objects: vec![Object {
-            velocity: d * 3f64.to_radians() / 0.18,
-            stop: Some(-d * 5f64.to_radians()),
-            ..Object::fixed_at_angle(d, 13f64.to_radians())
-        }],
+    experiments::approach(
+        Whisker::rat_c1(),
+        wk,
+        experiments::APPROACH_DISTANCES[1],
+        (1.3 * wk.amplitude, 0.18, 0.5 * wk.amplitude),
         duration,
-        rate: 50_000.0,
-        model: Model::default(),
-        snapshots: Vec::new(),
-        profile_points: 0,
-        energy: false,
-    }
+        50_000.0,
+    )
 }
 
 fn bench(c: &mut Criterion) {

@@ -46,6 +46,7 @@
 //! **Geometry.** Small deflections, as in the paper: each object acts at the fixed coordinate
 //! s_c = 1 − d/L, and lateral positions are measured along U.
 
+pub mod experiments;
 pub mod program;
 pub mod system;
 

@@ -1,0 +1,93 @@
+//! The paper's experiments as simulator inputs (§2.1, Fig. 1C, Fig. 8A), shared by `examples/`, the
+//! benchmarks and the reproduction of Fig. 8.
+
+use crate::simulate::{BaseMotion, Event, EventKind, Experiment, Model, Object};
+use crate::whisker::Whisker;
+use crate::whisking::Whisking;
+
+/// The whisking approach of Fig. 8A: `whisking` (the paper's 15 Hz, 10°) while the wedge, at
+/// horizontal distance `h` (m), comes from where the rigid whisker would meet it at `from` (rad) at a
+/// constant speed that brings it to the edge of the swept region (φ₀) at `arrival` (s), and stops
+/// where it is met at `to` (rad). The paper's runs: `h` = H1, H2, H3 = 2.07, 2.60, 3.17 cm;
+/// `examples/approach-H*.toml` use from = 1.3φ₀, arrival = 0.18 s, to = φ₀/2.
+pub fn approach(
+    whisker: Whisker,
+    whisking: Whisking,
+    h: f64,
+    (from, arrival, to): (f64, f64, f64),
+    duration: f64,
+    rate: f64,
+) -> Experiment {
+    let speed = h * (from - whisking.amplitude) / arrival;
+    Experiment {
+        whisker,
+        base: BaseMotion::Whisking(whisking),
+        objects: vec![Object {
+            velocity: speed,
+            stop: Some(-h * to),
+            ..Object::fixed_at_angle(h, from)
+        }],
+        duration,
+        rate,
+        model: Model::default(),
+        snapshots: Vec::new(),
+        profile_points: 0,
+        energy: false,
+    }
+}
+
+/// The paper's horizontal distances of the whisking experiment (Fig. 8A), m.
+pub const APPROACH_DISTANCES: [f64; 3] = [0.0207, 0.0260, 0.0317];
+
+/// The contacts as the paper counts them: the onsets that follow at least `free_time` (s) without
+/// contact with that object (the bounces of one impact, which a plastic point contact produces, are
+/// one contact). Returns the events of those onsets.
+pub fn contact_onsets(events: &[Event], object: usize, free_time: f64) -> Vec<Event> {
+    let mut out = Vec::new();
+    let mut last_detach = f64::NEG_INFINITY;
+    for e in events.iter().filter(|e| e.object == object) {
+        match e.kind {
+            EventKind::Contact => {
+                if e.time - last_detach >= free_time {
+                    out.push(*e);
+                }
+            }
+            EventKind::Detach => last_detach = e.time,
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simulate::simulate;
+
+    /// The wedge arrives at the swept region at `arrival`; the first contact happens near then (the
+    /// inertial deflection of the protracting whisker reaches a little beyond the rigid sweep), and the
+    /// contacts then repeat once per whisking cycle.
+    #[test]
+    fn the_approach_makes_one_contact_per_cycle_once_the_wedge_is_in_reach() {
+        let wk = Whisking::paper();
+        let e = approach(
+            Whisker::rat_c1(),
+            wk,
+            APPROACH_DISTANCES[1],
+            (1.3 * wk.amplitude, 0.18, 0.5 * wk.amplitude),
+            0.6,
+            10_000.0,
+        );
+        let sim = simulate(&e).unwrap();
+        let onsets = contact_onsets(&sim.events, 0, 0.25 / wk.frequency);
+        assert!(onsets.len() >= 5 && onsets.len() <= 8, "{}", onsets.len());
+        assert!(
+            onsets[0].time > 0.1 && onsets[0].time < 0.2,
+            "{}",
+            onsets[0].time
+        );
+        for w in onsets.windows(2) {
+            let cycles = (w[1].time - w[0].time) * wk.frequency;
+            assert!((cycles - 1.0).abs() < 0.2, "{cycles}");
+        }
+    }
+}
