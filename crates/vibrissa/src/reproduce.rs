@@ -12,6 +12,8 @@
 //! ```
 
 use crate::error::{Error, Result};
+
+pub mod fig8;
 use crate::fit::{LinearFit, WaveSpeed, delay_statistics, fit_delta_mdot_vs_velocity, wave_speed};
 use crate::modes::{Boundary, ModeSet};
 use crate::shock::{Shock, ShockKind};
