@@ -233,7 +233,7 @@ pub struct Simulation {
 }
 
 /// A constraint set with its time constants.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 struct SetData {
     sys: ConstrainedSystem,
     mask: u64,
@@ -272,18 +272,62 @@ struct Observation {
     gap: Vec<f64>,
 }
 
+/// The part of a run that depends only on the whisker, the model, the output rate and the objects'
+/// distances: the mesh, the reduced basis (the costly dense eigen solve) and the free set. Build it
+/// once with [`prepare`] and run many experiments that differ in their motions with
+/// [`simulate_prepared`] (the detection maps' `--engine fem` does, one per contact ε).
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    key: PreparedKey,
+    mesh: Mesh,
+    reduced: ReducedModel,
+    nodes: Vec<usize>,
+    contact: Vec<f64>,
+    /// The event-check step: the output step divided by `substeps`.
+    dt: f64,
+    substeps: usize,
+    free_set: SetData,
+}
+
+/// What a [`Prepared`] model was built for.
+#[derive(Debug, Clone, PartialEq)]
+struct PreparedKey {
+    whisker: Whisker,
+    elements: usize,
+    max_frequency: Option<f64>,
+    max_modes: usize,
+    event_step: Option<f64>,
+    follicle: Option<Follicle>,
+    rate: f64,
+    distances: Vec<f64>,
+}
+
+impl PreparedKey {
+    fn of(exp: &Experiment) -> Self {
+        PreparedKey {
+            whisker: exp.whisker,
+            elements: exp.model.elements,
+            max_frequency: exp.model.max_frequency,
+            max_modes: exp.model.max_modes,
+            event_step: exp.model.event_step,
+            follicle: exp.model.follicle,
+            rate: exp.rate,
+            distances: exp.objects.iter().map(|o| o.distance).collect(),
+        }
+    }
+}
+
 struct Runner<'a> {
     exp: &'a Experiment,
     whisker: &'a Whisker,
     k2: f64,
     zeta: f64,
-    /// The event-check step: the output step divided by `substeps`.
     dt: f64,
     substeps: usize,
-    mesh: Mesh,
-    reduced: ReducedModel,
-    nodes: Vec<usize>,
-    contact: Vec<f64>,
+    mesh: &'a Mesh,
+    reduced: &'a ReducedModel,
+    nodes: &'a [usize],
+    contact: &'a [f64],
     base_pieces: Vec<program::Piece>,
     object_pieces: Vec<Vec<program::Piece>>,
     cache: BTreeMap<u64, Rc<SetData>>,
@@ -298,8 +342,106 @@ struct Runner<'a> {
 
 /// Runs an experiment.
 pub fn simulate(exp: &Experiment) -> Result<Simulation> {
-    let mut runner = Runner::new(exp)?;
+    simulate_prepared(&prepare(exp)?, exp)
+}
+
+/// Runs an experiment on a model prepared by [`prepare`] for the same whisker, model options
+/// (the modulus profile is not compared), output rate and object distances; an error otherwise.
+pub fn simulate_prepared(prepared: &Prepared, exp: &Experiment) -> Result<Simulation> {
+    if prepared.key != PreparedKey::of(exp) {
+        return Err(Error::invalid(
+            "experiment",
+            "another whisker, model, rate or object distances",
+            "those the model was prepared for",
+        ));
+    }
+    let mut runner = Runner::new(prepared, exp)?;
     runner.run()
+}
+
+/// Builds the model of an experiment (see [`Prepared`]): validates the whisker, model, rate and
+/// objects, meshes, assembles, solves the clamped–free eigenproblem and builds the reduced basis.
+pub fn prepare(exp: &Experiment) -> Result<Prepared> {
+    let w = &exp.whisker;
+    check_positive("rate", exp.rate, "Hz")?;
+    if exp.objects.len() > MAX_OBJECTS {
+        return Err(Error::invalid(
+            "objects",
+            exp.objects.len(),
+            format!("at most {MAX_OBJECTS}"),
+        ));
+    }
+    let max_frequency = exp.model.max_frequency.unwrap_or(0.5 * exp.rate);
+    check_positive("max_frequency", max_frequency, "Hz")?;
+    if exp.model.max_modes == 0 {
+        return Err(Error::invalid("max_modes", 0, "at least 1"));
+    }
+    // Objects anywhere on the real whisker, the tip included (an object at the tip of a whisker
+    // truncated at ε is the paper's contact model of Eq. 5–6, which drops the part beyond ε).
+    let real = w.real_length();
+    let contact = exp
+        .objects
+        .iter()
+        .enumerate()
+        .map(|(i, o)| {
+            if o.distance.is_finite() && o.distance > 0.0 && o.distance <= real {
+                Ok((1.0 - o.distance / w.length()).max(w.s_tip()))
+            } else {
+                Err(Error::invalid(
+                    format!("object {} distance", i + 1),
+                    o.distance,
+                    format!("in (0, {real}] m (the whisker's real length)"),
+                ))
+            }
+        })
+        .collect::<Result<Vec<f64>>>()?;
+    let (mesh, nodes) = mesh_with_objects(w.s_tip(), exp.model.elements, &contact)?;
+    let asm = Assembly::new(&mesh, &exp.model.modulus)?;
+    let k = w.k();
+    let select = ModeSelection {
+        max_mu: 2.0 * std::f64::consts::PI * max_frequency * k,
+        max_modes: exp.model.max_modes,
+    };
+    let follicle = match exp.model.follicle {
+        None => None,
+        Some(f) => {
+            check_positive("follicle stiffness", f.stiffness, "N·m/rad")?;
+            if !(f.damping.is_finite() && f.damping >= 0.0) {
+                return Err(Error::invalid(
+                    "follicle damping",
+                    f.damping,
+                    "finite and ≥ 0 N·m·s/rad",
+                ));
+            }
+            let scale = w.length() / w.bending_stiffness_base();
+            Some(system::FollicleUnits {
+                stiffness: f.stiffness * scale,
+                damping: f.damping * scale,
+            })
+        }
+    };
+    let reduced = ReducedModel::new(&mesh, &asm, &nodes, select, follicle)?;
+    // Events are looked for at four checks per period of the highest mode of the basis (at least
+    // one per output sample, see `Model::event_step`), so that contacts and bounces shorter than
+    // the output step are seen.
+    let f_high = reduced.highest_mu / (2.0 * std::f64::consts::PI * k);
+    let check = match exp.model.event_step {
+        Some(h) => check_positive("event_step", h, "s")?,
+        None => 0.25 / f_high,
+    };
+    let substeps = ((1.0 / (exp.rate * check)).ceil().max(1.0) as usize).min(1024);
+    let dt = 1.0 / (exp.rate * substeps as f64);
+    let free_set = build_set(&reduced, exp.objects.len(), (k, w.damping_ratio(), dt), 0)?;
+    Ok(Prepared {
+        key: PreparedKey::of(exp),
+        mesh,
+        reduced,
+        nodes,
+        contact,
+        dt,
+        substeps,
+        free_set,
+    })
 }
 
 fn check_positive(name: &str, v: f64, unit: &str) -> Result<f64> {
@@ -311,10 +453,9 @@ fn check_positive(name: &str, v: f64, unit: &str) -> Result<f64> {
 }
 
 impl<'a> Runner<'a> {
-    fn new(exp: &'a Experiment) -> Result<Self> {
+    fn new(prep: &'a Prepared, exp: &'a Experiment) -> Result<Self> {
         let w = &exp.whisker;
         check_positive("duration", exp.duration, "s")?;
-        check_positive("rate", exp.rate, "Hz")?;
         let samples = (exp.duration * exp.rate).round();
         if !(samples >= 1.0 && samples < MAX_SAMPLES as f64) {
             return Err(Error::invalid(
@@ -322,18 +463,6 @@ impl<'a> Runner<'a> {
                 samples,
                 format!("in [1, {MAX_SAMPLES}) samples"),
             ));
-        }
-        if exp.objects.len() > MAX_OBJECTS {
-            return Err(Error::invalid(
-                "objects",
-                exp.objects.len(),
-                format!("at most {MAX_OBJECTS}"),
-            ));
-        }
-        let max_frequency = exp.model.max_frequency.unwrap_or(0.5 * exp.rate);
-        check_positive("max_frequency", max_frequency, "Hz")?;
-        if exp.model.max_modes == 0 {
-            return Err(Error::invalid("max_modes", 0, "at least 1"));
         }
         if exp.profile_points < 2 && !exp.snapshots.is_empty() {
             return Err(Error::invalid(
@@ -351,27 +480,6 @@ impl<'a> Runner<'a> {
                 ));
             }
         }
-        // Objects anywhere on the real whisker, the tip included (an object at the tip of a whisker
-        // truncated at ε is the paper's contact model of Eq. 5–6, which drops the part beyond ε).
-        let real = w.real_length();
-        let contact = exp
-            .objects
-            .iter()
-            .enumerate()
-            .map(|(i, o)| {
-                if o.distance.is_finite() && o.distance > 0.0 && o.distance <= real {
-                    Ok((1.0 - o.distance / w.length()).max(w.s_tip()))
-                } else {
-                    Err(Error::invalid(
-                        format!("object {} distance", i + 1),
-                        o.distance,
-                        format!("in (0, {real}] m (the whisker's real length)"),
-                    ))
-                }
-            })
-            .collect::<Result<Vec<f64>>>()?;
-        let (mesh, nodes) = mesh_with_objects(w.s_tip(), exp.model.elements, &contact)?;
-        let asm = Assembly::new(&mesh, &exp.model.modulus)?;
         let l = w.length();
         let base_pieces: Vec<_> = exp.base.pieces()?.iter().map(|p| p.scaled(l)).collect();
         let object_pieces = exp
@@ -394,52 +502,19 @@ impl<'a> Runner<'a> {
             })
             .collect::<Result<Vec<_>>>()?;
         let k = w.k();
-        let select = ModeSelection {
-            max_mu: 2.0 * std::f64::consts::PI * max_frequency * k,
-            max_modes: exp.model.max_modes,
-        };
         let n_obj = exp.objects.len();
-        let follicle = match exp.model.follicle {
-            None => None,
-            Some(f) => {
-                check_positive("follicle stiffness", f.stiffness, "N·m/rad")?;
-                if !(f.damping.is_finite() && f.damping >= 0.0) {
-                    return Err(Error::invalid(
-                        "follicle damping",
-                        f.damping,
-                        "finite and ≥ 0 N·m·s/rad",
-                    ));
-                }
-                let scale = w.length() / w.bending_stiffness_base();
-                Some(system::FollicleUnits {
-                    stiffness: f.stiffness * scale,
-                    damping: f.damping * scale,
-                })
-            }
-        };
-        let reduced = ReducedModel::new(&mesh, &asm, &nodes, select, follicle)?;
-        // Events are looked for at four checks per period of the highest mode of the basis (at least
-        // one per output sample, see `Model::event_step`), so that contacts and bounces shorter than
-        // the output step are seen.
-        let f_high = reduced.highest_mu / (2.0 * std::f64::consts::PI * k);
-        let check = match exp.model.event_step {
-            Some(h) => check_positive("event_step", h, "s")?,
-            None => 0.25 / f_high,
-        };
-        let substeps = ((1.0 / (exp.rate * check)).ceil().max(1.0) as usize).min(1024);
-        let dt = 1.0 / (exp.rate * substeps as f64);
-        let free_set = Rc::new(build_set(&reduced, n_obj, (k, w.damping_ratio(), dt), 0)?);
+        let free_set = Rc::new(prep.free_set.clone());
         let mut runner = Runner {
             exp,
             whisker: w,
             k2: k * k,
             zeta: w.damping_ratio(),
-            dt,
-            substeps,
-            mesh,
-            reduced,
-            nodes,
-            contact,
+            dt: prep.dt,
+            substeps: prep.substeps,
+            mesh: &prep.mesh,
+            reduced: &prep.reduced,
+            nodes: &prep.nodes,
+            contact: &prep.contact,
             base_pieces,
             object_pieces,
             cache: BTreeMap::new(),

@@ -539,3 +539,29 @@ fn elastic_follicle_limits() {
     let rod = (kf / w.rotational_inertia_base()).sqrt() / (2.0 * std::f64::consts::PI);
     assert!((f0 / rod - 1.0).abs() < 1e-3, "{f0} vs {rod}");
 }
+
+/// A prepared model runs other motions of the same whisker and objects exactly as a fresh run, and
+/// refuses an experiment it was not prepared for.
+#[test]
+fn a_prepared_model_is_reused_and_checked() {
+    let w = Whisker::rat_c1();
+    let wk = Whisking::paper();
+    let make = |angle: f64| {
+        experiment(
+            w,
+            BaseMotion::Whisking(wk),
+            vec![Object::fixed_at_angle(0.02, angle)],
+            0.05,
+            10_000.0,
+        )
+    };
+    let prep = prepare(&make(0.05)).unwrap();
+    let other = make(0.08);
+    let a = simulate_prepared(&prep, &other).unwrap();
+    let b = simulate(&other).unwrap();
+    assert_eq!(a.torque, b.torque);
+    assert_eq!(a.events.len(), b.events.len());
+    let mut far = make(0.05);
+    far.objects[0].distance = 0.03;
+    assert!(simulate_prepared(&prep, &far).is_err());
+}
