@@ -43,6 +43,8 @@
 //! - **Parallelism**: cells are grouped by ε and the groups run on rayon's pool; results come back
 //!   in the order the cells were given, so the output is the same with any number of threads.
 
+pub mod fem;
+
 use crate::contact::{EventKind, Placement, Start, WhiskingContact};
 use crate::detect::{Contact, Crossing, NoiseMeasure, TimeWindow, detection_time, noise_level};
 use crate::error::{Error, Result};

@@ -39,23 +39,44 @@ pub fn approach(
 /// The paper's horizontal distances of the whisking experiment (Fig. 8A), m.
 pub const APPROACH_DISTANCES: [f64; 3] = [0.0207, 0.0260, 0.0317];
 
-/// The contacts as the paper counts them: the onsets that follow at least `free_time` (s) without
-/// contact with that object (the bounces of one impact, which a plastic point contact produces, are
-/// one contact). Returns the events of those onsets.
-pub fn contact_onsets(events: &[Event], object: usize, free_time: f64) -> Vec<Event> {
-    let mut out = Vec::new();
+/// The contacts as the paper counts them: an onset that follows at least `free_time` (s) without
+/// contact with that object starts a contact, and the bounces that follow it (contacts after shorter
+/// free intervals — a plastic point contact bounces after an impact) belong to it. Returns each
+/// contact's first onset event and its end (the last detachment before the next contact; `None` if
+/// it lasts to the end of the run).
+pub fn contact_intervals(
+    events: &[Event],
+    object: usize,
+    free_time: f64,
+) -> Vec<(Event, Option<f64>)> {
+    let mut out: Vec<(Event, Option<f64>)> = Vec::new();
     let mut last_detach = f64::NEG_INFINITY;
     for e in events.iter().filter(|e| e.object == object) {
         match e.kind {
             EventKind::Contact => {
-                if e.time - last_detach >= free_time {
-                    out.push(*e);
+                if e.time - last_detach >= free_time || out.is_empty() {
+                    out.push((*e, None));
+                } else if let Some(last) = out.last_mut() {
+                    last.1 = None;
                 }
             }
-            EventKind::Detach => last_detach = e.time,
+            EventKind::Detach => {
+                last_detach = e.time;
+                if let Some(last) = out.last_mut() {
+                    last.1 = Some(e.time);
+                }
+            }
         }
     }
     out
+}
+
+/// The onsets of [`contact_intervals`].
+pub fn contact_onsets(events: &[Event], object: usize, free_time: f64) -> Vec<Event> {
+    contact_intervals(events, object, free_time)
+        .into_iter()
+        .map(|(e, _)| e)
+        .collect()
 }
 
 #[cfg(test)]

@@ -1,0 +1,362 @@
+//! Detection-time maps from the time-domain simulator (`vibrissa map --engine fem`): the same cells,
+//! thresholds and detectors as [`crate::map::DetectionMap`], with the base torque of the finite-element
+//! whisker ([`crate::simulate`]) instead of the modal whisking-with-contact engine. What differs from
+//! the modal engine, by construction:
+//! - the part of the whisker beyond the contact stays in the model, and contacts are unilateral and
+//!   plastic, so a whisker that runs into the object bounces; a contact is the paper's (the bounces
+//!   of one impact, within a quarter whisking cycle, are one contact, see
+//!   [`crate::simulate::experiments::contact_intervals`]), and detection is searched until it ends;
+//! - the object stands where the rigid whisker meets it at φ_c (the modal map puts it where the
+//!   steadily whisking whisker is then, so that its first contact is at φ_c exactly);
+//! - σ_w and σ_M̃ are those of the finite-element whisker's steady free whisking;
+//! - no sensor noise (`noise_rms` must be 0).
+//!
+//! The model (mesh, reduced basis) is built once per contact ε and reused for every phase
+//! ([`crate::simulate::prepare`]); cells are computed in parallel (rayon), deterministically.
+
+use crate::detect::{Contact, Crossing, NoiseMeasure, TimeWindow, detection_time, noise_level};
+use crate::error::{Error, Result};
+use crate::map::{Cell, CellResult, MapConfig, SIGMA_CYCLES, warm_up_cycles};
+use crate::signal::{Sos, butter, sosfilt};
+use crate::simulate::experiments::contact_intervals;
+use crate::simulate::{
+    BaseMotion, Experiment, Model, Object, Prepared, prepare, simulate, simulate_prepared,
+};
+use crate::whisker::Whisker;
+use crate::whisking::Whisking;
+use rayon::prelude::*;
+use std::f64::consts::PI;
+
+/// A detection map on the finite-element simulator.
+#[derive(Debug, Clone)]
+pub struct FemDetectionMap {
+    whisker: Whisker,
+    config: MapConfig,
+    elements: usize,
+    sos: Sos,
+    n_warm: usize,
+    /// The steady free torque a·sin(Ωt + ψ) + b·cos(Ωt + ψ) of the finite-element whisker.
+    steady: (f64, f64),
+    sigma_w: f64,
+    sigma_filtered: f64,
+}
+
+impl FemDetectionMap {
+    /// Validates the settings (as [`crate::map::DetectionMap::new`]; noise must be 0), and computes
+    /// the steady free whisking of the finite-element whisker with `elements` elements and the
+    /// thresholds σ_w, σ_M̃ from it.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for bad settings or sensor noise; the simulator's errors.
+    pub fn new(whisker: &Whisker, config: MapConfig, elements: usize) -> Result<Self> {
+        let c = &config;
+        c.whisking.validate()?;
+        if !(c.rate.is_finite() && c.rate > 2.0 * c.whisking.frequency) {
+            return Err(Error::invalid(
+                "rate",
+                c.rate,
+                "finite and at least twice the whisking frequency",
+            ));
+        }
+        if c.filter.zero_phase {
+            return Err(Error::invalid(
+                "filter",
+                "zero-phase",
+                "causal (a detector cannot look ahead)",
+            ));
+        }
+        if !(c.factor.is_finite() && c.factor > 0.0) {
+            return Err(Error::invalid("threshold", c.factor, "finite and > 0"));
+        }
+        if let Some(w) = c.max_delay_s {
+            if !(w.is_finite() && w > 0.0) {
+                return Err(Error::invalid("window", w, "finite and > 0 s"));
+            }
+        }
+        if c.noise_rms != 0.0 {
+            return Err(Error::invalid(
+                "noise",
+                c.noise_rms,
+                "0 with the fem engine (sensor noise is only modelled by the modal engine)",
+            ));
+        }
+        let sos = butter(c.filter.order, c.filter.band, c.rate)?;
+        let w = c.whisking;
+        // One whisking period of steady free whisking; the torque is then exactly a sinusoid at Ω,
+        // fitted by least squares on the samples (sin and cos of Ωt + ψ).
+        let free = simulate(&Experiment {
+            whisker: *whisker,
+            base: BaseMotion::Whisking(w),
+            objects: Vec::new(),
+            duration: 1.0 / w.frequency,
+            rate: c.rate,
+            model: Model {
+                elements,
+                ..Model::default()
+            },
+            snapshots: Vec::new(),
+            profile_points: 0,
+            energy: false,
+        })?;
+        let (mut ss, mut sc, mut cc, mut ys, mut yc) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for (t, m) in free.time.iter().zip(&free.torque) {
+            let (s, co) = (w.omega() * t + w.phase).sin_cos();
+            ss += s * s;
+            sc += s * co;
+            cc += co * co;
+            ys += m * s;
+            yc += m * co;
+        }
+        let det = ss * cc - sc * sc;
+        let steady = ((ys * cc - yc * sc) / det, (yc * ss - ys * sc) / det);
+        let n_warm = warm_up_cycles(&w, &c.filter);
+        let mut map = FemDetectionMap {
+            whisker: *whisker,
+            config,
+            elements,
+            sos,
+            n_warm,
+            steady,
+            sigma_w: 0.0,
+            sigma_filtered: 0.0,
+        };
+        let period = 1.0 / w.frequency;
+        let total = (n_warm + SIGMA_CYCLES) as f64 * period;
+        let n = (total * c.rate).ceil() as usize + 2;
+        let torque: Vec<f64> = (0..n)
+            .map(|i| map.steady_torque(&w, i as f64 / c.rate))
+            .collect();
+        let filtered = sosfilt(&map.sos, &torque);
+        let window = TimeWindow::new(n_warm as f64 * period, total + 0.5 / c.rate);
+        let sigma =
+            |x: &[f64]| noise_level(x, c.rate, 0.0, window, w.frequency, NoiseMeasure::StdDev);
+        map.sigma_w = sigma(&torque)?;
+        map.sigma_filtered = sigma(&filtered)?;
+        Ok(map)
+    }
+
+    /// σ_w of the finite-element whisker (N·m).
+    pub fn sigma_w(&self) -> f64 {
+        self.sigma_w
+    }
+    /// σ_M̃ of the finite-element whisker (N·m).
+    pub fn sigma_filtered(&self) -> f64 {
+        self.sigma_filtered
+    }
+
+    /// The steady free torque under the whisking program `w` (same Ω as the map's, any phase).
+    fn steady_torque(&self, w: &Whisking, t: f64) -> f64 {
+        let (s, c) = (w.omega() * t + w.phase).sin_cos();
+        self.steady.0 * s + self.steady.1 * c
+    }
+
+    /// The experiment of a cell: the whisking phase shifted so that t = 0 is the end of a retraction
+    /// (φ = −φ₀), and the object where the rigid whisker meets it at φ_c = Rφ₀, held until the run's
+    /// end (the end of the contact for the rigid whisker, or the window).
+    fn experiment(&self, cell: Cell) -> Result<Experiment> {
+        let c = &self.config;
+        let w = Whisking {
+            phase: -0.5 * PI,
+            ..c.whisking
+        };
+        let d = self
+            .whisker
+            .distance_from_contact(self.whisker.check_contact(cell.contact)?);
+        if !(cell.phase.is_finite() && cell.phase > -1.0 && cell.phase < 1.0) {
+            return Err(Error::invalid("phase", cell.phase, "in (−1, 1)"));
+        }
+        let theta = cell.phase.asin();
+        let t_c = (theta + 0.5 * PI) / w.omega();
+        let contact_len = (PI - 2.0 * theta) / w.omega();
+        let span = match c.max_delay_s {
+            Some(win) => contact_len.min(win),
+            None => contact_len,
+        };
+        Ok(Experiment {
+            whisker: self.whisker,
+            base: BaseMotion::Whisking(w),
+            objects: vec![Object::fixed_at_angle(d, cell.phase * w.amplitude)],
+            duration: t_c + span + 0.25 / w.frequency,
+            rate: c.rate,
+            model: Model {
+                elements: self.elements,
+                ..Model::default()
+            },
+            snapshots: Vec::new(),
+            profile_points: 0,
+            energy: false,
+        })
+    }
+
+    fn cell_with(&self, prep: &Prepared, cell: Cell) -> Result<CellResult> {
+        let c = &self.config;
+        let fs = c.rate;
+        let exp = self.experiment(cell)?;
+        let w = match exp.base {
+            BaseMotion::Whisking(w) => w,
+            _ => unreachable!("the cell's base motion is whisking"),
+        };
+        let sim = simulate_prepared(prep, &exp)?;
+        let Some((first, end)) = contact_intervals(&sim.events, 0, 0.25 / w.frequency)
+            .into_iter()
+            .next()
+        else {
+            return Err(Error::Numerical {
+                context: "map --engine fem",
+                detail: format!("no contact at ε = {}, R = {}", cell.contact, cell.phase),
+            });
+        };
+        let n_pre = (self.n_warm as f64 * fs / w.frequency).ceil() as usize;
+        let mut trace: Vec<f64> = (0..n_pre)
+            .map(|j| self.steady_torque(&w, -((n_pre - j) as f64) / fs))
+            .collect();
+        trace.extend_from_slice(&sim.torque);
+        let filtered = sosfilt(&self.sos, &trace);
+        let t0 = -(n_pre as f64) / fs;
+        let contact = Contact {
+            onset_s: first.time,
+            end_s: end,
+        };
+        let tau = |x: &[f64], level: f64| {
+            detection_time(x, fs, t0, contact, level, Crossing::Signed, c.max_delay_s)
+        };
+        Ok(CellResult {
+            cell,
+            tau_total_s: tau(&trace, c.factor * self.sigma_w)?,
+            tau_filtered_s: tau(&filtered, c.factor * self.sigma_filtered)?,
+        })
+    }
+
+    /// Every cell, in parallel over the contacts (one model per contact), in the order given;
+    /// `on_done` is called as each cell finishes.
+    ///
+    /// # Errors
+    /// Bad cells (checked before any work) and the simulator's errors.
+    pub fn compute(
+        &self,
+        cells: &[Cell],
+        on_done: &(dyn Fn(&CellResult) + Sync),
+    ) -> Result<Vec<CellResult>> {
+        for c in cells {
+            self.experiment(*c)?;
+        }
+        let mut groups: Vec<(u64, Vec<usize>)> = Vec::new();
+        for (k, c) in cells.iter().enumerate() {
+            match groups.iter_mut().find(|g| g.0 == c.contact.to_bits()) {
+                Some(g) => g.1.push(k),
+                None => groups.push((c.contact.to_bits(), vec![k])),
+            }
+        }
+        let done: Vec<Vec<(usize, CellResult)>> = groups
+            .par_iter()
+            .map(|(_, members)| {
+                let prep = prepare(&self.experiment(cells[members[0]])?)?;
+                members
+                    .iter()
+                    .map(|&k| {
+                        let r = self.cell_with(&prep, cells[k])?;
+                        on_done(&r);
+                        Ok((k, r))
+                    })
+                    .collect::<Result<Vec<_>>>()
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let mut out: Vec<Option<CellResult>> = vec![None; cells.len()];
+        for (k, r) in done.into_iter().flatten() {
+            out[k] = Some(r);
+        }
+        out.into_iter()
+            .map(|r| {
+                r.ok_or(Error::Numerical {
+                    context: "map --engine fem",
+                    detail: "a cell was not computed".into(),
+                })
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::{DetectionMap, Grid};
+
+    /// The finite-element map on a coarse grid: its σ_w agrees with the modal engine's (both are the
+    /// steady free whisking of the same cone, 20 modes vs the basis below the Nyquist frequency);
+    /// the filtered detector detects at least as many cells as the total-torque detector (the paper's
+    /// result, §3.4); and the results do not depend on the number of threads.
+    #[test]
+    fn fem_map_agrees_with_the_paper_and_the_modal_thresholds() {
+        let w = Whisker::rat_c1();
+        let config = MapConfig {
+            rate: 10_000.0,
+            ..MapConfig::paper()
+        };
+        let fem = FemDetectionMap::new(&w, config, 30).unwrap();
+        let modal = DetectionMap::new(&w, config).unwrap();
+        assert!((fem.sigma_w() / modal.sigma_w() - 1.0).abs() < 1e-2);
+        assert!((fem.sigma_filtered() / modal.sigma_filtered() - 1.0).abs() < 5e-2);
+        let grid = Grid {
+            contacts: vec![0.3, 0.6],
+            phases: vec![-0.5, 0.0, 0.5, 0.9],
+        };
+        let cells = grid.cells();
+        let a = fem.compute(&cells, &|_| ()).unwrap();
+        let total = a.iter().filter(|r| r.tau_total_s.is_some()).count();
+        let filtered = a.iter().filter(|r| r.tau_filtered_s.is_some()).count();
+        assert!(filtered >= total, "{filtered} < {total}");
+        assert!(filtered > 0);
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap()
+            .install(|| fem.compute(&cells, &|_| ()).unwrap());
+        assert_eq!(a, one);
+    }
+}
+
+#[cfg(test)]
+mod measure {
+    use super::*;
+    use crate::map::{DetectionMap, Grid};
+
+    #[test]
+    #[ignore = "measurement: prints the fem and modal maps of a coarse grid side by side"]
+    fn print_fem_vs_modal() {
+        let w = Whisker::rat_c1();
+        let config = MapConfig::paper();
+        let fem = FemDetectionMap::new(&w, config, 100).unwrap();
+        let modal = DetectionMap::new(&w, config).unwrap();
+        println!(
+            "sigma_w fem {:e} modal {:e}",
+            fem.sigma_w(),
+            modal.sigma_w()
+        );
+        println!(
+            "sigma_f fem {:e} modal {:e}",
+            fem.sigma_filtered(),
+            modal.sigma_filtered()
+        );
+        let grid = Grid {
+            contacts: vec![0.2, 0.4, 0.6, 0.8],
+            phases: vec![-0.8, -0.4, 0.0, 0.4, 0.8],
+        };
+        let cells = grid.cells();
+        let t = std::time::Instant::now();
+        let a = fem.compute(&cells, &|_| ()).unwrap();
+        println!("fem {} cells in {:?}", cells.len(), t.elapsed());
+        let b = modal.compute(&cells, &|_| ()).unwrap();
+        let ms = |x: Option<f64>| x.map_or("  -  ".to_string(), |v| format!("{:5.2}", v * 1e3));
+        for (x, y) in a.iter().zip(&b) {
+            println!(
+                "eps {:.1} R {:+.1}: fem tau_M {} tau_M~ {} | modal tau_M {} tau_M~ {}",
+                x.cell.contact,
+                x.cell.phase,
+                ms(x.tau_total_s),
+                ms(x.tau_filtered_s),
+                ms(y.tau_total_s),
+                ms(y.tau_filtered_s)
+            );
+        }
+    }
+}
