@@ -535,7 +535,7 @@ impl<'a> Runner<'a> {
             return Ok(s.clone());
         }
         let data = Rc::new(build_set(
-            &self.reduced,
+            self.reduced,
             self.nodes.len(),
             (self.k2.sqrt(), self.zeta, self.dt),
             mask,
