@@ -19,6 +19,7 @@
 //! - [`fem`]: finite elements of the cone: eigenmodes of Eq. 5 and static solutions of Eq. 4 (§2.3).
 //! - [`signal`]: filters, spectra and derivatives of sampled signals (§3.3.2, §3.4).
 //! - [`track`]: whisker profiles, displacement, base curvature and torque from video frames (§2.2, §3.1).
+//! - [`render`]: synthetic high-speed video of a deflected whisker, as the paper's camera records it (§2.1.2, §2.2).
 //! - [`reproduce`]: the data of the model-side figures (Table 2, Fig. 4–7) and the paper's numbers beside ours.
 //!
 //! The library computes on values in memory: it never prints, reads files or exits.
@@ -41,6 +42,7 @@ pub mod map;
 pub mod modes;
 pub mod oscillator;
 pub mod quadrature;
+pub mod render;
 pub mod reproduce;
 pub mod shock;
 pub mod shock_metrics;
