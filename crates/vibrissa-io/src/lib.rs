@@ -19,4 +19,4 @@ pub mod whisker_toml;
 
 pub use atomic::{write_atomic, write_atomic_seekable, write_bytes_atomic};
 pub use error::IoError;
-pub use table::{NamedArray, Table, read_csv, write_npz, write_table};
+pub use table::{NamedArray, Table, npz_array, read_csv, read_npz, write_npz, write_table};

@@ -146,6 +146,70 @@ pub fn write_npz(path: &Path, arrays: &[NamedArray]) -> Result<(), IoError> {
     })
 }
 
+/// Reads every array of a `.npz` archive (compressed or not) as float64 [`NamedArray`]s, in the
+/// archive's order: float64, float32 and integer arrays are accepted and converted; anything else (a
+/// boolean, complex or object array) is an error naming the array. Names lose numpy's `.npy` suffix.
+pub fn read_npz(path: &Path) -> Result<Vec<NamedArray>, IoError> {
+    use ndarray::{ArrayD, OwnedRepr};
+    let file = std::fs::File::open(path).map_err(|e| IoError::os(path, e))?;
+    let fmt = |detail: String| IoError::Format {
+        path: path.to_path_buf(),
+        detail,
+    };
+    let mut npz = ndarray_npy::NpzReader::new(file)
+        .map_err(|e| fmt(format!("not a readable .npz archive ({e})")))?;
+    let names = npz
+        .names()
+        .map_err(|e| fmt(format!("not a readable .npz archive ({e})")))?;
+    let mut out = Vec::with_capacity(names.len());
+    for name in names {
+        fn conv<T: Copy>(a: ArrayD<T>, f: impl Fn(T) -> f64) -> (Vec<usize>, Vec<f64>) {
+            (a.shape().to_vec(), a.iter().map(|&v| f(v)).collect())
+        }
+        let got = if let Ok(a) = npz.by_name::<OwnedRepr<f64>, ndarray::IxDyn>(&name) {
+            conv(a, |v| v)
+        } else if let Ok(a) = npz.by_name::<OwnedRepr<f32>, ndarray::IxDyn>(&name) {
+            conv(a, f64::from)
+        } else if let Ok(a) = npz.by_name::<OwnedRepr<i64>, ndarray::IxDyn>(&name) {
+            conv(a, |v| v as f64)
+        } else if let Ok(a) = npz.by_name::<OwnedRepr<i32>, ndarray::IxDyn>(&name) {
+            conv(a, f64::from)
+        } else {
+            return Err(fmt(format!(
+                "array {name} is not a float or integer array that can be read as float64"
+            )));
+        };
+        out.push(NamedArray {
+            name: name.trim_end_matches(".npy").to_string(),
+            shape: got.0,
+            data: got.1,
+        });
+    }
+    Ok(out)
+}
+
+/// The array called `name` in `arrays` (as [`read_npz`] returns them), or an error naming the file.
+pub fn npz_array<'a>(
+    arrays: &'a [NamedArray],
+    name: &str,
+    origin: &Path,
+) -> Result<&'a NamedArray, IoError> {
+    arrays
+        .iter()
+        .find(|a| a.name == name)
+        .ok_or_else(|| IoError::Format {
+            path: origin.to_path_buf(),
+            detail: format!(
+                "no array '{name}' (found: {})",
+                arrays
+                    .iter()
+                    .map(|a| a.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        })
+}
+
 /// Reads a CSV file with a header line of column names into a [`Table`] of numbers.
 /// Empty fields and `NaN` read as NaN; any other non-number is an error naming the row and column.
 pub fn read_csv(path: &Path) -> Result<Table, IoError> {
@@ -228,6 +292,45 @@ pub fn format_number(x: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn npz_round_trips_and_converts_f32() {
+        let dir = std::env::temp_dir().join(format!("vibrissa-npz-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("a.npz");
+        let arrays = vec![
+            NamedArray {
+                name: "time_s".into(),
+                shape: vec![3],
+                data: vec![0.0, 1e-5, f64::NAN],
+            },
+            NamedArray {
+                name: "U_m".into(),
+                shape: vec![3, 2],
+                data: vec![1.0, 2.0, 3.0, 4.0, 5.0, 1.0 / 3.0],
+            },
+        ];
+        write_npz(&p, &arrays).unwrap();
+        let back = read_npz(&p).unwrap();
+        assert_eq!(back.len(), 2);
+        let u = npz_array(&back, "U_m", &p).unwrap();
+        assert_eq!(u.shape, vec![3, 2]);
+        assert_eq!(u.data, arrays[1].data);
+        assert!(npz_array(&back, "time_s", &p).unwrap().data[2].is_nan());
+        assert!(npz_array(&back, "s", &p).is_err());
+        // A float32 array (numpy's default for many writers) reads as float64.
+        let q = dir.join("b.npz");
+        {
+            let mut w = ndarray_npy::NpzWriter::new(std::fs::File::create(&q).unwrap());
+            w.add_array("s", &ndarray::arr1(&[0.5f32, 1.0])).unwrap();
+            w.finish().unwrap();
+        }
+        assert_eq!(read_npz(&q).unwrap()[0].data, vec![0.5, 1.0]);
+        // Not an archive.
+        std::fs::write(dir.join("c.npz"), b"nonsense").unwrap();
+        assert!(read_npz(&dir.join("c.npz")).is_err());
+        std::fs::remove_dir_all(&dir).ok();
+    }
 
     #[test]
     fn csv_round_trips_numbers() {

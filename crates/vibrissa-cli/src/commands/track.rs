@@ -82,6 +82,8 @@ pub struct Args {
     /// front_arc_px, front_time_s).
     #[arg(long, value_name = "FRAME")]
     shock: Option<usize>,
+    #[command(flatten)]
+    whisking: super::torque::WhiskingArgs,
     /// Output .npz file.
     #[arg(long)]
     out: PathBuf,
@@ -356,6 +358,18 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         None => Vec::new(),
     };
     let mut plot_profiles: Vec<(usize, Vec<f64>)> = Vec::new();
+    let whisking = a.whisking.whisking_reference.is_some();
+    if whisking && model.is_none() {
+        return Err(usage(
+            "the whisking correction (--whisking-reference) needs --whisker",
+        ));
+    }
+    if whisking && meta.fps.is_none() {
+        return Err(usage(
+            "the whisking correction needs the frame rate: give --fps",
+        ));
+    }
+    let mut all_profiles: Vec<Vec<f64>> = Vec::new();
     track_range(src.as_mut(), &tracker, bg, range.clone(), |i, pos| {
         positions.extend_from_slice(pos);
         if model.is_some() || shock_profile.is_some() || !plotted.is_empty() {
@@ -370,13 +384,41 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             front_frame.push(i as f64);
             front_pos.push(vibrissa::track::front_position(&front_arc, sp, &profile));
         }
-        if let Some(m) = &model {
+        if whisking {
+            all_profiles.push(profile.clone());
+        } else if let Some(m) = &model {
             let bc = m.analyse(&grid, &reference, &profile);
             u_m.extend_from_slice(&bc.u_m);
             curvature.push(bc.curvature_per_m);
             torque.push(bc.torque_nm);
         }
     })?;
+    if whisking {
+        // §2.2, second bullet: the rigid motion, from sine fits of the slow twin and of the free-air
+        // frames, is the reference; it needs every profile first.
+        let m = model
+            .as_ref()
+            .expect("checked: the whisking correction requires --whisker");
+        let times: Vec<f64> = range
+            .clone()
+            .map(|i| meta.time_s(i).expect("checked: fps known"))
+            .collect();
+        let d = super::torque::whisking_displacements(
+            &a.whisking,
+            &config.geometry,
+            tracker.lines(),
+            &grid,
+            &times,
+            &all_profiles,
+        )?;
+        let zero = vec![0.0; grid.len()];
+        for p in &d {
+            let bc = m.analyse(&grid, &zero, p);
+            u_m.extend_from_slice(&bc.u_m);
+            curvature.push(bc.curvature_per_m);
+            torque.push(bc.torque_nm);
+        }
+    }
 
     let nf = range.len();
     let (line_name, pos_name) = match direction.axis {
@@ -396,7 +438,16 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         ),
         arr(pos_name, vec![nf, lines], positions.clone()),
         arr("frame", vec![nf], range.clone().map(|i| i as f64).collect()),
+        arr("base_px", vec![2], vec![bx, by]),
+        arr(
+            "direction",
+            vec![2],
+            super::torque::direction_vector(direction).to_vec(),
+        ),
     ];
+    if let Some(p) = pixel {
+        arrays.push(arr("pixel_size_m", vec![1], vec![p]));
+    }
     if meta.fps.is_some() {
         let t = range.clone().filter_map(|i| meta.time_s(i)).collect();
         arrays.push(arr("time_s", vec![nf], t));

@@ -270,6 +270,65 @@ pub fn format_cih_text(meta: &VideoMetadata) -> String {
     s
 }
 
+/// The plain-XML `.cihx` header vibrissa writes beside an MRAW file (the `<cih>` document that
+/// [`parse_cihx_xml`] reads, without the binary container): size, depth, rate, exposure (as
+/// `shutterSpeed`, its reciprocal) and the pixel calibration in mm.
+pub fn format_cihx_xml(meta: &VideoMetadata) -> String {
+    fn esc(s: &str) -> String {
+        s.replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;")
+    }
+    let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<cih>\n");
+    if let Some(d) = &meta.date {
+        s.push_str(&format!("  <fileInfo><date>{}</date></fileInfo>\n", esc(d)));
+    }
+    if let Some(c) = &meta.comment {
+        s.push_str(&format!(
+            "  <basicInfo><comment>{}</comment></basicInfo>\n",
+            esc(c)
+        ));
+    }
+    if let Some(c) = &meta.camera {
+        s.push_str(&format!(
+            "  <deviceInfo><deviceName>{}</deviceName></deviceInfo>\n",
+            esc(c)
+        ));
+    }
+    s.push_str("  <recordInfo>\n");
+    if let Some(f) = meta.fps {
+        s.push_str(&format!("    <recordRate>{f:?}</recordRate>\n"));
+    }
+    if let Some(e) = meta.exposure_s {
+        s.push_str(&format!("    <shutterSpeed>{:?}</shutterSpeed>\n", 1.0 / e));
+    }
+    s.push_str("  </recordInfo>\n");
+    s.push_str(&format!(
+        "  <frameInfo><totalFrame>{}</totalFrame><startFrame>{}</startFrame></frameInfo>\n",
+        meta.frames, meta.start_frame
+    ));
+    let side = match meta.effective_bit_side {
+        BitSide::Lower => "Lower",
+        BitSide::Higher => "Higher",
+    };
+    s.push_str(&format!(
+        "  <imageDataInfo>\n    <resolution><width>{}</width><height>{}</height></resolution>\n    \
+         <colorInfo><type>Mono</type><bit>{}</bit></colorInfo>\n    \
+         <effectiveBit><depth>{}</depth><side>{side}</side></effectiveBit>\n  </imageDataInfo>\n",
+        meta.width, meta.height, meta.bit_depth, meta.effective_bit_depth
+    ));
+    s.push_str("  <imageFileInfo><fileFormat>MRaw</fileFormat></imageFileInfo>\n");
+    if let Some(p) = meta.pixel_size_m {
+        s.push_str(&format!(
+            "  <plugin><calibration><distanceUnit>mm</distanceUnit><sizeOfPixel>{:?}</sizeOfPixel>\
+             </calibration></plugin>\n",
+            p * 1e3
+        ));
+    }
+    s.push_str("</cih>\n");
+    s
+}
+
 /// The raw text of the fields common to both header forms.
 struct Fields {
     width: Option<String>,
@@ -407,6 +466,26 @@ fn length_unit(unit: &str) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cihx_xml_written_reads_back() {
+        let mut m = VideoMetadata::new(VideoFormat::Mraw, 320, 48, 17, 12);
+        m.fps = Some(25_000.0);
+        m.exposure_s = Some(2.0e-5);
+        m.pixel_size_m = Some(60e-6);
+        m.start_frame = -3;
+        m.comment = Some("a <b> & c".into());
+        let back = parse_header(format_cihx_xml(&m).as_bytes()).unwrap();
+        assert_eq!(
+            (back.width, back.height, back.frames, back.bit_depth),
+            (320, 48, 17, 12)
+        );
+        assert_eq!(back.fps, Some(25_000.0));
+        assert_eq!(back.start_frame, -3);
+        assert_eq!(back.comment.as_deref(), Some("a <b> & c"));
+        assert!((back.exposure_s.unwrap() / 2.0e-5 - 1.0).abs() < 1e-12);
+        assert!((back.pixel_size_m.unwrap() / 60e-6 - 1.0).abs() < 1e-12);
+    }
 
     #[test]
     fn text_header_round_trips() {

@@ -235,8 +235,8 @@ fn push_pair(p: u16, q: u16, out: &mut Vec<u8>) {
     out.push((q & 0xFF) as u8);
 }
 
-/// Writes `frames` as `NAME.mraw` with a text header `NAME.cih` (both atomically, the frames first),
-/// where `cih_path` is `NAME.cih`. `meta` gives the size, depth (8, 12 or 16), rate, exposure and pixel
+/// Writes `frames` as `NAME.mraw` with a header `cih_path` (both atomically, the frames first): the
+/// text form for `NAME.cih`, the plain-XML form ([`cih::format_cihx_xml`]) for `NAME.cihx`. `meta` gives the size, depth (8, 12 or 16), rate, exposure and pixel
 /// size; its frame count is replaced by the number of frames written. Every frame must have the
 /// size of `meta` and values that fit its depth. Frames are written as they come (streaming).
 pub fn write_mraw(
@@ -311,6 +311,11 @@ pub fn write_mraw(
     let mut out = meta.clone();
     out.format = VideoFormat::Mraw;
     out.frames = count;
-    crate::atomic::write_bytes_atomic(cih_path, cih::format_cih_text(&out).as_bytes())?;
+    let header = if crate::table::extension(cih_path).as_deref() == Some("cihx") {
+        cih::format_cihx_xml(&out)
+    } else {
+        cih::format_cih_text(&out)
+    };
+    crate::atomic::write_bytes_atomic(cih_path, header.as_bytes())?;
     Ok(out)
 }

@@ -1,0 +1,409 @@
+//! `vibrissa render`: a synthetic high-speed recording of a deflected whisker (§2.1.2, §2.2), from
+//! profiles U(s, t) in an NPZ file (the simulator's snapshots) or from the modal shock response
+//! (Eq. 6–7), written as MRAW + CIH/CIHX or multi-page TIFF, to test `vibrissa track` end to end.
+
+use crate::cli_error::usage;
+use crate::output::{emit, num};
+use crate::whisker_arg::WhiskerArgs;
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use vibrissa::Whisker;
+use vibrissa::render::{Camera, Placement, Renderer};
+use vibrissa::shock::{Shock, ShockKind};
+use vibrissa::track::{Axis, Direction, Frame};
+use vibrissa_io::video::{VideoFormat, VideoMetadata, mraw, tiff};
+use vibrissa_io::{NamedArray, Table, npz_array, read_npz, write_table};
+
+/// Bright whisker on dark, or dark on bright.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum PolarityArg {
+    /// Bright whisker (85 % of full scale) on a dark background (5 %), as in the paper.
+    Bright,
+    /// Dark whisker (10 %) on a bright background (80 %), as in back-lit videos.
+    Dark,
+}
+
+/// Flags of `vibrissa render`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    whisker: WhiskerArgs,
+    /// Profiles to draw: an NPZ with time_s (T), s (N, 1 at the base) and U_m (T x N, m).
+    #[arg(long, value_name = "FILE.npz", conflicts_with = "shock")]
+    profiles: Option<PathBuf>,
+    /// Draw the fixed-whisker shock response (Eq. 6-7) at --contact and --velocity instead.
+    #[arg(long, requires_all = ["contact", "velocity"])]
+    shock: bool,
+    /// Shock: contact coordinate epsilon in (s_tip, 1).
+    #[arg(long, value_parser = crate::units::number)]
+    contact: Option<f64>,
+    /// Shock: object velocity V (m/s; `68.9cm/s`).
+    #[arg(long, value_parser = crate::units::velocity)]
+    velocity: Option<f64>,
+    /// Shock: number of clamped-pinned modes.
+    #[arg(long, default_value_t = 40)]
+    modes: usize,
+    /// Shock: duration recorded after the shock (s; `4ms`).
+    #[arg(long, default_value = "4ms", value_parser = crate::units::time)]
+    duration: f64,
+    /// Shock: frames recorded before the shock (the straight reference).
+    #[arg(long, default_value_t = 5)]
+    before: usize,
+    /// Shock: where the shock falls between two frames, as a fraction of a frame in [0, 1).
+    #[arg(long, default_value_t = 0.0, value_parser = crate::units::number)]
+    offset: f64,
+    /// Frame rate (Hz; `25kHz`). Default: 25 kHz for --shock, 1/spacing of time_s for --profiles.
+    #[arg(long, value_parser = crate::units::frequency)]
+    fps: Option<f64>,
+    /// Size of a pixel in the object plane (m; `60um`).
+    #[arg(long, default_value = "60um", value_parser = crate::units::length)]
+    pixel_size: f64,
+    /// Frame size WxH (pixels). Default: the whisker's extent plus a 10-pixel margin.
+    #[arg(long, value_name = "WxH")]
+    size: Option<String>,
+    /// Whisker base in the image, X,Y (pixels). Default: 10 pixels in from the frame's edge.
+    #[arg(long, value_name = "X,Y", requires = "size")]
+    base: Option<String>,
+    /// Direction from the base toward the tip: +x, -x, +y or -y.
+    #[arg(long, default_value = "+x", allow_hyphen_values = true)]
+    direction: String,
+    /// Standard deviation of the Gaussian optical blur (pixels).
+    #[arg(long, default_value_t = 1.0, value_parser = crate::units::number)]
+    blur: f64,
+    /// Bits per sample: 8, 12 or 16 (12-bit only in MRAW).
+    #[arg(long, default_value_t = 8)]
+    bit_depth: u32,
+    /// Bright whisker on dark (the paper) or dark on bright.
+    #[arg(long, value_enum, default_value = "bright")]
+    polarity: PolarityArg,
+    /// Background level as a fraction of full scale (overrides the polarity's default).
+    #[arg(long, value_parser = crate::units::number)]
+    background_level: Option<f64>,
+    /// Whisker level as a fraction of full scale (overrides the polarity's default).
+    #[arg(long, value_parser = crate::units::number)]
+    whisker_level: Option<f64>,
+    /// Photo-electrons at full scale for the Poisson shot noise (0: none).
+    #[arg(long, default_value_t = 10_000.0, value_parser = crate::units::number)]
+    full_well: f64,
+    /// Gaussian read noise (standard deviation in stored units; 0: none).
+    #[arg(long, default_value_t = 1.0, value_parser = crate::units::number)]
+    read_noise: f64,
+    /// Seed of the noise (the same seed gives the same bytes).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Sub-lines per pixel along the whisker (area sampling).
+    #[arg(long, default_value_t = 4)]
+    oversample: usize,
+    /// Output: NAME.mraw or NAME.cih (MRAW + text header), NAME.cihx (MRAW + XML header), NAME.tif.
+    #[arg(long)]
+    out: PathBuf,
+    /// Shock: also write the modal truth (time_s, curvature_per_m, torque_Nm) per frame (.csv, .npy, .npz).
+    #[arg(long, value_name = "FILE", requires = "shock")]
+    truth: Option<PathBuf>,
+    /// Print a JSON summary.
+    #[arg(long)]
+    json: bool,
+}
+
+/// What to draw: s, and one profile per frame with its time.
+struct Profiles {
+    s: Vec<f64>,
+    time_s: Vec<f64>,
+    u_m: Vec<Vec<f64>>,
+    fps: f64,
+}
+
+fn from_npz(path: &Path, fps: Option<f64>) -> anyhow::Result<Profiles> {
+    let arrays = read_npz(path)?;
+    let bad = |detail: String| usage(format!("{}: {detail}", path.display()));
+    let get = |name: &str| -> anyhow::Result<&NamedArray> { Ok(npz_array(&arrays, name, path)?) };
+    let (t, s, u) = (get("time_s")?, get("s")?, get("U_m")?);
+    if t.shape.len() != 1 || s.shape.len() != 1 {
+        return Err(bad("time_s and s must be 1-d arrays".into()));
+    }
+    let (nt, ns) = (t.data.len(), s.data.len());
+    if u.shape != [nt, ns] {
+        return Err(bad(format!(
+            "U_m has shape {:?}, expected [{nt}, {ns}] (time_s x s)",
+            u.shape
+        )));
+    }
+    if nt == 0 {
+        return Err(bad("time_s is empty".into()));
+    }
+    if t.data.iter().any(|v| !v.is_finite()) || t.data.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(bad("time_s must be finite and increasing".into()));
+    }
+    let fps = match fps {
+        Some(f) => f,
+        None if nt >= 2 => {
+            let dt = (t.data[nt - 1] - t.data[0]) / (nt - 1) as f64;
+            let uniform = t
+                .data
+                .windows(2)
+                .all(|w| ((w[1] - w[0]) / dt - 1.0).abs() < 1e-6);
+            if !uniform {
+                return Err(usage(format!(
+                    "{}: time_s is not uniformly spaced; give --fps",
+                    path.display()
+                )));
+            }
+            1.0 / dt
+        }
+        None => return Err(usage("a single profile has no frame rate: give --fps")),
+    };
+    Ok(Profiles {
+        s: s.data.clone(),
+        time_s: t.data.clone(),
+        u_m: u.data.chunks(ns.max(1)).map(<[f64]>::to_vec).collect(),
+        fps,
+    })
+}
+
+fn from_shock(a: &Args, w: &Whisker) -> anyhow::Result<(Profiles, Shock)> {
+    let (Some(eps), Some(v)) = (a.contact, a.velocity) else {
+        return Err(usage("--shock needs --contact and --velocity"));
+    };
+    let shock = Shock::new(w, eps, ShockKind::Fixed { velocity: v }, a.modes)?;
+    let fps = a.fps.unwrap_or(25_000.0);
+    if !(a.offset.is_finite() && (0.0..1.0).contains(&a.offset)) {
+        return Err(usage(format!(
+            "invalid --offset {}: must be in [0, 1) frame",
+            a.offset
+        )));
+    }
+    let after = (a.duration * fps).round();
+    if !(a.duration.is_finite() && a.duration > 0.0 && after + a.before as f64 <= 1e6) {
+        return Err(usage(format!(
+            "invalid --duration {}: must be > 0 s and give at most 1e6 frames",
+            a.duration
+        )));
+    }
+    // s on a grid of about half a pixel of arc from the base to the contact.
+    let arc = w.length() * (1.0 - shock.contact());
+    let n = ((2.0 * arc / a.pixel_size).ceil() as usize).clamp(2, 200_000) + 1;
+    let s: Vec<f64> = (0..n)
+        .map(|k| (1.0 - (1.0 - shock.contact()) * k as f64 / (n - 1) as f64).max(shock.contact()))
+        .collect();
+    let grid = shock.profile_grid(&s)?;
+    let frames = a.before + after as usize + 1;
+    let time_s: Vec<f64> = (0..frames)
+        .map(|j| (j as f64 - a.before as f64 - a.offset) / fps)
+        .collect();
+    let u_m = time_s.iter().map(|&t| grid.at(t)).collect();
+    Ok((
+        Profiles {
+            s,
+            time_s,
+            u_m,
+            fps,
+        },
+        shock,
+    ))
+}
+
+fn pair<const N: usize>(flag: &str, text: &str, sep: char) -> anyhow::Result<[f64; N]> {
+    let parts: Vec<&str> = text.split(sep).map(str::trim).collect();
+    let bad = || {
+        usage(format!(
+            "invalid --{flag} '{text}': expected {N} numbers separated by '{sep}'"
+        ))
+    };
+    if parts.len() != N {
+        return Err(bad());
+    }
+    let mut out = [0.0; N];
+    for (o, p) in out.iter_mut().zip(parts) {
+        *o = p
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(bad)?;
+    }
+    Ok(out)
+}
+
+pub fn run(a: &Args) -> anyhow::Result<()> {
+    let w = a.whisker.load()?;
+    let (profiles, shock) = match (&a.profiles, a.shock) {
+        (Some(p), _) => (from_npz(p, a.fps)?, None),
+        (None, true) => {
+            let (p, s) = from_shock(a, &w)?;
+            (p, Some(s))
+        }
+        (None, false) => return Err(usage("give --profiles FILE.npz or --shock")),
+    };
+    let direction = Direction::parse(&a.direction)?;
+    let (bg_default, wh_default) = match a.polarity {
+        PolarityArg::Bright => (0.05, 0.85),
+        PolarityArg::Dark => (0.80, 0.10),
+    };
+    let px = a.pixel_size;
+    if !(px.is_finite() && px > 0.0) {
+        return Err(usage(format!("invalid --pixel-size {px}: must be > 0 m")));
+    }
+    // Default frame: the arc drawn and the deflection range, plus the whisker's half-width, the blur
+    // and a margin of 10 pixels.
+    let margin = 10.0;
+    let arc_px = profiles
+        .s
+        .iter()
+        .fold(0.0f64, |m, &s| m.max(w.length() * (1.0 - s) / px));
+    let (umin, umax) = profiles
+        .u_m
+        .iter()
+        .flatten()
+        .filter(|u| u.is_finite())
+        .fold((0.0f64, 0.0f64), |(lo, hi), &u| {
+            (lo.min(u / px), hi.max(u / px))
+        });
+    let pad = w.base_radius() / px + 4.0 * a.blur.max(0.0) + margin;
+    let (width, height, base) = match (&a.size, &a.base) {
+        (Some(t), b) => {
+            let [sw, sh] = pair::<2>("size", &t.to_ascii_lowercase(), 'x')?;
+            if sw < 1.0 || sh < 1.0 || sw.fract() != 0.0 || sh.fract() != 0.0 {
+                return Err(usage(format!(
+                    "invalid --size '{t}': expected WxH with whole W, H >= 1"
+                )));
+            }
+            let base = match b {
+                Some(b) => pair::<2>("base", b, ',')?,
+                None => {
+                    // 10 pixels in from the edge the whisker leaves from, centred across.
+                    let along = match (direction.axis, direction.increasing) {
+                        (Axis::X, true) => [margin, sh / 2.0],
+                        (Axis::X, false) => [sw - 1.0 - margin, sh / 2.0],
+                        (Axis::Y, true) => [sw / 2.0, margin],
+                        (Axis::Y, false) => [sw / 2.0, sh - 1.0 - margin],
+                    };
+                    along
+                }
+            };
+            (sw as usize, sh as usize, base)
+        }
+        (None, _) => {
+            let long = (arc_px + 2.0 * margin).ceil();
+            let across = (umax - umin + 2.0 * pad).ceil();
+            let b_across = (pad - umin).round();
+            match (direction.axis, direction.increasing) {
+                (Axis::X, true) => (long as usize, across as usize, [margin, b_across]),
+                (Axis::X, false) => (
+                    long as usize,
+                    across as usize,
+                    [long - 1.0 - margin, b_across],
+                ),
+                (Axis::Y, true) => (across as usize, long as usize, [b_across, margin]),
+                (Axis::Y, false) => (
+                    across as usize,
+                    long as usize,
+                    [b_across, long - 1.0 - margin],
+                ),
+            }
+        }
+    };
+    let camera = Camera {
+        width,
+        height,
+        pixel_size_m: px,
+        bit_depth: a.bit_depth,
+        blur_px: a.blur,
+        background: a.background_level.unwrap_or(bg_default),
+        whisker: a.whisker_level.unwrap_or(wh_default),
+        full_well_electrons: a.full_well,
+        read_noise_dn: a.read_noise,
+        seed: a.seed,
+        oversample: a.oversample,
+    };
+    let placement = Placement {
+        base_x: base[0],
+        base_y: base[1],
+        direction,
+    };
+    let renderer = Renderer::new(&w, camera, placement, &profiles.s)?;
+    for (k, u) in profiles.u_m.iter().enumerate() {
+        renderer
+            .check_profile(u)
+            .map_err(|e| usage(format!("profile {k} (time {} s): {e}", profiles.time_s[k])))?;
+    }
+
+    let ext = vibrissa_io::table::extension(&a.out);
+    let frames = (0..profiles.u_m.len()).map(|k| {
+        let mut f = Frame::default();
+        // Checked above: rendering a checked profile cannot fail.
+        renderer
+            .render(&profiles.u_m[k], k as u64, &mut f)
+            .map(|()| f)
+            .unwrap_or_default()
+    });
+    let mut meta = VideoMetadata::new(VideoFormat::Mraw, width, height, 0, a.bit_depth);
+    meta.fps = Some(profiles.fps);
+    meta.exposure_s = Some(1.0 / profiles.fps);
+    meta.pixel_size_m = Some(px);
+    meta.camera = Some("vibrissa render (synthetic)".into());
+    meta.comment = Some(format!(
+        "whisker base at {},{} direction {}",
+        base[0], base[1], a.direction
+    ));
+    let (written, header) = match ext.as_deref() {
+        Some("mraw" | "cih") => {
+            let cih = a.out.with_extension("cih");
+            (mraw::write_mraw(&cih, &meta, frames)?.frames, cih)
+        }
+        Some("cihx") => (
+            mraw::write_mraw(&a.out, &meta, frames)?.frames,
+            a.out.clone(),
+        ),
+        Some("tif" | "tiff") => {
+            if a.bit_depth == 12 {
+                return Err(usage(
+                    "--bit-depth 12 is MRAW only: write .mraw, .cih or .cihx",
+                ));
+            }
+            (
+                tiff::write_tiff(&a.out, a.bit_depth, frames)?,
+                a.out.clone(),
+            )
+        }
+        _ => {
+            return Err(usage(format!(
+                "invalid --out '{}': expected .mraw, .cih, .cihx, .tif or .tiff",
+                a.out.display()
+            )));
+        }
+    };
+    if let (Some(path), Some(sh)) = (&a.truth, &shock) {
+        let t = profiles.time_s.clone();
+        let table = Table::new()
+            .with("time_s", t.clone())
+            .with(
+                "curvature_per_m",
+                t.iter().map(|&x| sh.curvature(x)).collect(),
+            )
+            .with("torque_Nm", t.iter().map(|&x| sh.torque(x)).collect());
+        write_table(path, &table)?;
+    }
+    let v = json!({
+        "out": a.out.display().to_string(),
+        "header": header.display().to_string(),
+        "frames": written,
+        "width": width,
+        "height": height,
+        "bit_depth": a.bit_depth,
+        "fps": num(profiles.fps),
+        "pixel_size_m": num(px),
+        "base": [num(base[0]), num(base[1])],
+        "direction": a.direction,
+    });
+    let text = format!(
+        "rendered {written} frames of {width}x{height} ({}-bit, {} fps, {:.1} um/px) -> {}\n\
+         whisker base at {},{} toward {}\n",
+        a.bit_depth,
+        profiles.fps,
+        px * 1e6,
+        a.out.display(),
+        base[0],
+        base[1],
+        a.direction
+    );
+    emit(a.json, &v, &text)
+}

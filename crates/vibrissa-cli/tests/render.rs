@@ -1,0 +1,523 @@
+//! `vibrissa render` and `vibrissa torque` as a user runs them: a shock rendered, read back by
+//! `video info`, tracked by `track`, its torque recomputed by `torque`; profiles from an NPZ; bad
+//! input refused with status 2.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn temp_dir(test: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("vibrissa-cli-render-{test}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn vibrissa(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vibrissa"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn ok_json(args: &[&str]) -> serde_json::Value {
+    let o = vibrissa(args);
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+fn status(args: &[&str]) -> (i32, String) {
+    let o = vibrissa(args);
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+fn csv_column(path: &Path, name: &str) -> Vec<f64> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let j = head.iter().position(|h| *h == name).unwrap();
+    lines
+        .map(|l| l.split(',').nth(j).unwrap().parse().unwrap())
+        .collect()
+}
+
+fn npz(path: &Path, name: &str) -> ndarray::ArrayD<f64> {
+    let mut r = ndarray_npy::NpzReader::new(std::fs::File::open(path).unwrap()).unwrap();
+    r.by_name(name).unwrap()
+}
+
+#[test]
+fn rendered_shock_is_read_tracked_and_its_torque_recovered() {
+    let dir = temp_dir("shock");
+    let cih = dir.join("shock.cih");
+    let truth = dir.join("truth.csv");
+    let p = |x: &Path| x.to_str().unwrap().to_string();
+    let r = ok_json(&[
+        "render",
+        "--whisker",
+        "artificial",
+        "--shock",
+        "--contact",
+        "0.44",
+        "--velocity",
+        "0.689",
+        "--duration",
+        "4ms",
+        "--before",
+        "2",
+        "--offset",
+        "0.5",
+        "--out",
+        &p(&cih),
+        "--truth",
+        &p(&truth),
+        "--json",
+    ]);
+    // 2 frames before, 100 after the shock, 101 + 2 in all.
+    assert_eq!(r["frames"], 103);
+    assert_eq!(r["direction"], "+x");
+    let (w, h) = (r["width"].as_u64().unwrap(), r["height"].as_u64().unwrap());
+    let base = [
+        r["base"][0].as_f64().unwrap(),
+        r["base"][1].as_f64().unwrap(),
+    ];
+    // The header read back.
+    let info = ok_json(&["video", "info", &p(&cih), "--json"]);
+    assert_eq!(info["frames"], 103);
+    assert_eq!(info["bit_depth"], 8);
+    assert_eq!(info["fps"], 25000.0);
+    assert_eq!(
+        (info["width"].as_u64(), info["height"].as_u64()),
+        (Some(w), Some(h))
+    );
+
+    // Track from the base to 90 % of the way to the contact (691 px at 60 µm/px).
+    let x1 = (base[0] + 0.9 * 0.56 * 0.6e-3 / 8.1e-3 / 60e-6) as u64;
+    let out = dir.join("profiles.npz");
+    ok_json(&[
+        "track",
+        &p(&cih),
+        "--base",
+        &format!("{},{}", base[0], base[1]),
+        "--direction",
+        "+x",
+        "--roi",
+        &format!("{},0,{x1},{h}", base[0] as u64),
+        "--half-window",
+        "27",
+        "--whisker",
+        "artificial",
+        "--out",
+        &p(&out),
+        "--json",
+    ]);
+    let c = npz(&out, "curvature_per_m");
+    let t_truth = csv_column(&truth, "time_s");
+    let c_truth = csv_column(&truth, "curvature_per_m");
+    assert_eq!(c.len(), t_truth.len());
+    // Over the frames after the shock, the RMS error of the tracked C is within 35 % of the RMS of
+    // the modal truth: the clamped cubic's own bias is ~22 % and the camera noise adds a few % (see
+    // docs/video.md); a wrong sign, scale or pixel size would be ≥ 50 % off.
+    let (mut e2, mut t2) = (0.0, 0.0);
+    for k in 0..c.len() {
+        if t_truth[k] > 0.2e-3 {
+            assert!(c[[k]].is_finite(), "frame {k}");
+            e2 += (c[[k]] - c_truth[k]).powi(2);
+            t2 += c_truth[k].powi(2);
+        }
+    }
+    assert!(
+        (e2 / t2).sqrt() < 0.35,
+        "relative RMS error {}",
+        (e2 / t2).sqrt()
+    );
+    // `vibrissa torque` on the tracked profiles recomputes the same C and M from y_px (base,
+    // direction and pixel size read from the file).
+    let table = dir.join("torque.csv");
+    let plot = dir.join("torque.png");
+    let s = ok_json(&[
+        "torque",
+        &p(&out),
+        "--whisker",
+        "artificial",
+        "--out",
+        &p(&table),
+        "--plot",
+        &p(&plot),
+        "--json",
+    ]);
+    assert_eq!(s["frames"], 103);
+    let c2 = csv_column(&table, "curvature_per_m");
+    let m2 = csv_column(&table, "torque_Nm");
+    let t2 = csv_column(&table, "time_s");
+    let ei = vibrissa::Whisker::artificial().bending_stiffness_base();
+    for k in 0..c.len() {
+        assert!(
+            (c2[k] - c[[k]]).abs() <= 1e-9 * c[[k]].abs().max(1.0),
+            "frame {k}"
+        );
+        assert!((m2[k] - ei * c2[k]).abs() <= 1e-12 * m2[k].abs().max(1e-12));
+        assert!((t2[k] - k as f64 / 25000.0).abs() < 1e-12);
+    }
+    for name in ["torque.png", "torque-curvature.png"] {
+        let bytes = std::fs::read(dir.join(name)).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{name}");
+    }
+    // A calibration K scales M only; a smoothing of 1 pixel changes C a little.
+    let table3 = dir.join("torque3.npz");
+    ok_json(&[
+        "torque",
+        &p(&out),
+        "--whisker",
+        "artificial",
+        "--calibration",
+        "2e-3",
+        "--reference",
+        "0..2",
+        "--out",
+        &p(&table3),
+        "--json",
+    ]);
+    let m3 = npz(&table3, "torque_Nm");
+    let c3 = npz(&table3, "curvature_per_m");
+    for k in 0..c.len() {
+        assert!((m3[[k]] - 2e-3 * c3[[k]]).abs() <= 1e-12 * m3[[k]].abs().max(1e-15));
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn render_draws_profiles_from_an_npz() {
+    // A straight whisker displaced by 3 pixels in the second snapshot: the barycenter of a column
+    // moves by 3 pixels; written as 16-bit TIFF and as MRAW + CIHX.
+    let dir = temp_dir("npz");
+    let prof = dir.join("p.npz");
+    let n = 50;
+    let s: Vec<f64> = (0..n)
+        .map(|k| 1.0 - 0.2 * k as f64 / (n - 1) as f64)
+        .collect();
+    let u: Vec<f64> = (0..2 * n)
+        .map(|i| if i < n { 0.0 } else { 3.0 * 60e-6 })
+        .collect();
+    {
+        let mut w = ndarray_npy::NpzWriter::new(std::fs::File::create(&prof).unwrap());
+        w.add_array("time_s", &ndarray::arr1(&[0.0, 1e-3])).unwrap();
+        w.add_array("s", &ndarray::Array1::from(s)).unwrap();
+        w.add_array("U_m", &ndarray::Array2::from_shape_vec((2, n), u).unwrap())
+            .unwrap();
+        w.finish().unwrap();
+    }
+    let tif = dir.join("v.tif");
+    let p = |x: &Path| x.to_str().unwrap().to_string();
+    let r = ok_json(&[
+        "render",
+        "--whisker",
+        "artificial",
+        "--profiles",
+        &p(&prof),
+        "--size",
+        "120x60",
+        "--base",
+        "5,25",
+        "--bit-depth",
+        "16",
+        "--full-well",
+        "0",
+        "--read-noise",
+        "0",
+        "--out",
+        &p(&tif),
+        "--json",
+    ]);
+    assert_eq!(r["frames"], 2);
+    assert_eq!(r["fps"], 1000.0);
+    let frames = dir.join("f.npy");
+    let o = vibrissa(&[
+        "video",
+        "export",
+        &p(&tif),
+        "--frames",
+        "0..2",
+        "--out",
+        &p(&frames),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let a: ndarray::ArrayD<u16> = ndarray_npy::read_npy(&frames).unwrap();
+    assert_eq!(a.shape(), &[2, 60, 120]);
+    let bary = |f: usize, x: usize| {
+        let bg = (0.05f64 * 65535.0).round();
+        let (mut s0, mut s1) = (0.0, 0.0);
+        for y in 0..60 {
+            let v = a[[f, y, x]] as f64 - bg;
+            s0 += v;
+            s1 += v * y as f64;
+        }
+        s1 / s0
+    };
+    for x in [20, 60, 100] {
+        assert!((bary(0, x) - 25.0).abs() < 0.01, "{}", bary(0, x));
+        assert!((bary(1, x) - 28.0).abs() < 0.01, "{}", bary(1, x));
+    }
+    // The same as MRAW with an XML header, 12-bit, a dark whisker.
+    let cihx = dir.join("v.cihx");
+    ok_json(&[
+        "render",
+        "--whisker",
+        "artificial",
+        "--profiles",
+        &p(&prof),
+        "--bit-depth",
+        "12",
+        "--polarity",
+        "dark",
+        "--out",
+        &p(&cihx),
+        "--json",
+    ]);
+    let info = ok_json(&["video", "info", &p(&cihx), "--json"]);
+    assert_eq!(info["bit_depth"], 12);
+    assert_eq!(info["frames"], 2);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn render_and_torque_refuse_bad_input_with_status_2() {
+    let dir = temp_dir("bad");
+    let p = |x: &Path| x.to_str().unwrap().to_string();
+    let out = p(&dir.join("v.cih"));
+    let shock = [
+        "render",
+        "--whisker",
+        "artificial",
+        "--shock",
+        "--velocity",
+        "0.689",
+        "--duration",
+        "0.2ms",
+    ];
+    let with = |extra: &[&str]| -> Vec<String> {
+        let contact = if extra.contains(&"--contact") {
+            vec![]
+        } else {
+            vec!["--contact", "0.44"]
+        };
+        shock
+            .iter()
+            .chain(&contact)
+            .chain(extra)
+            .map(|s| s.to_string())
+            .collect::<Vec<_>>()
+    };
+    let run = |args: Vec<String>| {
+        let v: Vec<&str> = args.iter().map(String::as_str).collect();
+        status(&v)
+    };
+    for (extra, needle) in [
+        (vec!["--bit-depth", "10", "--out", &out], "bit depth"),
+        (vec!["--blur=-1", "--out", &out], "blur"),
+        (vec!["--contact", "1.5", "--out", &out], "contact"),
+        (vec!["--whisker-level", "2", "--out", &out], "whisker level"),
+        (
+            vec!["--size", "0x10", "--base", "1,1", "--out", &out],
+            "size",
+        ),
+        (vec!["--out", &p(&dir.join("v.avi"))], "--out"),
+        (
+            vec!["--bit-depth", "12", "--out", &p(&dir.join("v.tif"))],
+            "12",
+        ),
+    ] {
+        let (code, err) = run(with(&extra));
+        assert_eq!(code, 2, "{extra:?}: {err}");
+        assert!(err.contains(needle), "{extra:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    // No source.
+    let (code, err) = status(&["render", "--whisker", "artificial", "--out", &out]);
+    assert_eq!(code, 2, "{err}");
+    // An NPZ whose U_m does not match s.
+    let bad = dir.join("bad.npz");
+    {
+        let mut w = ndarray_npy::NpzWriter::new(std::fs::File::create(&bad).unwrap());
+        w.add_array("time_s", &ndarray::arr1(&[0.0, 1e-3])).unwrap();
+        w.add_array("s", &ndarray::arr1(&[1.0, 0.9, 0.8])).unwrap();
+        w.add_array("U_m", &ndarray::Array2::<f64>::zeros((2, 2)))
+            .unwrap();
+        w.finish().unwrap();
+    }
+    let (code, err) = status(&[
+        "render",
+        "--whisker",
+        "artificial",
+        "--profiles",
+        &p(&bad),
+        "--out",
+        &out,
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("U_m"), "{err}");
+    // torque: a file that is not tracked profiles, a bad reference, no whisker.
+    let (code, err) = status(&[
+        "torque",
+        &p(&bad),
+        "--whisker",
+        "artificial",
+        "--out",
+        &p(&dir.join("t.csv")),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("x_px"), "{err}");
+    let (code, _) = status(&["torque", &p(&bad), "--out", &p(&dir.join("t.csv"))]);
+    assert_eq!(code, 2);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A tracked-profiles NPZ as `vibrissa track` writes it, for a whisker along +x from base (10, 40):
+/// y_px(t, x) = 40 + across(t, a) with a = x − 10 pixels.
+fn tracked_npz(path: &Path, times: &[f64], across: impl Fn(f64, f64) -> f64) {
+    let lines: Vec<f64> = (10..211).map(f64::from).collect();
+    let mut y = Vec::new();
+    for &t in times {
+        for &x in &lines {
+            y.push(40.0 + across(t, x - 10.0));
+        }
+    }
+    let mut w = ndarray_npy::NpzWriter::new(std::fs::File::create(path).unwrap());
+    w.add_array("x_px", &ndarray::Array1::from(lines.clone()))
+        .unwrap();
+    w.add_array(
+        "y_px",
+        &ndarray::Array2::from_shape_vec((times.len(), lines.len()), y).unwrap(),
+    )
+    .unwrap();
+    let frames: Vec<f64> = (0..times.len()).map(|i| i as f64).collect();
+    w.add_array("frame", &ndarray::Array1::from(frames))
+        .unwrap();
+    w.add_array("time_s", &ndarray::Array1::from(times.to_vec()))
+        .unwrap();
+    w.add_array("base_px", &ndarray::arr1(&[10.0, 40.0]))
+        .unwrap();
+    w.add_array("direction", &ndarray::arr1(&[1.0, 0.0]))
+        .unwrap();
+    w.add_array("pixel_size_m", &ndarray::arr1(&[60e-6]))
+        .unwrap();
+    w.finish().unwrap();
+}
+
+#[test]
+fn torque_with_the_whisking_correction_recovers_a_contact_bend() {
+    // A whisker in rigid rotation, φ(t) = 0.05 sin(ωt + 0.3) (slow twin at 0.5 Hz, fast recording at
+    // 15 Hz), touching an object from t = 0.1 s on, which adds U = q a² (C = 2q = 2.5 /m). The
+    // correction of §2.2 removes the rigid motion: C ≈ 0 in free air and 2.5 /m in contact;
+    // without it the rotation leaks into C.
+    let dir = temp_dir("whisking");
+    let (slow, fast) = (dir.join("slow.npz"), dir.join("fast.npz"));
+    let pixel = 60e-6;
+    let q = 1.25; // 1/m
+    let rigid = |w: f64, t: f64, a: f64| a * (0.05 * (w * t + 0.3).sin()).tan();
+    let ws = 2.0 * std::f64::consts::PI * 0.5;
+    let wf = 2.0 * std::f64::consts::PI * 15.0;
+    let ts: Vec<f64> = (0..100).map(|i| i as f64 * 0.02).collect();
+    tracked_npz(&slow, &ts, |t, a| rigid(ws, t, a));
+    let tf: Vec<f64> = (0..200).map(|i| i as f64 * 1e-3).collect();
+    tracked_npz(&fast, &tf, |t, a| {
+        let bend = if t >= 0.1 {
+            q * (a * pixel).powi(2) / pixel
+        } else {
+            0.0
+        };
+        rigid(wf, t, a) + bend
+    });
+    let p = |x: &Path| x.to_str().unwrap().to_string();
+    let out = dir.join("c.csv");
+    ok_json(&[
+        "torque",
+        &p(&fast),
+        "--whisker",
+        "artificial",
+        "--whisking-reference",
+        &p(&slow),
+        "--free-until",
+        "0.1",
+        "--out",
+        &p(&out),
+        "--json",
+    ]);
+    let c = csv_column(&out, "curvature_per_m");
+    let t = csv_column(&out, "time_s");
+    for k in 0..c.len() {
+        let expect = if t[k] >= 0.1 { 2.0 * q } else { 0.0 };
+        assert!(
+            (c[k] - expect).abs() < 0.1,
+            "t {}: C = {} vs {expect}",
+            t[k],
+            c[k]
+        );
+    }
+    // Without the correction (reference: frame 0) the rotation shows as a curvature.
+    let plain = dir.join("plain.csv");
+    ok_json(&[
+        "torque",
+        &p(&fast),
+        "--whisker",
+        "artificial",
+        "--out",
+        &p(&plain),
+        "--json",
+    ]);
+    let c0 = csv_column(&plain, "curvature_per_m");
+    let worst = c0
+        .iter()
+        .zip(&t)
+        .map(|(c, &t)| (c - if t >= 0.1 { 2.0 * q } else { 0.0 }).abs())
+        .fold(0.0f64, f64::max);
+    assert!(worst > 1.0, "{worst}");
+    // Bad: the slow twin on other lines, too few free frames, both --reference and the correction.
+    let (code, err) = status(&[
+        "torque",
+        &p(&fast),
+        "--whisker",
+        "artificial",
+        "--whisking-reference",
+        &p(&slow),
+        "--free-until",
+        "0.002",
+        "--out",
+        &p(&out),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("free-until"), "{err}");
+    let (code, err) = status(&[
+        "torque",
+        &p(&fast),
+        "--whisker",
+        "artificial",
+        "--whisking-reference",
+        &p(&slow),
+        "--free-until",
+        "0.1",
+        "--reference",
+        "0",
+        "--out",
+        &p(&out),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _) = status(&[
+        "torque",
+        &p(&fast),
+        "--whisker",
+        "artificial",
+        "--free-until",
+        "0.1",
+        "--out",
+        &p(&out),
+    ]);
+    assert_eq!(code, 2);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
