@@ -521,3 +521,134 @@ fn torque_with_the_whisking_correction_recovers_a_contact_bend() {
     assert_eq!(code, 2);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Writes profiles U(s, t) = across(t, a) (m, a = arc from the base in m) for `vibrissa render`.
+fn profiles_npz(path: &Path, times: &[f64], s: &[f64], across: impl Fn(f64, f64) -> f64) {
+    let l = vibrissa::Whisker::artificial().length();
+    let mut u = Vec::new();
+    for &t in times {
+        for &x in s {
+            u.push(across(t, l * (1.0 - x)));
+        }
+    }
+    let mut w = ndarray_npy::NpzWriter::new(std::fs::File::create(path).unwrap());
+    w.add_array("time_s", &ndarray::Array1::from(times.to_vec()))
+        .unwrap();
+    w.add_array("s", &ndarray::Array1::from(s.to_vec()))
+        .unwrap();
+    w.add_array(
+        "U_m",
+        &ndarray::Array2::from_shape_vec((times.len(), s.len()), u).unwrap(),
+    )
+    .unwrap();
+    w.finish().unwrap();
+}
+
+#[test]
+fn track_with_the_whisking_correction_on_rendered_videos() {
+    // The slow twin (0.5 Hz) and the fast recording (15 Hz, a contact bend U = q a² from 0.1 s on)
+    // rendered without noise, both tracked; the fast one with --whisking-reference gives C ≈ 0 in
+    // free air and 2q in contact.
+    let dir = temp_dir("track-whisking");
+    let p = |x: &Path| x.to_str().unwrap().to_string();
+    let s: Vec<f64> = (0..80).map(|k| 1.0 - 0.18 * k as f64 / 79.0).collect();
+    let q = 1.25;
+    let rigid = |w: f64, t: f64, a: f64| a * (0.05 * (w * t + 0.3).sin()).tan();
+    let ws = 2.0 * std::f64::consts::PI * 0.5;
+    let wf = 2.0 * std::f64::consts::PI * 15.0;
+    let ts: Vec<f64> = (0..100).map(|i| i as f64 * 0.02).collect();
+    let tf: Vec<f64> = (0..200).map(|i| i as f64 * 1e-3).collect();
+    let (slow_p, fast_p) = (dir.join("slow_p.npz"), dir.join("fast_p.npz"));
+    profiles_npz(&slow_p, &ts, &s, |t, a| rigid(ws, t, a));
+    profiles_npz(&fast_p, &tf, &s, |t, a| {
+        rigid(wf, t, a) + if t >= 0.1 { q * a * a } else { 0.0 }
+    });
+    let mut tracked = Vec::new();
+    for (name, prof) in [("slow", &slow_p), ("fast", &fast_p)] {
+        let video = dir.join(format!("{name}.cih"));
+        ok_json(&[
+            "render",
+            "--whisker",
+            "artificial",
+            "--profiles",
+            &p(prof),
+            "--size",
+            "240x90",
+            "--base",
+            "10,45",
+            "--full-well",
+            "0",
+            "--read-noise",
+            "0",
+            "--out",
+            &p(&video),
+            "--json",
+        ]);
+        tracked.push(video);
+    }
+    let common = |video: &Path, out: &Path| -> Vec<String> {
+        [
+            "track",
+            &p(video),
+            "--base",
+            "10,45",
+            "--direction",
+            "+x",
+            "--roi",
+            "10,0,225,90",
+            "--half-window",
+            "27",
+            "--whisker",
+            "artificial",
+            "--out",
+            &p(out),
+            "--json",
+        ]
+        .iter()
+        .map(|x| x.to_string())
+        .collect()
+    };
+    let slow_npz = dir.join("slow.npz");
+    let args = common(&tracked[0], &slow_npz);
+    ok_json(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    let fast_npz = dir.join("fast.npz");
+    let mut args = common(&tracked[1], &fast_npz);
+    args.extend(
+        [
+            "--whisking-reference",
+            &p(&slow_npz),
+            "--free-until",
+            "100ms",
+        ]
+        .iter()
+        .map(|x| x.to_string()),
+    );
+    ok_json(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    let c = npz(&fast_npz, "curvature_per_m");
+    for k in 0..200 {
+        let expect = if tf[k] >= 0.1 { 2.0 * q } else { 0.0 };
+        assert!(
+            (c[[k]] - expect).abs() < 0.15,
+            "t {}: C = {} vs {expect}",
+            tf[k],
+            c[[k]]
+        );
+    }
+    // Without --whisker the correction cannot make a curvature: status 2.
+    let mut args = common(&tracked[1], &fast_npz);
+    let i = args.iter().position(|a| a == "--whisker").unwrap();
+    args.drain(i..i + 2);
+    args.extend(
+        [
+            "--whisking-reference",
+            &p(&slow_npz),
+            "--free-until",
+            "100ms",
+        ]
+        .iter()
+        .map(|x| x.to_string()),
+    );
+    let (code, err) = status(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 2, "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
