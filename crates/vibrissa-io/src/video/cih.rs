@@ -467,6 +467,104 @@ fn length_unit(unit: &str) -> Option<f64> {
 mod tests {
     use super::*;
 
+    /// A `.cihx` container (banner, table of contents at 0x100, a binary block, the XML block).
+    fn container(xml: &str) -> Vec<u8> {
+        let mut b = b"Photron CIHX (synthetic)".to_vec();
+        b.resize(CIHX_TOC_OFFSET, 0);
+        b.extend_from_slice(b"CIHX");
+        b.extend_from_slice(&1u32.to_le_bytes());
+        b.extend_from_slice(&2u32.to_le_bytes());
+        let data = CIHX_TOC_OFFSET + 12 + 2 * CIHX_ENTRY_SIZE;
+        for (kind, off, size) in [(4u32, data, 16usize), (CIHX_KIND_XML, data + 16, xml.len())] {
+            b.extend_from_slice(&kind.to_le_bytes());
+            b.extend_from_slice(&0u32.to_le_bytes());
+            b.extend_from_slice(&(off as u64).to_le_bytes());
+            b.extend_from_slice(&(size as u64).to_le_bytes());
+        }
+        b.extend_from_slice(&[0xAB; 16]);
+        b.extend_from_slice(xml.as_bytes());
+        b
+    }
+
+    #[test]
+    fn parser_survives_random_mutations() {
+        // The fuzz target of fuzz/ on the stable toolchain, bounded: 3 × 20000 deterministic random
+        // mutations (byte flips, insertions, deletions, truncations, splices of other seeds) of a
+        // text header, a plain-XML header and a binary container must each give a value or an
+        // error, never a panic; a value must be a readable recording's.
+        let mut m = VideoMetadata::new(VideoFormat::Mraw, 640, 48, 30, 12);
+        m.fps = Some(25_000.0);
+        m.exposure_s = Some(4e-5);
+        m.pixel_size_m = Some(60e-6);
+        let xml = format_cihx_xml(&m);
+        let seeds = [
+            format_cih_text(&m).into_bytes(),
+            xml.clone().into_bytes(),
+            container(&xml),
+        ];
+        for s in &seeds {
+            assert_eq!(parse_header(s).unwrap().width, 640, "seed must parse");
+        }
+        // xorshift64*: deterministic, no dependency.
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = move || {
+            state ^= state >> 12;
+            state ^= state << 25;
+            state ^= state >> 27;
+            state.wrapping_mul(0x2545_F491_4F6C_DD1D)
+        };
+        let interesting: [&[u8]; 8] = [
+            b"0",
+            b"-1",
+            b"99999999999999999999",
+            b" : ",
+            b"<",
+            b"</cih>",
+            b"\xff\xfe",
+            b"NaN",
+        ];
+        let mut parsed = 0usize;
+        for seed in &seeds {
+            for _ in 0..20_000 {
+                let mut d = seed.clone();
+                for _ in 0..1 + next() % 4 {
+                    let len = d.len().max(1);
+                    let at = (next() as usize) % len;
+                    match next() % 6 {
+                        0 if !d.is_empty() => d[at] ^= 1 << (next() % 8),
+                        1 => d.insert(at.min(d.len()), next() as u8),
+                        2 if !d.is_empty() => {
+                            let n = ((next() % 16) as usize).min(d.len() - at);
+                            d.drain(at..at + n);
+                        }
+                        3 => d.truncate(at),
+                        4 => {
+                            let w = interesting[(next() % 8) as usize];
+                            let at = at.min(d.len());
+                            d.splice(at..at, w.iter().copied());
+                        }
+                        _ => {
+                            let other = &seeds[(next() % 3) as usize];
+                            let from = (next() as usize) % other.len();
+                            let n = ((next() % 64) as usize).min(other.len() - from);
+                            let at = at.min(d.len());
+                            d.splice(at..at, other[from..from + n].iter().copied());
+                        }
+                    }
+                }
+                if let Ok(h) = parse_header(&d) {
+                    parsed += 1;
+                    assert!(h.width >= 1 && h.height >= 1 && h.frames >= 1);
+                    assert!(h.width <= MAX_SIDE && h.height <= MAX_SIDE);
+                    assert!([8, 12, 16].contains(&h.bit_depth));
+                    assert!(h.effective_bit_depth >= 1 && h.effective_bit_depth <= h.bit_depth);
+                }
+            }
+        }
+        // The mutants must reach the parser's depths, not only its first check: thousands still parse (5896 when written).
+        assert!(parsed > 3_000, "only {parsed} of 60000 mutants parsed");
+    }
+
     #[test]
     fn cihx_xml_written_reads_back() {
         let mut m = VideoMetadata::new(VideoFormat::Mraw, 320, 48, 17, 12);
