@@ -652,3 +652,97 @@ fn track_with_the_whisking_correction_on_rendered_videos() {
     assert_eq!(code, 2, "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn quasi_static_push_is_tracked_back_to_table_2() {
+    // U = V t Φ(s) (Table 2, fixed whisker, ε = 0.6): the base curvature is V t Φ''(1)/L², linear in
+    // t. Tracked, C(t)/truth is the cubic fit's factor on Φ itself (computed here without any
+    // image) for every frame: to 1 % without noise (8-bit rounding alone); within 8 % through the noisy 8-bit
+    // camera (its noise shrinks |C| by a few %, docs/video.md).
+    let dir = temp_dir("qs");
+    let p = |x: &Path| x.to_str().unwrap().to_string();
+    let w = vibrissa::Whisker::artificial();
+    let shape = vibrissa::statics::QuasiStaticShape::fixed(0.6);
+    let rate =
+        vibrissa::statics::curvature_rate(&w, vibrissa::statics::Experiment::Fixed, 0.6).unwrap();
+    for (noise, tol) in [
+        (["--full-well", "0", "--read-noise", "0"], 0.01),
+        (["--seed", "3", "--read-noise", "1"], 0.08),
+    ] {
+        let cih = dir.join("qs.cih");
+        let truth = dir.join("truth.csv");
+        let mut args = vec![
+            "render",
+            "--whisker",
+            "artificial",
+            "--quasi-static",
+            "--contact",
+            "0.6",
+            "--velocity",
+            "0.5",
+            "--duration",
+            "2ms",
+            "--before",
+            "1",
+            "--json",
+        ];
+        args.extend(noise);
+        let (cs, ts) = (p(&cih), p(&truth));
+        args.extend(["--out", &cs, "--truth", &ts]);
+        let r = ok_json(&args);
+        let base = [
+            r["base"][0].as_f64().unwrap(),
+            r["base"][1].as_f64().unwrap(),
+        ];
+        let h = r["height"].as_u64().unwrap();
+        let arc_px = w.length() * 0.4 / 60e-6;
+        let x1 = (base[0] + 0.9 * arc_px) as u64;
+        let out = dir.join("p.npz");
+        ok_json(&[
+            "track",
+            &cs,
+            "--base",
+            &format!("{},{}", base[0], base[1]),
+            "--direction",
+            "+x",
+            "--roi",
+            &format!("{},0,{x1},{h}", base[0] as u64),
+            "--half-window",
+            "27",
+            "--whisker",
+            "artificial",
+            "--out",
+            &p(&out),
+            "--json",
+        ]);
+        let c = npz(&out, "curvature_per_m");
+        let ct = csv_column(&truth, "curvature_per_m");
+        let t = csv_column(&truth, "time_s");
+        // The truth is Table 2's closed-form rate times the indentation V t.
+        for k in 0..t.len() {
+            assert!((ct[k] - 0.5 * rate * t[k].max(0.0)).abs() < 1e-9 * ct[k].abs().max(1e-9));
+        }
+        // The cubic's factor on Φ, on the tracked grid (1-px steps to the last tracked column).
+        let a: Vec<f64> = (0..=(x1 - 1 - base[0] as u64))
+            .map(|k| k as f64 * 60e-6)
+            .collect();
+        let phi: Vec<f64> = a
+            .iter()
+            .map(|&x| shape.value(1.0 - x / w.length()))
+            .collect();
+        let fit = vibrissa::track::ClampedCubic::fit(&a, &vibrissa::track::sliding_mean(&phi, 10))
+            .unwrap();
+        let factor = fit.base_curvature() / (shape.d2(1.0) / w.length().powi(2));
+        for k in 0..t.len() {
+            if t[k] > 0.3e-3 {
+                let ratio = c[[k]] / ct[k];
+                assert!(
+                    (ratio / factor - 1.0).abs() < tol,
+                    "{noise:?} t {}: tracked/truth {ratio}, cubic factor {factor}",
+                    t[k]
+                );
+            }
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

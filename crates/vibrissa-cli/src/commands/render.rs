@@ -1,6 +1,6 @@
 //! `vibrissa render`: a synthetic high-speed recording of a deflected whisker (§2.1.2, §2.2), from
-//! profiles U(s, t) in an NPZ file (the simulator's snapshots) or from the modal shock response
-//! (Eq. 6–7), written as MRAW + CIH/CIHX or multi-page TIFF, to test `vibrissa track` end to end.
+//! profiles U(s, t) in an NPZ file (the simulator's snapshots), from the modal shock response
+//! (Eq. 6–7) or from the quasi-static push of Table 2, written as MRAW + CIH/CIHX or multi-page TIFF, to test `vibrissa track` end to end.
 
 use crate::cli_error::usage;
 use crate::output::{emit, num};
@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use vibrissa::Whisker;
 use vibrissa::render::{Camera, Placement, Renderer};
 use vibrissa::shock::{Shock, ShockKind};
+use vibrissa::statics::QuasiStaticShape;
 use vibrissa::track::{Axis, Direction, Frame};
 use vibrissa_io::video::{VideoFormat, VideoMetadata, mraw, tiff};
 use vibrissa_io::{NamedArray, Table, npz_array, read_npz, write_table};
@@ -34,22 +35,26 @@ pub struct Args {
     /// Draw the fixed-whisker shock response (Eq. 6-7) at --contact and --velocity instead.
     #[arg(long, requires_all = ["contact", "velocity"])]
     shock: bool,
-    /// Shock: contact coordinate epsilon in (s_tip, 1).
+    /// Draw the quasi-static fixed-whisker push U = V t Phi(s) of Table 2 (no dynamics) at
+    /// --contact and --velocity instead (same timing flags as --shock).
+    #[arg(long, requires_all = ["contact", "velocity"], conflicts_with_all = ["shock", "profiles"])]
+    quasi_static: bool,
+    /// --shock, --quasi-static: contact coordinate epsilon in (s_tip, 1).
     #[arg(long, value_parser = crate::units::number)]
     contact: Option<f64>,
-    /// Shock: object velocity V (m/s; `68.9cm/s`).
+    /// --shock, --quasi-static: object velocity V (m/s; `68.9cm/s`).
     #[arg(long, value_parser = crate::units::velocity)]
     velocity: Option<f64>,
-    /// Shock: number of clamped-pinned modes.
+    /// --shock: number of clamped-pinned modes.
     #[arg(long, default_value_t = 40)]
     modes: usize,
-    /// Shock: duration recorded after the shock (s; `4ms`).
+    /// --shock, --quasi-static: duration recorded after the shock (s; `4ms`).
     #[arg(long, default_value = "4ms", value_parser = crate::units::time)]
     duration: f64,
-    /// Shock: frames recorded before the shock (the straight reference).
+    /// --shock, --quasi-static: frames recorded before the contact (the straight reference).
     #[arg(long, default_value_t = 5)]
     before: usize,
-    /// Shock: where the shock falls between two frames, as a fraction of a frame in [0, 1).
+    /// --shock, --quasi-static: where the contact falls between two frames, as a fraction of a frame in [0, 1).
     #[arg(long, default_value_t = 0.0, value_parser = crate::units::number)]
     offset: f64,
     /// Frame rate (Hz; `25kHz`). Default: 25 kHz for --shock, 1/spacing of time_s for --profiles.
@@ -97,8 +102,9 @@ pub struct Args {
     /// Output: NAME.mraw or NAME.cih (MRAW + text header), NAME.cihx (MRAW + XML header), NAME.tif.
     #[arg(long)]
     out: PathBuf,
-    /// Shock: also write the modal truth (time_s, curvature_per_m, torque_Nm) per frame (.csv, .npy, .npz).
-    #[arg(long, value_name = "FILE", requires = "shock")]
+    /// --shock or --quasi-static: also write the truth (time_s, curvature_per_m, torque_Nm) per
+    /// frame (.csv, .npy, .npz).
+    #[arg(long, value_name = "FILE")]
     truth: Option<PathBuf>,
     /// Print a JSON summary.
     #[arg(long)]
@@ -160,11 +166,53 @@ fn from_npz(path: &Path, fps: Option<f64>) -> anyhow::Result<Profiles> {
     })
 }
 
-fn from_shock(a: &Args, w: &Whisker) -> anyhow::Result<(Profiles, Shock)> {
+/// The truth of a synthetic experiment: base curvature (1/m) and torque (N·m) at a time.
+enum Truth {
+    /// The modal shock response (Eq. 6–7).
+    Shock(Box<Shock>),
+    /// The quasi-static push: C = V t Φ''(1)/L² (Table 2), M = EI·C.
+    QuasiStatic { curvature_rate: f64, ei: f64 },
+}
+
+impl Truth {
+    fn curvature(&self, t: f64) -> f64 {
+        match self {
+            Truth::Shock(s) => s.curvature(t),
+            Truth::QuasiStatic { curvature_rate, .. } => curvature_rate * t.max(0.0),
+        }
+    }
+    fn torque(&self, t: f64) -> f64 {
+        match self {
+            Truth::Shock(s) => s.torque(t),
+            Truth::QuasiStatic { ei, .. } => ei * self.curvature(t),
+        }
+    }
+}
+
+/// Profiles of the fixed-whisker experiment at --contact and --velocity: the modal shock response or
+/// the quasi-static push, sampled at the camera rate from --before frames before the contact.
+fn from_experiment(a: &Args, w: &Whisker) -> anyhow::Result<(Profiles, Truth)> {
     let (Some(eps), Some(v)) = (a.contact, a.velocity) else {
-        return Err(usage("--shock needs --contact and --velocity"));
+        return Err(usage(
+            "--shock and --quasi-static need --contact and --velocity",
+        ));
     };
-    let shock = Shock::new(w, eps, ShockKind::Fixed { velocity: v }, a.modes)?;
+    let shock = if a.shock {
+        Some(Shock::new(
+            w,
+            eps,
+            ShockKind::Fixed { velocity: v },
+            a.modes,
+        )?)
+    } else {
+        None
+    };
+    let eps = w.check_contact(eps)?;
+    if !(v.is_finite() && v > 0.0) {
+        return Err(usage(format!(
+            "invalid --velocity {v}: must be finite and > 0 m/s"
+        )));
+    }
     let fps = a.fps.unwrap_or(25_000.0);
     if !(a.offset.is_finite() && (0.0..1.0).contains(&a.offset)) {
         return Err(usage(format!(
@@ -180,17 +228,38 @@ fn from_shock(a: &Args, w: &Whisker) -> anyhow::Result<(Profiles, Shock)> {
         )));
     }
     // s on a grid of about half a pixel of arc from the base to the contact.
-    let arc = w.length() * (1.0 - shock.contact());
+    let arc = w.length() * (1.0 - eps);
     let n = ((2.0 * arc / a.pixel_size).ceil() as usize).clamp(2, 200_000) + 1;
     let s: Vec<f64> = (0..n)
-        .map(|k| (1.0 - (1.0 - shock.contact()) * k as f64 / (n - 1) as f64).max(shock.contact()))
+        .map(|k| (1.0 - (1.0 - eps) * k as f64 / (n - 1) as f64).max(eps))
         .collect();
-    let grid = shock.profile_grid(&s)?;
     let frames = a.before + after as usize + 1;
     let time_s: Vec<f64> = (0..frames)
         .map(|j| (j as f64 - a.before as f64 - a.offset) / fps)
         .collect();
-    let u_m = time_s.iter().map(|&t| grid.at(t)).collect();
+    let (u_m, truth) = match shock {
+        Some(sh) => {
+            let grid = sh.profile_grid(&s)?;
+            let u = time_s.iter().map(|&t| grid.at(t)).collect();
+            (u, Truth::Shock(Box::new(sh)))
+        }
+        None => {
+            let shape = QuasiStaticShape::fixed(eps);
+            let phi: Vec<f64> = s.iter().map(|&x| shape.value(x)).collect();
+            let u = time_s
+                .iter()
+                .map(|&t| phi.iter().map(|p| v * t.max(0.0) * p).collect())
+                .collect();
+            let l = w.length();
+            (
+                u,
+                Truth::QuasiStatic {
+                    curvature_rate: v * shape.d2(1.0) / (l * l),
+                    ei: w.bending_stiffness_base(),
+                },
+            )
+        }
+    };
     Ok((
         Profiles {
             s,
@@ -198,7 +267,7 @@ fn from_shock(a: &Args, w: &Whisker) -> anyhow::Result<(Profiles, Shock)> {
             u_m,
             fps,
         },
-        shock,
+        truth,
     ))
 }
 
@@ -225,14 +294,19 @@ fn pair<const N: usize>(flag: &str, text: &str, sep: char) -> anyhow::Result<[f6
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
     let w = a.whisker.load()?;
-    let (profiles, shock) = match (&a.profiles, a.shock) {
+    let (profiles, truth) = match (&a.profiles, a.shock || a.quasi_static) {
         (Some(p), _) => (from_npz(p, a.fps)?, None),
         (None, true) => {
-            let (p, s) = from_shock(a, &w)?;
-            (p, Some(s))
+            let (p, t) = from_experiment(a, &w)?;
+            (p, Some(t))
         }
-        (None, false) => return Err(usage("give --profiles FILE.npz or --shock")),
+        (None, false) => {
+            return Err(usage("give --profiles FILE.npz, --shock or --quasi-static"));
+        }
     };
+    if a.truth.is_some() && truth.is_none() {
+        return Err(usage("--truth needs --shock or --quasi-static"));
+    }
     let direction = Direction::parse(&a.direction)?;
     let (bg_default, wh_default) = match a.polarity {
         PolarityArg::Bright => (0.05, 0.85),
@@ -270,13 +344,12 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
                 Some(b) => pair::<2>("base", b, ',')?,
                 None => {
                     // 10 pixels in from the edge the whisker leaves from, centred across.
-                    let along = match (direction.axis, direction.increasing) {
+                    match (direction.axis, direction.increasing) {
                         (Axis::X, true) => [margin, sh / 2.0],
                         (Axis::X, false) => [sw - 1.0 - margin, sh / 2.0],
                         (Axis::Y, true) => [sw / 2.0, margin],
                         (Axis::Y, false) => [sw / 2.0, sh - 1.0 - margin],
-                    };
-                    along
+                    }
                 }
             };
             (sw as usize, sh as usize, base)
@@ -371,7 +444,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             )));
         }
     };
-    if let (Some(path), Some(sh)) = (&a.truth, &shock) {
+    if let (Some(path), Some(sh)) = (&a.truth, &truth) {
         let t = profiles.time_s.clone();
         let table = Table::new()
             .with("time_s", t.clone())
