@@ -657,8 +657,8 @@ fn track_with_the_whisking_correction_on_rendered_videos() {
 fn quasi_static_push_is_tracked_back_to_table_2() {
     // U = V t Φ(s) (Table 2, fixed whisker, ε = 0.6): the base curvature is V t Φ''(1)/L², linear in
     // t. Tracked, C(t)/truth is the cubic fit's factor on Φ itself (computed here without any
-    // image) for every frame: to 1 % without noise (8-bit rounding alone); within 8 % through the noisy 8-bit
-    // camera (its noise shrinks |C| by a few %, docs/video.md).
+    // image) for every frame: to 1 % without noise (8-bit rounding alone); within 8 % through the
+    // noisy 8-bit camera (its noise shrinks |C| by a few %, docs/video.md).
     let dir = temp_dir("qs");
     let p = |x: &Path| x.to_str().unwrap().to_string();
     let w = vibrissa::Whisker::artificial();
