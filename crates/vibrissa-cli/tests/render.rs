@@ -298,21 +298,16 @@ fn render_and_torque_refuse_bad_input_with_status_2() {
         "--shock",
         "--velocity",
         "0.689",
-        "--duration",
-        "0.2ms",
     ];
     let with = |extra: &[&str]| -> Vec<String> {
-        let contact = if extra.contains(&"--contact") {
-            vec![]
-        } else {
-            vec!["--contact", "0.44"]
-        };
-        shock
-            .iter()
-            .chain(&contact)
-            .chain(extra)
-            .map(|s| s.to_string())
-            .collect::<Vec<_>>()
+        let mut v: Vec<String> = shock.iter().map(|s| s.to_string()).collect();
+        for (flag, default) in [("--contact", "0.44"), ("--duration", "0.2ms")] {
+            if !extra.contains(&flag) {
+                v.extend([flag.to_string(), default.to_string()]);
+            }
+        }
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
     };
     let run = |args: Vec<String>| {
         let v: Vec<&str> = args.iter().map(String::as_str).collect();
@@ -321,6 +316,7 @@ fn render_and_torque_refuse_bad_input_with_status_2() {
     for (extra, needle) in [
         (vec!["--bit-depth", "10", "--out", &out], "bit depth"),
         (vec!["--blur=-1", "--out", &out], "blur"),
+        (vec!["--duration", "10s", "--out", &out], "5e7"),
         (vec!["--contact", "1.5", "--out", &out], "contact"),
         (vec!["--whisker-level", "2", "--out", &out], "whisker level"),
         (
@@ -744,5 +740,39 @@ fn quasi_static_push_is_tracked_back_to_table_2() {
             }
         }
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn torque_refuses_a_direction_along_the_other_axis() {
+    let dir = temp_dir("axis");
+    let f = dir.join("t.npz");
+    tracked_npz(&f, &[0.0, 1e-3], |_, _| 0.0);
+    let p = |x: &Path| x.to_str().unwrap().to_string();
+    let out = p(&dir.join("c.csv"));
+    let (code, err) = status(&[
+        "torque",
+        &p(&f),
+        "--whisker",
+        "artificial",
+        "--direction",
+        "+y",
+        "--out",
+        &out,
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("direction"), "{err}");
+    // The right axis, the other way: the base then lies past every line, nothing in front of it.
+    let (code, err) = status(&[
+        "torque",
+        &p(&f),
+        "--whisker",
+        "artificial",
+        "--direction",
+        "-x",
+        "--out",
+        &out,
+    ]);
+    assert_eq!(code, 2, "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

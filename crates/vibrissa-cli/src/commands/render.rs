@@ -234,6 +234,14 @@ fn from_experiment(a: &Args, w: &Whisker) -> anyhow::Result<(Profiles, Truth)> {
         .map(|k| (1.0 - (1.0 - eps) * k as f64 / (n - 1) as f64).max(eps))
         .collect();
     let frames = a.before + after as usize + 1;
+    // The profiles are held in memory (8 bytes per sample), the frames are streamed.
+    if (frames as f64) * (n as f64) > 5e7 {
+        return Err(usage(format!(
+            "--duration {} s at {fps} fps gives {frames} frames x {n} samples of s, more than 5e7: \
+             shorten it, lower --fps or enlarge --pixel-size",
+            a.duration
+        )));
+    }
     let time_s: Vec<f64> = (0..frames)
         .map(|j| (j as f64 - a.before as f64 - a.offset) / fps)
         .collect();

@@ -35,6 +35,8 @@ pub struct WhiskingArgs {
 pub struct Tracked {
     /// The lines tracked (columns along x, rows along y), consecutive.
     pub lines: std::ops::Range<usize>,
+    /// The axis the lines run along: X when `x_px` lists them (a whisker along x).
+    pub axis: Axis,
     /// Positions across, rows × lines (pixels).
     pub positions: Vec<f64>,
     /// Frame number of each row.
@@ -141,6 +143,11 @@ pub fn read_tracked(path: &Path) -> anyhow::Result<Tracked> {
     let start = first as usize;
     Ok(Tracked {
         lines: start..start + n,
+        axis: if lines_a.name == "x_px" {
+            Axis::X
+        } else {
+            Axis::Y
+        },
         positions: pos_a.data.clone(),
         frames,
         time_s,
@@ -368,11 +375,10 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             usage("the file records no direction: give --direction (+x, -x, +y or -y)")
         })?,
     };
-    let expect = if direction.axis == Axis::X { "x" } else { "y" };
-    if t.direction.is_some_and(|d| d.axis != direction.axis) {
+    if t.axis != direction.axis {
         return Err(usage(format!(
-            "invalid --direction {}: the file tracked lines along the other axis",
-            a.direction.as_deref().unwrap_or(expect)
+            "invalid --direction {}: the file tracked a whisker along the other image axis",
+            a.direction.as_deref().unwrap_or("")
         )));
     }
     let pixel = a
