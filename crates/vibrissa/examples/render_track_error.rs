@@ -13,7 +13,7 @@ use shock_video::{Noise, run};
 fn main() {
     let frames: Vec<usize> = (5..=100).step_by(5).collect();
     println!(
-        "| full well (e⁻) | read noise (DN) | background SNR | method bias | video error | total error | max abs C error (1/m) |"
+        "| full well (e⁻) | read noise (DN) | contrast / σ_background | method bias | video error | total error | max abs C error (1/m) |"
     );
     println!("|---|---|---|---|---|---|---|");
     for (full_well, read_dn) in [
