@@ -21,6 +21,7 @@
 //! - [`simulate`]: the time-domain finite-element simulator: any base motion, fixed and moving objects,
 //!   contact and release (Fig. 1C, Fig. 8A).
 //! - [`track`]: whisker profiles, displacement, base curvature and torque from video frames (§2.2, §3.1).
+//! - [`render`]: synthetic high-speed video of a deflected whisker, as the paper's camera records it (§2.1.2, §2.2).
 //! - [`reproduce`]: the data of the model-side figures (Table 2, Fig. 4–7) and the paper's numbers beside ours.
 //!
 //! The library computes on values in memory: it never prints, reads files or exits.
@@ -43,6 +44,7 @@ pub mod map;
 pub mod modes;
 pub mod oscillator;
 pub mod quadrature;
+pub mod render;
 pub mod reproduce;
 pub mod shock;
 pub mod shock_metrics;
