@@ -45,8 +45,16 @@ fn map_args(out: &Path) -> Vec<String> {
     .collect()
 }
 
+/// Runs the coarse map with extra flags; an extra `--contact` or `--phase` replaces the coarse one.
 fn run_map(out: &Path, extra: &[&str]) -> (i32, String, String) {
     let mut a = map_args(out);
+    for flag in ["--contact", "--phase"] {
+        if extra.contains(&flag) {
+            if let Some(i) = a.iter().position(|x| x == flag) {
+                a.drain(i..i + 2);
+            }
+        }
+    }
     a.extend(extra.iter().map(|s| s.to_string()));
     let refs: Vec<&str> = a.iter().map(|s| s.as_str()).collect();
     vibrissa(&refs)
@@ -88,7 +96,10 @@ fn filtered_detection_is_more_complete_and_flatter() {
 fn resume_and_shards_give_the_uninterrupted_file() {
     let d = temp_dir("resume");
     let whole = d.join("whole.csv");
-    assert_eq!(run_map(&whole, &[]).0, 0);
+    let (code, stdout, stderr) = run_map(&whole, &["--json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let settings = format!("# settings: {}", v["settings"].as_str().unwrap());
     let reference = std::fs::read_to_string(&whole).unwrap();
     let rows: Vec<&str> = reference.lines().skip(1).collect();
 
@@ -108,7 +119,7 @@ fn resume_and_shards_give_the_uninterrupted_file() {
     let cut = &rows[20][..rows[20].len() / 2];
     std::fs::write(
         d.join("resumed.csv.partial"),
-        format!("{}\n{}\n{}", rows[17], rows[5], cut),
+        format!("{settings}\n{}\n{}\n{}", rows[17], rows[5], cut),
     )
     .unwrap();
     let (code, stdout, stderr) = run_map(&out, &["--json"]);
@@ -122,7 +133,11 @@ fn resume_and_shards_give_the_uninterrupted_file() {
     let doctored = d.join("doctored.csv");
     let fields: Vec<&str> = rows[3].split(',').collect();
     let fake = format!("{},{},0.125,0.25", fields[0], fields[1]);
-    std::fs::write(d.join("doctored.csv.partial"), format!("{fake}\n")).unwrap();
+    std::fs::write(
+        d.join("doctored.csv.partial"),
+        format!("{settings}\n{fake}\n"),
+    )
+    .unwrap();
     assert_eq!(run_map(&doctored, &[]).0, 0);
     let text = std::fs::read_to_string(&doctored).unwrap();
     assert_eq!(text.lines().nth(4).unwrap(), fake);
@@ -174,5 +189,186 @@ fn bad_input_names_the_flag() {
     assert_eq!(code, 2);
     assert!(stderr.contains("--shard"), "{stderr}");
     assert!(!out.exists());
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// A map's CSV rows as (τ_M, τ_M̃), `None` where undetected.
+type Taus = Vec<(Option<f64>, Option<f64>)>;
+
+/// The summary of a coarse map run with extra flags, and its CSV rows.
+fn summary_and_rows(d: &Path, name: &str, extra: &[&str]) -> (serde_json::Value, Taus) {
+    let out = d.join(format!("{name}.csv"));
+    let mut a = extra.to_vec();
+    a.push("--json");
+    let (code, stdout, stderr) = run_map(&out, &a);
+    assert_eq!(code, 0, "{extra:?}: {stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let text = std::fs::read_to_string(&out).unwrap();
+    let opt = |f: &str| (!f.is_empty()).then(|| f.parse::<f64>().unwrap());
+    let rows = text
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (opt(f[2]), opt(f[3]))
+        })
+        .collect();
+    (v, rows)
+}
+
+/// |H(f)| of the digital Butterworth band-pass of order n on [lo, hi] at rate fs, from the analog
+/// prototype through the bilinear transform with prewarping: Ω = 2fs·tan(πf/fs),
+/// |H| = 1/√(1 + ((Ω² − Ω_lo·Ω_hi)/((Ω_hi − Ω_lo)Ω))^(2n)) (Oppenheim & Schafer, §7.1; scipy.signal.butter).
+fn butterworth_gain(f: f64, lo: f64, hi: f64, n: i32, fs: f64) -> f64 {
+    let w = |f: f64| 2.0 * fs * (std::f64::consts::PI * f / fs).tan();
+    let (x, a, b) = (w(f), w(lo), w(hi));
+    let r = (x * x - a * b) / ((b - a) * x);
+    1.0 / (1.0 + r.powi(2 * n)).sqrt()
+}
+
+#[test]
+fn band_and_order_set_the_filtered_threshold_by_the_filter_gain_at_f_w() {
+    // Free whisking is a 15 Hz sinusoid: σ_M̃/σ_w is the filter's gain at 15 Hz.
+    let d = temp_dir("band");
+    for (extra, lo, hi, n) in [
+        (&[][..], 80.0, 1000.0, 1),
+        (&["--band", "100:900"][..], 100.0, 900.0, 1),
+        (&["--order", "2"][..], 80.0, 1000.0, 2),
+        (&["--band", "40:2000", "--order", "3"][..], 40.0, 2000.0, 3),
+    ] {
+        let (v, _) = summary_and_rows(&d, "b", extra);
+        let ratio = v["sigma_filtered_Nm"].as_f64().unwrap() / v["sigma_w_Nm"].as_f64().unwrap();
+        let expect = butterworth_gain(15.0, lo, hi, n, 25e3);
+        assert!(
+            (ratio / expect - 1.0).abs() < 0.01,
+            "{extra:?}: {ratio} vs {expect}"
+        );
+        assert_eq!(v["order"], n, "{v}");
+        assert_eq!(v["band_hz"][0].as_f64(), Some(lo));
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn a_lower_threshold_detects_every_cell_no_later_and_a_window_cuts_late_detections() {
+    let d = temp_dir("threshold");
+    let (base, rows) = summary_and_rows(&d, "k3", &[]);
+    let (low, rows_low) = summary_and_rows(&d, "k15", &["--threshold", "1.5"]);
+    assert_eq!(low["threshold"].as_f64(), Some(1.5));
+    // The first crossing of a lower level is never later (same σ, same traces).
+    let mut earlier = 0;
+    for (a, b) in rows.iter().zip(&rows_low) {
+        for (x, y) in [(a.0, b.0), (a.1, b.1)] {
+            if let Some(x) = x {
+                let y = y.expect("detected at k = 3, so at k = 1.5");
+                assert!(y <= x, "{y} > {x}");
+                earlier += usize::from(y < x);
+            }
+        }
+    }
+    assert!(earlier > 0, "a lower threshold changed nothing");
+    assert!(low["detected_fraction_total"].as_f64() >= base["detected_fraction_total"].as_f64());
+    // A 2 ms window keeps the detections up to 2 ms and drops the later ones.
+    let (_, rows_w) = summary_and_rows(&d, "w", &["--window", "2ms"]);
+    let mut cut = 0;
+    for (a, b) in rows.iter().zip(&rows_w) {
+        for (x, y) in [(a.0, b.0), (a.1, b.1)] {
+            match x {
+                Some(x) if x <= 2e-3 => assert_eq!(y, Some(x)),
+                Some(_) => {
+                    assert_eq!(y, None);
+                    cut += 1;
+                }
+                None => assert_eq!(y, None),
+            }
+        }
+    }
+    assert!(
+        cut > 0,
+        "no detection later than 2 ms to cut: the test would not test the window"
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn sensor_noise_adds_in_quadrature_to_sigma_w_and_is_seeded() {
+    let d = temp_dir("noise");
+    let (clean, _) = summary_and_rows(&d, "clean", &[]);
+    let noise = 3e-8;
+    let (a, _) = summary_and_rows(&d, "a", &["--noise", "3e-8", "--seed", "5"]);
+    let sw = clean["sigma_w_Nm"].as_f64().unwrap();
+    let expect = (sw * sw + noise * noise).sqrt();
+    // 4 cycles at 25 kHz: ~6700 noise samples, so the variance is estimated to ~2 %.
+    let got = a["sigma_w_Nm"].as_f64().unwrap();
+    assert!((got / expect - 1.0).abs() < 0.03, "{got} vs {expect}");
+    assert_eq!(a["noise_Nm"].as_f64(), Some(noise));
+    let text = |n: &str| std::fs::read_to_string(d.join(format!("{n}.csv"))).unwrap();
+    let (_, _) = summary_and_rows(&d, "b", &["--noise", "3e-8", "--seed", "5"]);
+    assert_eq!(text("a"), text("b"), "same seed, same bytes");
+    let (_, _) = summary_and_rows(&d, "c", &["--noise", "3e-8", "--seed", "6"]);
+    assert_ne!(text("a"), text("c"), "another seed, other noise");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn resume_refuses_files_of_other_settings() {
+    let d = temp_dir("refuse");
+    let out = d.join("m.csv");
+    let (code, stdout, stderr) = run_map(
+        &out,
+        &["--json", "--contact", "0.3:0.8:2", "--phase", "-0.5:0.5:2"],
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let settings = v["settings"].as_str().unwrap().to_string();
+    let reference = std::fs::read_to_string(&out).unwrap();
+    let row = reference.lines().nth(1).unwrap().to_string();
+    std::fs::remove_file(&out).unwrap();
+    let partial = d.join("m.csv.partial");
+    let grid = ["--contact", "0.3:0.8:2", "--phase", "-0.5:0.5:2"];
+    // Each changed setting is named in the error, and nothing is written.
+    for (extra, flag) in [
+        (&["--band", "100:900"][..], "--band"),
+        (&["--order", "2"][..], "--order"),
+        (&["--threshold", "2"][..], "--threshold"),
+        (&["--noise", "1e-8"][..], "--noise"),
+        (&["--tip", "0.1"][..], "--whisker"),
+        (&["--contact", "0.3:0.8:3"][..], "--contact"),
+    ] {
+        std::fs::write(&partial, format!("# settings: {settings}\n{row}\n")).unwrap();
+        let mut a: Vec<&str> = if flag == "--contact" {
+            grid[2..].to_vec()
+        } else {
+            grid.to_vec()
+        };
+        a.extend_from_slice(extra);
+        let (code, _, stderr) = run_map(&out, &a);
+        assert_eq!(code, 2, "{extra:?}: {stderr}");
+        assert!(
+            stderr.contains(flag) && stderr.contains("different settings"),
+            "{extra:?}: {stderr}"
+        );
+        assert!(!out.exists());
+    }
+    // A sidecar without the settings line (another program's) is refused too.
+    std::fs::write(&partial, format!("{row}\n")).unwrap();
+    let (code, _, stderr) = run_map(&out, &grid);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("no settings line"), "{stderr}");
+    // A finished file of another grid is not resumed into this one.
+    std::fs::remove_file(&partial).unwrap();
+    std::fs::write(&out, &reference).unwrap();
+    let (code, _, stderr) = run_map(&out, &["--contact", "0.3:0.9:2", "--phase", "-0.5:0.5:2"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("not in this map's grid"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), reference);
+    // The same settings resume (nothing left to compute).
+    let (code, stdout, stderr) = run_map(
+        &out,
+        &["--json", "--contact", "0.3:0.8:2", "--phase", "-0.5:0.5:2"],
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["computed"], 0, "{v}");
     std::fs::remove_dir_all(&d).unwrap();
 }

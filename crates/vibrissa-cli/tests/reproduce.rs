@@ -25,7 +25,7 @@ fn temp_dir(test: &str) -> PathBuf {
     d
 }
 
-const PANELS: [&str; 10] = [
+const PANELS: [&str; 16] = [
     "table2-fixed",
     "table2-rotating",
     "fig4d",
@@ -36,9 +36,42 @@ const PANELS: [&str; 10] = [
     "fig6d",
     "fig7a",
     "fig7b",
+    "fig9-1",
+    "fig9-1-zoom",
+    "fig9-2",
+    "fig9-2-zoom",
+    "fig10a",
+    "fig10b",
 ];
 
-const KEYS: [&str; 12] = [
+/// The data files beside the figures, with a column each must have.
+const DATA: [(&str, &str); 12] = [
+    ("table2", "rate_fixed_rat_c1_Nm_per_m"),
+    ("fig4d", "master_curve"),
+    ("fig4d-points", "ordinate_artificial"),
+    ("fig5e-artificial", "front_distance_m"),
+    ("fig5e-rat-c1", "time_s"),
+    ("fig6ab", "mdot_Nm_per_s"),
+    ("fig6cd", "delta_mdot_Nm_per_s"),
+    ("fig7", "t_mdot_plus_s"),
+    ("fig9-1", "filtered_over_sigma_filtered"),
+    ("fig9-2", "torque_over_sigma_w"),
+    ("fig10", "tau_filtered_s"),
+    ("fig10", "tau_total_s"),
+];
+
+const MAP_KEYS: [&str; 8] = [
+    "sigma_w_Nm",
+    "sigma_filtered_Nm",
+    "detected_fraction_total",
+    "detected_fraction_filtered",
+    "tau_total_median_s",
+    "tau_total_iqr_s",
+    "tau_filtered_median_s",
+    "tau_filtered_iqr_s",
+];
+
+const KEYS: [&str; 16] = [
     "tau_t_mdot_plus_s",
     "tau_t_mdot_minus_s",
     "delta_mdot_per_velocity_N",
@@ -51,7 +84,36 @@ const KEYS: [&str; 12] = [
     "f0_h1_hz",
     "f0_h2_hz",
     "f0_h3_hz",
+    "detected_fraction_total",
+    "detected_fraction_filtered",
+    "tau_median_filtered_over_total",
+    "tau_iqr_filtered_over_total",
 ];
+
+/// Reads a report CSV: the header's column names and the rows, every field a number (NaN allowed).
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            l.split(',')
+                .map(|f| {
+                    f.parse::<f64>()
+                        .unwrap_or_else(|_| panic!("{}: {l}", path.display()))
+                })
+                .collect()
+        })
+        .collect();
+    assert!(!rows.is_empty(), "{} has no rows", path.display());
+    assert!(rows.iter().all(|r| r.len() == header.len()));
+    (header, rows)
+}
 
 fn check_png(path: &Path) {
     let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -90,7 +152,24 @@ fn quick_run_writes_every_figure_the_pages_and_a_finite_summary() {
         PANELS.len()
     );
     assert!(!html.contains("http://") && !html.contains("https://"));
-    assert!(html.contains("Fig. 8–10") && html.contains("Absent in this version"));
+    assert!(html.contains("Fig. 8B–D") && html.contains("Absent in this version"));
+    for (file, column) in DATA {
+        let (header, _) = read_csv(&out.join(format!("{file}.csv")));
+        assert!(header.iter().any(|h| h == column), "{file}.csv: {header:?}");
+    }
+    // Fig. 9 is normalized by σ: over the whisking period before the onset, M/σ_w has unit RMS
+    // (σ_w is the standard deviation over whole cycles of the same steady free whisking).
+    let (_, rows) = read_csv(&out.join("fig9-1.csv"));
+    let before: Vec<f64> = rows.iter().filter(|r| r[0] < -1e-3).map(|r| r[1]).collect();
+    let rms = (before.iter().map(|x| x * x).sum::<f64>() / before.len() as f64).sqrt();
+    assert!(
+        (rms - 1.0).abs() < 0.05,
+        "RMS of M/σ_w before the onset: {rms}"
+    );
+    // Fig. 10: one row per cell of the map, the summary's fractions those of the file.
+    let (_, cells) = read_csv(&out.join("fig10.csv"));
+    let frac =
+        |j: usize| cells.iter().filter(|r| r[j].is_finite()).count() as f64 / cells.len() as f64;
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     for p in PANELS {
         assert!(md.contains(&format!("({p}.png)")), "report.md lacks {p}");
@@ -105,6 +184,13 @@ fn quick_run_writes_every_figure_the_pages_and_a_finite_summary() {
             summary["values"][k]
         );
     }
+    let map = &summary["detection_map"];
+    for k in MAP_KEYS {
+        assert!(map[k].as_f64().is_some_and(f64::is_finite), "{k}: {map}");
+    }
+    assert_eq!(map["cells"].as_u64(), Some(cells.len() as u64));
+    assert!((map["detected_fraction_total"].as_f64().unwrap() - frac(2)).abs() < 1e-12);
+    assert!((map["detected_fraction_filtered"].as_f64().unwrap() - frac(3)).abs() < 1e-12);
     let rows = summary["rows"].as_array().unwrap();
     assert_eq!(rows.len(), KEYS.len());
     for r in rows {
@@ -139,9 +225,9 @@ fn only_writes_the_named_figures_and_rejects_unknown_names() {
         "--out",
         out.to_str().unwrap(),
         "--only",
-        "fig4d,fig9,nope",
+        "fig4d,fig8b,nope",
     ]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("fig9") && err.contains("nope"), "{err}");
+    assert!(err.contains("fig8b") && err.contains("nope"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }

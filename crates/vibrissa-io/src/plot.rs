@@ -353,6 +353,18 @@ fn tick(v: &f64) -> String {
     }
 }
 
+/// [`tick`] on an axis spanning `span`: a value below 1e-9 of the span is rounding noise of the
+/// tick positions (−2.2e-16 for 0) and is labelled 0.
+fn tick_on(span: f64) -> impl Fn(&f64) -> String {
+    move |v: &f64| {
+        if v.abs() < 1e-9 * span.abs() {
+            "0".into()
+        } else {
+            tick(v)
+        }
+    }
+}
+
 fn palette(i: usize) -> RGBColor {
     const C: [RGBColor; 8] = [
         RGBColor(31, 119, 180),
@@ -587,8 +599,8 @@ fn draw_heatmap<DB: DrawingBackend>(
         .disable_mesh()
         .x_desc(m.x_label.as_str())
         .y_desc(m.y_label.as_str())
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
+        .x_label_formatter(&tick_on(x1 - x0))
+        .y_label_formatter(&tick_on(y1 - y0))
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 16))
         .draw()
@@ -658,6 +670,16 @@ fn draw_heatmap<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ticks_round_noise_to_zero_on_the_axis_scale() {
+        // The Fig. 10 phase axis (−1 to 1) put a tick at −2.22e-16 instead of 0.
+        assert_eq!(tick(&-2.220446049250313e-16), "-2.22e-16");
+        assert_eq!(tick_on(2.0)(&-2.220446049250313e-16), "0");
+        assert_eq!(tick_on(1.8)(&0.2), "0.2");
+        // A small value on a small axis keeps its digits.
+        assert_eq!(tick_on(1e-7)(&2.5e-8), "2.5e-8");
+    }
 
     fn dir(test: &str) -> std::path::PathBuf {
         let d = std::env::temp_dir().join(format!("vibrissa-plot-{test}-{}", std::process::id()));

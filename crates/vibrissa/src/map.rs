@@ -425,6 +425,65 @@ impl DetectionMap {
             })
     }
 
+    /// The trace of one cell (Fig. 9): [`DetectionMap::warm_up`] whole cycles of steady free whisking
+    /// before the engine starts half a sample before the rigid contact time, then `after_s` of the
+    /// engine's run (the whisker may touch the object again on later cycles).
+    ///
+    /// # Errors
+    /// As [`DetectionMap::check_cell`]; [`Error::InvalidParameter`] for `after_s` not finite and > 0
+    /// s or over 10 s; [`Error::Numerical`] if the run has no contact.
+    pub fn trace(&self, cell: Cell, after_s: f64) -> Result<CellTrace> {
+        self.check_cell(cell.contact, cell.phase)?;
+        if !(after_s.is_finite() && after_s > 0.0 && after_s <= 10.0) {
+            return Err(Error::invalid("after", after_s, "finite, in (0, 10] s"));
+        }
+        let c = &self.config;
+        let fs = c.rate;
+        let engine = WhiskingContact::with_free_modes(
+            &self.whisker,
+            c.whisking,
+            cell.contact,
+            cell.phase * c.whisking.amplitude,
+            Placement::SteadyContact,
+            &self.free,
+            c.n_pinned,
+        )?;
+        let pre = self.warm_up_trace(&engine);
+        let result = self.cell_with(&engine, cell, &pre)?;
+        let t_e = engine.next_rigid_contact_time(0.0) - 0.5 / fs;
+        let run = engine.run(t_e, Start::Steady, after_s + 0.5 / fs, fs)?;
+        let onset_s = run
+            .events
+            .iter()
+            .find(|e| e.kind == EventKind::Contact)
+            .map(|e| e.time)
+            .ok_or_else(|| Error::Numerical {
+                context: "map::trace",
+                detail: format!("no contact at ε = {}, R = {}", cell.contact, cell.phase),
+            })?;
+        let end_s = run
+            .events
+            .iter()
+            .find(|e| e.kind == EventKind::Detach)
+            .map(|e| e.time);
+        let n_pre = pre.len();
+        let mut torque = pre;
+        torque.extend_from_slice(&run.torque);
+        self.add_noise(&mut torque, cell.index.wrapping_add(1));
+        let filtered = sosfilt(&self.sos, &torque);
+        let time = (0..torque.len())
+            .map(|i| t_e + (i as f64 - n_pre as f64) / fs)
+            .collect();
+        Ok(CellTrace {
+            time,
+            torque,
+            filtered,
+            onset_s,
+            end_s,
+            result,
+        })
+    }
+
     /// The steady free-whisking torque at the warm-up samples before the engine's first sample.
     fn warm_up_trace(&self, engine: &WhiskingContact) -> Vec<f64> {
         let fs = self.config.rate;
@@ -504,6 +563,24 @@ impl DetectionMap {
             duration = (PROBE_GROWTH * duration).min(full);
         }
     }
+}
+
+/// One cell's torque around its contact, on the map's own pipeline (Fig. 9): the steady free-whisking
+/// warm-up, then the engine's run through the contact and `after_s` beyond its onset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CellTrace {
+    /// Sample times (s), uniform at the map's rate; the warm-up samples come first.
+    pub time: Vec<f64>,
+    /// Base torque M (N·m), with the sensor noise if any.
+    pub torque: Vec<f64>,
+    /// M̃: `torque` through the map's causal band-pass (N·m).
+    pub filtered: Vec<f64>,
+    /// Contact onset (s): the engine's first Contact event.
+    pub onset_s: f64,
+    /// End of that contact (s), if it ends within the trace.
+    pub end_s: Option<f64>,
+    /// The map's result for the cell (the same as [`DetectionMap::compute`] gives).
+    pub result: CellResult,
 }
 
 /// Statistics of the detection times over the detected cells of a map (s).
@@ -697,6 +774,65 @@ mod tests {
         let clean = DetectionMap::new(&w, coarse()).unwrap();
         let expect = (clean.sigma_w().powi(2) + 4e-16).sqrt();
         assert!((m.sigma_w() / expect - 1.0).abs() < 0.05, "{}", m.sigma_w());
+    }
+
+    #[test]
+    fn a_cell_trace_is_free_whisking_then_the_contact_and_gives_the_cell_result() {
+        let w = Whisker::rat_c1();
+        let m = DetectionMap::new(&w, coarse()).unwrap();
+        let fs = 25e3;
+        // Near the end of the protraction (Fig. 9, contact 1) and early in it (contact 2).
+        for (phase, after) in [(0.8, 0.03), (-0.5, 0.06)] {
+            let cell = Cell {
+                contact: 0.45,
+                phase,
+                index: 0,
+            };
+            let tr = m.trace(cell, after).unwrap();
+            assert_eq!(tr.result, m.cell(cell).unwrap());
+            assert_eq!(tr.time.len(), tr.torque.len());
+            assert!((tr.time[1] - tr.time[0] - 1.0 / fs).abs() < 1e-12);
+            // Before the onset: Eq. 11's steady torque, evaluated directly (not through c₁, c₂).
+            let fw = FreeWhisking::new(&w, Whisking::paper(), 8).unwrap();
+            let amp = fw.steady_amplitude();
+            for (t, x) in tr.time.iter().zip(&tr.torque).step_by(37) {
+                if *t < tr.onset_s - 1e-3 {
+                    assert!((x - fw.torque_steady(*t)).abs() < 1e-9 * amp, "t = {t}");
+                }
+            }
+            // The contact ends when φ falls back to φ_c: (π − 2 asin R)/Ω after the onset.
+            let expect = (std::f64::consts::PI - 2.0 * phase.asin()) / Whisking::paper().omega();
+            let end = tr.end_s.unwrap();
+            assert!(((end - tr.onset_s) / expect - 1.0).abs() < 0.05, "{end}");
+            // τ is the delay of the first sample after the onset above k·σ, read off the trace.
+            let first_above = |x: &[f64], level: f64| {
+                tr.time
+                    .iter()
+                    .zip(x)
+                    .find(|(t, v)| **t >= tr.onset_s && **t < end && **v > level)
+                    .map(|(t, _)| t - tr.onset_s)
+            };
+            let tf = first_above(&tr.filtered, 3.0 * m.sigma_filtered());
+            let tt = first_above(&tr.torque, 3.0 * m.sigma_w());
+            let close = |a: Option<f64>, b: Option<f64>| match (a, b) {
+                (Some(a), Some(b)) => (a - b).abs() < 1e-9,
+                (None, None) => true,
+                _ => false,
+            };
+            assert!(
+                close(tf, tr.result.tau_filtered_s),
+                "{tf:?} {:?}",
+                tr.result
+            );
+            assert!(close(tt, tr.result.tau_total_s), "{tt:?} {:?}", tr.result);
+        }
+        let bad = Cell {
+            contact: 0.45,
+            phase: 0.0,
+            index: 0,
+        };
+        assert!(m.trace(bad, 0.0).is_err());
+        assert!(m.trace(bad, f64::NAN).is_err());
     }
 
     #[test]

@@ -1,5 +1,7 @@
 //! The model side of the paper, figure by figure, from the built-in presets (Table 1): the data of
-//! Table 2, Fig. 4D, 5E, 6A–D and 7, and the paper's headline numbers beside ours ([`comparisons`]).
+//! Table 2, Fig. 4D, 5E, 6A–D, 7, 9 and 10A–B, and the paper's headline numbers beside ours
+//! ([`comparisons`]). Fig. 9 and 10 come from the modal whisking-with-contact engine through the
+//! detection map ([`crate::map`]); Fig. 8B–D need the time-domain simulator and are not here.
 //!
 //! Every number is computed here from the whisker model (no value is copied from the paper except the
 //! paper's own values in [`Comparison::paper`], which are what we compare against). The module returns
@@ -13,6 +15,7 @@
 
 use crate::error::{Error, Result};
 use crate::fit::{LinearFit, WaveSpeed, delay_statistics, fit_delta_mdot_vs_velocity, wave_speed};
+use crate::map::{Cell, CellResult, DetectionMap, Grid, MapConfig, TauSummary};
 use crate::modes::{Boundary, ModeSet};
 use crate::shock::{Shock, ShockKind};
 use crate::shock_metrics::{Sampling, ShockMetrics, ShockWindow, shock_metrics};
@@ -37,17 +40,23 @@ pub enum Figure {
     Fig6cd,
     /// Fig. 7: ΔṀ, Ṁ+, Ṁ− and the delays vs ε.
     Fig7,
+    /// Fig. 9: normalized total and band-passed torque around two contacts, with the 3σ line.
+    Fig9,
+    /// Fig. 10A–B: the detection-time maps τ_M and τ_M̃ over ε × φ_c/φ0.
+    Fig10,
 }
 
 impl Figure {
     /// Every figure, in the paper's order.
-    pub const ALL: [Figure; 6] = [
+    pub const ALL: [Figure; 8] = [
         Figure::Table2,
         Figure::Fig4d,
         Figure::Fig5e,
         Figure::Fig6ab,
         Figure::Fig6cd,
         Figure::Fig7,
+        Figure::Fig9,
+        Figure::Fig10,
     ];
 
     /// The name the CLI takes (`table2`, `fig4d`, …).
@@ -59,6 +68,8 @@ impl Figure {
             Figure::Fig6ab => "fig6ab",
             Figure::Fig6cd => "fig6cd",
             Figure::Fig7 => "fig7",
+            Figure::Fig9 => "fig9",
+            Figure::Fig10 => "fig10",
         }
     }
 
@@ -111,6 +122,19 @@ pub struct Parameters {
     pub whisking_modes: usize,
     /// Distances d of the whisking experiment's contacts H1–H3 (m) for f0 (Fig. 8A).
     pub f0_distances: [f64; 3],
+    /// Modes (clamped–free and clamped–pinned each) of the detection map and of Fig. 9.
+    pub map_modes: usize,
+    /// Sampling rate of the whisking-with-contact torque (Hz).
+    pub map_rate: f64,
+    /// Contacts ε of the Fig. 10 grid: (start, end, count).
+    pub map_contacts: (f64, f64, usize),
+    /// Phases φ_c/φ0 of the Fig. 10 grid: (start, end, count).
+    pub map_phases: (f64, f64, usize),
+    /// Distance d of the Fig. 9 object from the base (m): H2 of Fig. 8A.
+    pub fig9_distance: f64,
+    /// Phases φ_c/φ0 of the two Fig. 9 contacts: near the end of the protraction (the paper's
+    /// undetected contact ①) and early in it.
+    pub fig9_phases: [f64; 2],
 }
 
 /// `count` evenly spaced values from `a` to `b` inclusive (one value: `a`).
@@ -147,6 +171,12 @@ impl Parameters {
             whisking: Whisking::paper(),
             whisking_modes: 20,
             f0_distances: [2.07e-2, 2.60e-2, 3.17e-2],
+            map_modes: 20,
+            map_rate: 50e3,
+            map_contacts: (0.1, 0.9, 41),
+            map_phases: (-0.95, 0.95, 39),
+            fig9_distance: 2.60e-2,
+            fig9_phases: [0.8, -0.5],
         }
     }
 
@@ -161,6 +191,10 @@ impl Parameters {
             statics_points: 30,
             master_points: 5,
             whisking_modes: 10,
+            map_modes: 8,
+            map_rate: 25e3,
+            map_contacts: (0.15, 0.9, 8),
+            map_phases: (-0.9, 0.9, 8),
             ..Parameters::full()
         }
     }
@@ -233,6 +267,39 @@ impl Parameters {
                     self.whisking.frequency,
                     self.whisking.amplitude.to_degrees(),
                     self.whisking_modes
+                ),
+            ),
+            (
+                "whisking against an object (Fig. 9–10)".into(),
+                format!(
+                    "rat C1, {} Hz, {:.1}°, {} + {} modes, {} Hz; causal first-order 80–1000 Hz band-pass; \
+                     threshold 3σ with σ from free whisking (§3.4)",
+                    self.whisking.frequency,
+                    self.whisking.amplitude.to_degrees(),
+                    self.map_modes,
+                    self.map_modes,
+                    self.map_rate
+                ),
+            ),
+            (
+                "Fig. 10 grid".into(),
+                format!(
+                    "ε = {}–{} ({} values) × φ_c/φ0 = {}–{} ({} values)",
+                    self.map_contacts.0,
+                    self.map_contacts.1,
+                    self.map_contacts.2,
+                    self.map_phases.0,
+                    self.map_phases.1,
+                    self.map_phases.2
+                ),
+            ),
+            (
+                "Fig. 9 contacts".into(),
+                format!(
+                    "object at d = {} cm (H2), φ_c/φ0 = {} and {}",
+                    self.fig9_distance * 100.0,
+                    self.fig9_phases[0],
+                    self.fig9_phases[1]
                 ),
             ),
             (
@@ -504,6 +571,148 @@ pub fn fig7(p: &Parameters) -> Result<ContactSweep> {
     })
 }
 
+/// The map settings of Fig. 9 and 10: the paper's (§3.4: first-order 80–1000 Hz causal band-pass,
+/// k = 3, no noise) with the run's whisking, modes and rate.
+pub fn map_config(p: &Parameters) -> MapConfig {
+    MapConfig {
+        whisking: p.whisking,
+        n_free: p.map_modes,
+        n_pinned: p.map_modes,
+        rate: p.map_rate,
+        ..MapConfig::paper()
+    }
+}
+
+/// The contact ε of the Fig. 9 object (rat C1 at d = `fig9_distance`).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] if the distance is not on the whisker.
+pub fn fig9_contact(p: &Parameters) -> Result<f64> {
+    Whisker::rat_c1().contact_from_distance(p.fig9_distance)
+}
+
+/// One contact of Fig. 9, times relative to its onset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NormalizedContact {
+    /// φ_c/φ0 of the contact.
+    pub phase: f64,
+    /// Time from the onset (s): from one whisking period before to 0.9 period after.
+    pub time: Vec<f64>,
+    /// M/σ_w.
+    pub torque: Vec<f64>,
+    /// M̃/σ_M̃.
+    pub filtered: Vec<f64>,
+    /// End of the contact from the onset (s).
+    pub end_s: Option<f64>,
+    /// τ_M (s), `None` when undetected.
+    pub tau_total_s: Option<f64>,
+    /// τ_M̃ (s), `None` when undetected.
+    pub tau_filtered_s: Option<f64>,
+}
+
+/// Fig. 9: rat C1 whisking against an object at H2, two contacts normalized by their free-whisking
+/// thresholds (§3.4: detected when M/σ_w > 3, resp. M̃/σ_M̃ > 3).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fig9 {
+    /// Contact ε of the object.
+    pub contact: f64,
+    /// σ_w (N·m).
+    pub sigma_w: f64,
+    /// σ_M̃ (N·m).
+    pub sigma_filtered: f64,
+    /// The threshold factor k (3).
+    pub factor: f64,
+    /// The contacts, in the order of [`Parameters::fig9_phases`].
+    pub contacts: Vec<NormalizedContact>,
+}
+
+/// Fig. 9 from the map's pipeline ([`DetectionMap::trace`]), so its τ are the Fig. 10 map's.
+///
+/// # Errors
+/// A library error of the engine or of the settings.
+pub fn fig9(p: &Parameters) -> Result<Fig9> {
+    let w = Whisker::rat_c1();
+    let map = DetectionMap::new(&w, map_config(p))?;
+    let contact = fig9_contact(p)?;
+    let period = 1.0 / p.whisking.frequency;
+    let contacts = p
+        .fig9_phases
+        .iter()
+        .map(|&phase| {
+            let tr = map.trace(
+                Cell {
+                    contact,
+                    phase,
+                    index: 0,
+                },
+                0.9 * period,
+            )?;
+            let keep: Vec<usize> = (0..tr.time.len())
+                .filter(|&i| tr.time[i] >= tr.onset_s - period)
+                .collect();
+            Ok(NormalizedContact {
+                phase,
+                time: keep.iter().map(|&i| tr.time[i] - tr.onset_s).collect(),
+                torque: keep.iter().map(|&i| tr.torque[i] / map.sigma_w()).collect(),
+                filtered: keep
+                    .iter()
+                    .map(|&i| tr.filtered[i] / map.sigma_filtered())
+                    .collect(),
+                end_s: tr.end_s.map(|e| e - tr.onset_s),
+                tau_total_s: tr.result.tau_total_s,
+                tau_filtered_s: tr.result.tau_filtered_s,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Fig9 {
+        contact,
+        sigma_w: map.sigma_w(),
+        sigma_filtered: map.sigma_filtered(),
+        factor: map.config().factor,
+        contacts,
+    })
+}
+
+/// Fig. 10A–B: τ_M and τ_M̃ over the grid, with their summaries.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fig10 {
+    /// The grid (ε × φ_c/φ0).
+    pub grid: Grid,
+    /// One result per cell, contact-major ([`Grid::cells`]).
+    pub cells: Vec<CellResult>,
+    /// σ_w (N·m).
+    pub sigma_w: f64,
+    /// σ_M̃ (N·m).
+    pub sigma_filtered: f64,
+    /// Summary of τ_M.
+    pub total: TauSummary,
+    /// Summary of τ_M̃.
+    pub filtered: TauSummary,
+}
+
+/// Fig. 10A–B: the detection map of rat C1 at the run's settings ([`map_config`]).
+///
+/// # Errors
+/// A library error of the engine or of the settings.
+pub fn fig10(p: &Parameters) -> Result<Fig10> {
+    let w = Whisker::rat_c1();
+    let map = DetectionMap::new(&w, map_config(p))?;
+    let (c, r) = (p.map_contacts, p.map_phases);
+    let grid = Grid {
+        contacts: Grid::linspace(c.0, c.1, c.2),
+        phases: Grid::linspace(r.0, r.1, r.2),
+    };
+    let cells = map.compute(&grid.cells(), &|_| ())?;
+    Ok(Fig10 {
+        total: TauSummary::of(cells.iter().map(|c| c.tau_total_s)),
+        filtered: TauSummary::of(cells.iter().map(|c| c.tau_filtered_s)),
+        sigma_w: map.sigma_w(),
+        sigma_filtered: map.sigma_filtered(),
+        grid,
+        cells,
+    })
+}
+
 /// How agreement with a paper value is judged.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Tolerance {
@@ -513,6 +722,10 @@ pub enum Tolerance {
     Factor(f64),
     /// The paper gives a rounded value: |ours − paper| ≤ half a unit of its last digit (this value).
     Rounding(f64),
+    /// The paper states an inequality without a number: ours > `paper` (the bound; the value is 0).
+    Above,
+    /// The paper states an inequality without a number: ours < `paper` (the bound; the value is 0).
+    Below,
 }
 
 impl Tolerance {
@@ -523,6 +736,8 @@ impl Tolerance {
             Tolerance::Factor(f) => {
                 paper > 0.0 && ours > 0.0 && (ours / paper).max(paper / ours) <= f
             }
+            Tolerance::Above => ours > paper,
+            Tolerance::Below => ours < paper,
         }
     }
 
@@ -530,6 +745,7 @@ impl Tolerance {
     pub fn value(self) -> f64 {
         match self {
             Tolerance::ErrorBar(e) | Tolerance::Factor(e) | Tolerance::Rounding(e) => e,
+            Tolerance::Above | Tolerance::Below => 0.0,
         }
     }
 
@@ -539,6 +755,8 @@ impl Tolerance {
             Tolerance::ErrorBar(_) => "error bar",
             Tolerance::Factor(_) => "factor",
             Tolerance::Rounding(_) => "rounding",
+            Tolerance::Above => "above",
+            Tolerance::Below => "below",
         }
     }
 }
@@ -578,11 +796,20 @@ fn presets() -> [(&'static str, Whisker); 2] {
 }
 
 /// The paper's headline numbers beside the model's: τ and ΔṀ/V at ε = 0.44 (Fig. 6C–D), the wave
-/// speeds and their ratio (Fig. 5E, §3.3.1), σ_w (§3.4), K vs Eπb⁴/4 (§3.1) and f0 at H1–H3 (Fig. 8C).
+/// speeds and their ratio (Fig. 5E, §3.3.1), σ_w (§3.4), K vs Eπb⁴/4 (§3.1), f0 at H1–H3 (Fig. 8C) and
+/// the comparison of the two detectors on the Fig. 10 map (§3.4), which computes the map.
 ///
 /// # Errors
 /// A library error of a computation, or [`Error::Numerical`] if a value comes out non-finite.
 pub fn comparisons(p: &Parameters) -> Result<Vec<Comparison>> {
+    comparisons_with(p, &fig10(p)?)
+}
+
+/// [`comparisons`] with the Fig. 10 map already computed (by [`fig10`] with the same parameters).
+///
+/// # Errors
+/// As [`comparisons`].
+pub fn comparisons_with(p: &Parameters, map: &Fig10) -> Result<Vec<Comparison>> {
     let art = Whisker::artificial();
     let rat = Whisker::rat_c1();
     let sweep = fig6cd(p)?;
@@ -711,6 +938,64 @@ pub fn comparisons(p: &Parameters) -> Result<Vec<Comparison>> {
             note: "§3.4, Fig. 8C–D (“around 300 Hz”); ours: first clamped–pinned mode".into(),
         });
     }
+    let grid = format!(
+        "{} × {} grid of ε × φ_c/φ0, rat C1",
+        map.grid.contacts.len(),
+        map.grid.phases.len()
+    );
+    rows.push(Comparison {
+        key: "detected_fraction_total",
+        quantity: "detected fraction, total torque (M > 3σ_w), Fig. 10A".into(),
+        unit: "1",
+        paper: map.filtered.detected_fraction,
+        tolerance: Tolerance::Below,
+        ours: map.total.detected_fraction,
+        note: format!(
+            "§3.4: “The number of undetected contacts (white zones in Figure 10) is larger in the case \
+             of the τ_M map than in the case of the τ_M̃ map” (no number given): the paper's column is \
+             our filtered fraction, the bound; ours: {grid}"
+        ),
+    });
+    rows.push(Comparison {
+        key: "detected_fraction_filtered",
+        quantity: "detected fraction, band-passed torque (M̃ > 3σ_M̃), Fig. 10B".into(),
+        unit: "1",
+        paper: map.total.detected_fraction,
+        tolerance: Tolerance::Above,
+        ours: map.filtered.detected_fraction,
+        note: format!(
+            "§3.4 (as above; abstract: “faster and more robust”): the paper's column is our \
+             total-torque fraction, the bound; ours: {grid}"
+        ),
+    });
+    rows.push(Comparison {
+        key: "tau_median_filtered_over_total",
+        quantity: "median τ_M̃ / median τ_M (detected cells)".into(),
+        unit: "1",
+        paper: 1.0,
+        tolerance: Tolerance::Below,
+        ours: map.filtered.median_s / map.total.median_s,
+        note: format!(
+            "abstract: detection on the vibrational signal “is faster”; ours: medians {:.3} ms and \
+             {:.3} ms, {grid}",
+            map.filtered.median_s * 1e3,
+            map.total.median_s * 1e3
+        ),
+    });
+    rows.push(Comparison {
+        key: "tau_iqr_filtered_over_total",
+        quantity: "IQR of τ_M̃ / IQR of τ_M (detected cells)".into(),
+        unit: "1",
+        paper: 1.0,
+        tolerance: Tolerance::Below,
+        ours: map.filtered.iqr_s / map.total.iqr_s,
+        note: format!(
+            "§3.4: “the dynamical detection gives an almost flat distribution of detection times … in \
+             contrast with the total torque”; ours: IQRs {:.3} ms and {:.3} ms, {grid}",
+            map.filtered.iqr_s * 1e3,
+            map.total.iqr_s * 1e3
+        ),
+    });
     if let Some(r) = rows.iter().find(|r| !r.ours.is_finite()) {
         return Err(Error::Numerical {
             context: "reproduce::comparisons",

@@ -6,8 +6,10 @@
 //! files, concatenated without their headers in shard order, are the whole map's file.
 //! Resumption: the rows already in `--out` and in its sidecar `OUT.partial` (appended and flushed
 //! row by row while computing) are kept as they are and only the missing cells are computed; the
-//! final file is written atomically and the sidecar removed. Resumed rows are trusted: resume with
-//! the same flags.
+//! final file is written atomically and the sidecar removed. The sidecar's first line records the
+//! settings of its run (`# settings: whisker=…;contact=…;…`, everything a cell's result depends on):
+//! a sidecar written with other settings, or without that line, is refused (exit status 2, naming
+//! the settings that differ), and so is an `--out` file holding a row outside the current grid.
 
 use crate::cli_error::usage;
 use crate::output::{emit, num};
@@ -138,8 +140,91 @@ type Rows = HashMap<(u64, u64), (Option<f64>, Option<f64>)>;
 
 const HEADER: &str = "contact,phase,tau_total_s,tau_filtered_s";
 
-/// Reads the complete rows of a map file (header optional, a last line without newline ignored: it
-/// may be cut by an interruption).
+/// The prefix of the sidecar's settings line.
+const SETTINGS: &str = "# settings: ";
+
+/// Everything a cell's result depends on, as `key=value` pairs joined by `;` (floats in shortest
+/// round-trip form, so that equal strings mean equal settings).
+fn settings(a: &Args, w: &vibrissa::Whisker) -> String {
+    let f = |x: f64| format_number(x);
+    let r = |x: (f64, f64, usize)| format!("{}:{}:{}", f(x.0), f(x.1), x.2);
+    [
+        ("whisker", format!("{w:?}").replace(';', ",")),
+        ("contact", r(a.contact)),
+        ("phase", r(a.phase)),
+        ("modes", a.modes.to_string()),
+        ("rate", f(a.rate)),
+        ("frequency", f(a.frequency)),
+        ("amplitude", f(a.amplitude)),
+        ("band", format!("{}:{}", f(a.band.0), f(a.band.1))),
+        ("order", a.order.to_string()),
+        ("threshold", f(a.threshold)),
+        ("window", a.window.map(f).unwrap_or_else(|| "none".into())),
+        ("noise", f(a.noise)),
+        ("seed", a.seed.to_string()),
+    ]
+    .iter()
+    .map(|(k, v)| format!("{k}={v}"))
+    .collect::<Vec<_>>()
+    .join(";")
+}
+
+/// Refuses a sidecar with rows whose settings line is missing or differs from `current`.
+fn check_sidecar(path: &Path, current: &str) -> anyhow::Result<()> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
+    };
+    // Only complete lines count (an interruption may cut the last one).
+    let complete = text.rfind('\n').map_or("", |i| &text[..=i]);
+    let Some(first) = complete.lines().find(|l| !l.trim().is_empty()) else {
+        return Ok(());
+    };
+    let Some(theirs) = first.strip_prefix(SETTINGS) else {
+        return Err(usage(format!(
+            "cannot resume from {}: it has no settings line (written by another program or \
+             version); remove it to start the map afresh",
+            path.display()
+        )));
+    };
+    if theirs == current {
+        return Ok(());
+    }
+    let pairs = |s: &str| -> Vec<(String, String)> {
+        s.split(';')
+            .map(|kv| match kv.split_once('=') {
+                Some((k, v)) => (k.to_string(), v.to_string()),
+                None => (kv.to_string(), String::new()),
+            })
+            .collect()
+    };
+    let (old, new) = (pairs(theirs), pairs(current));
+    let differ: Vec<String> = new
+        .iter()
+        .filter(|(k, v)| !old.iter().any(|(k2, v2)| k2 == k && v2 == v))
+        .map(|(k, v)| {
+            let was = old
+                .iter()
+                .find(|(k2, _)| k2 == k)
+                .map_or("(absent)", |(_, v2)| v2.as_str());
+            format!("--{k} {v} (the partial file has {was})")
+        })
+        .collect();
+    Err(usage(format!(
+        "cannot resume from {}: it was written with different settings: {}; rerun with its \
+         settings or remove it to start afresh",
+        path.display(),
+        if differ.is_empty() {
+            "unrecognised settings line".to_string()
+        } else {
+            differ.join(", ")
+        }
+    )))
+}
+
+/// Reads the complete rows of a map file (header optional, `#` lines skipped, a last line without
+/// newline ignored: it may be cut by an interruption).
 fn read_rows(path: &Path, into: &mut Rows) -> anyhow::Result<()> {
     let text = match std::fs::read_to_string(path) {
         Ok(t) => t,
@@ -151,7 +236,7 @@ fn read_rows(path: &Path, into: &mut Rows) -> anyhow::Result<()> {
         None => "",
     };
     for (n, line) in complete.lines().enumerate() {
-        if line.trim().is_empty() || line == HEADER {
+        if line.trim().is_empty() || line == HEADER || line.starts_with('#') {
             continue;
         }
         let f: Vec<&str> = line.split(',').collect();
@@ -237,8 +322,22 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     };
 
     let partial = PathBuf::from(format!("{}.partial", a.out.display()));
+    let current = settings(a, &w);
+    check_sidecar(&partial, &current)?;
     let mut done = HashMap::new();
     read_rows(&a.out, &mut done)?;
+    // A finished file of another grid (or shard) is not this map's: refuse rather than mix.
+    let wanted: std::collections::HashSet<(u64, u64)> =
+        cells.iter().map(|c| key(c.contact, c.phase)).collect();
+    if let Some(&(c, r)) = done.keys().find(|k| !wanted.contains(k)) {
+        return Err(usage(format!(
+            "cannot resume from {}: it holds the cell contact = {}, phase = {}, which is not in \
+             this map's grid (--contact, --phase, --shard); use another --out or remove it",
+            a.out.display(),
+            f64::from_bits(c),
+            f64::from_bits(r)
+        )));
+    }
     read_rows(&partial, &mut done)?;
     let todo: Vec<Cell> = cells
         .iter()
@@ -247,13 +346,25 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         .collect();
 
     if !todo.is_empty() {
+        // A sidecar without one complete line (none yet, or cut in its settings line) starts afresh.
+        let old = std::fs::read(&partial).unwrap_or_default();
+        let fresh = old
+            .iter()
+            .rposition(|&c| c == b'\n')
+            .is_none_or(|i| old[..i].iter().all(u8::is_ascii_whitespace));
+        if fresh && !old.is_empty() {
+            std::fs::remove_file(&partial)
+                .with_context(|| format!("cannot remove {}", partial.display()))?;
+        }
         let mut file = std::fs::OpenOptions::new()
             .create(true)
             .append(true)
             .open(&partial)
             .with_context(|| format!("cannot open {}", partial.display()))?;
-        // A cut last line from an interruption: start on a fresh line.
-        if std::fs::read(&partial).is_ok_and(|b| b.last().is_some_and(|&c| c != b'\n')) {
+        if fresh {
+            file.write_all(format!("{SETTINGS}{current}\n").as_bytes())?;
+        } else if old.last().is_some_and(|&c| c != b'\n') {
+            // A cut last line from an interruption: start on a fresh line.
             file.write_all(b"\n")?;
         }
         let sidecar = Mutex::new((file, None::<std::io::Error>));
@@ -345,6 +456,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         "noise_Nm": num(a.noise),
         "modes": a.modes,
         "rate_hz": num(a.rate),
+        "settings": current,
     });
     let ms = |x: f64| x * 1e3;
     let text = format!(

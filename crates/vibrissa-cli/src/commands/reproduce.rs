@@ -1,5 +1,6 @@
-//! `vibrissa reproduce`: the model side of the paper (Table 2, Fig. 4D–7 and its headline numbers)
-//! from the built-in presets, as figures (PNG and SVG), `index.html`, `report.md` and `summary.json`.
+//! `vibrissa reproduce`: the model side of the paper (Table 2, Fig. 4D–7, 9, 10A–B and its headline
+//! numbers) from the built-in presets, as figures (PNG and SVG) with their data beside them (CSV, SI
+//! units in the column names), `index.html`, `report.md` and `summary.json`.
 
 use crate::cli_error::usage;
 use crate::output::num;
@@ -9,9 +10,10 @@ use serde_json::json;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use vibrissa::reproduce::{self, Comparison, Figure, Parameters, Tolerance};
-use vibrissa_io::plot::{LinePlot, Series, save_line_plot};
+use vibrissa_io::plot::{Heatmap, LinePlot, Series, save_heatmap, save_line_plot};
 use vibrissa_io::report::{Panel, Report, Row, Section, write_report};
 use vibrissa_io::write_bytes_atomic;
+use vibrissa_io::{Table, write_table};
 
 /// Flags of `vibrissa reproduce`.
 #[derive(clap::Args)]
@@ -19,7 +21,8 @@ pub struct Args {
     /// Folder of the report (created if missing).
     #[arg(long, default_value = "report", value_name = "DIR")]
     out: PathBuf,
-    /// Only these figures, a comma list of table2, fig4d, fig5e, fig6ab, fig6cd, fig7 (default: all).
+    /// Only these figures, a comma list of table2, fig4d, fig5e, fig6ab, fig6cd, fig7, fig9, fig10
+    /// (default: all).
     #[arg(long, value_name = "LIST")]
     only: Option<String>,
     /// Coarse sweeps and fewer modes (a few seconds in a debug build).
@@ -83,12 +86,54 @@ fn save(dir: &Path, name: &str, caption: &str, plot: &LinePlot) -> anyhow::Resul
     })
 }
 
+/// Saves a heatmap as `<name>.png` and `<name>.svg` in `dir` and returns the report panel.
+fn save_map(dir: &Path, name: &str, caption: &str, map: &Heatmap) -> anyhow::Result<Panel> {
+    let png_file = format!("{name}.png");
+    let svg_file = format!("{name}.svg");
+    save_heatmap(&dir.join(&png_file), map)?;
+    save_heatmap(&dir.join(&svg_file), map)?;
+    let png = std::fs::read(dir.join(&png_file))
+        .with_context(|| format!("reading back {}", dir.join(&png_file).display()))?;
+    Ok(Panel {
+        caption: caption.to_string(),
+        png_file,
+        svg_file,
+        png,
+    })
+}
+
+/// Writes a figure's data as `<name>.csv` in `dir` (atomically) and names it in the section.
+fn data(dir: &Path, s: &mut Section, name: &str, table: &Table) -> anyhow::Result<()> {
+    let file = format!("{name}.csv");
+    write_table(&dir.join(&file), table)?;
+    s.paragraphs.push(format!(
+        "Data: {file} (columns {}).",
+        table
+            .columns
+            .iter()
+            .map(|c| c.0.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    Ok(())
+}
+
+/// A detection time in s, NaN when undetected (the CSVs of the report write NaN).
+fn tau_or_nan(t: Option<f64>) -> f64 {
+    t.unwrap_or(f64::NAN)
+}
+
 fn scaled(v: &[f64], k: f64) -> Vec<f64> {
     v.iter().map(|x| x * k).collect()
 }
 
 /// The plots of one figure, and the text of its section.
-fn figure_section(dir: &Path, fig: Figure, p: &Parameters) -> anyhow::Result<Section> {
+fn figure_section(
+    dir: &Path,
+    fig: Figure,
+    p: &Parameters,
+    map: Option<&reproduce::Fig10>,
+) -> anyhow::Result<Section> {
     let mut s = Section::default();
     match fig {
         Figure::Table2 => {
@@ -129,6 +174,18 @@ fn figure_section(dir: &Path, fig: Figure, p: &Parameters) -> anyhow::Result<Sec
                 "dM_qs/dφ vs d, rotating whisker (log scale)",
                 &rot,
             )?);
+            let mut t = Table::new();
+            for c in &curves {
+                let n = c.whisker.replace('-', "_");
+                t = t
+                    .with(&format!("distance_{n}_m"), c.distance.clone())
+                    .with(&format!("rate_fixed_{n}_Nm_per_m"), c.rate_fixed.clone())
+                    .with(
+                        &format!("rate_rotating_{n}_Nm_per_rad"),
+                        c.rate_rotating.clone(),
+                    );
+            }
+            data(dir, &mut s, "table2", &t)?;
         }
         Figure::Fig4d => {
             let m = reproduce::fig4d(p)?;
@@ -154,6 +211,23 @@ fn figure_section(dir: &Path, fig: Figure, p: &Parameters) -> anyhow::Result<Sec
             }
             s.panels
                 .push(save(dir, "fig4d", "Master curve with model points", &plot)?);
+            data(
+                dir,
+                &mut s,
+                "fig4d",
+                &Table::new()
+                    .with("x_d_over_L", m.x.clone())
+                    .with("master_curve", m.curve.clone()),
+            )?;
+            let mut t = Table::new();
+            if let Some(first) = m.points.first() {
+                t = t.with("x_d_over_L", first.x.clone());
+            }
+            for pts in &m.points {
+                let n = pts.whisker.replace('-', "_");
+                t = t.with(&format!("ordinate_{n}"), pts.ordinate.clone());
+            }
+            data(dir, &mut s, "fig4d-points", &t)?;
         }
         Figure::Fig5e => {
             let fronts = reproduce::fig5e(p)?;
@@ -198,6 +272,18 @@ fn figure_section(dir: &Path, fig: Figure, p: &Parameters) -> anyhow::Result<Sec
                 "Front distance to the base vs time, with the fitted lines",
                 &plot,
             )?);
+            for f in &fronts {
+                let fit = f.time.iter().map(|&x| f.fit.line.predict(x)).collect();
+                data(
+                    dir,
+                    &mut s,
+                    &format!("fig5e-{}", f.whisker),
+                    &Table::new()
+                        .with("time_s", f.time.clone())
+                        .with("front_distance_m", f.distance.clone())
+                        .with("fit_distance_m", fit),
+                )?;
+            }
         }
         Figure::Fig6ab => {
             let tr = reproduce::fig6ab(p)?;
@@ -242,6 +328,16 @@ fn figure_section(dir: &Path, fig: Figure, p: &Parameters) -> anyhow::Result<Sec
                 "dM/dt; dashed lines at t(Ṁ+) and t(Ṁ−)",
                 &b,
             )?);
+            data(
+                dir,
+                &mut s,
+                "fig6ab",
+                &Table::new()
+                    .with("time_s", tr.time.clone())
+                    .with("torque_Nm", tr.torque.clone())
+                    .with("torque_qs_Nm", tr.torque_qs.clone())
+                    .with("mdot_Nm_per_s", tr.mdot.clone()),
+            )?;
         }
         Figure::Fig6cd => {
             let sw = reproduce::fig6cd(p)?;
@@ -280,6 +376,12 @@ fn figure_section(dir: &Path, fig: Figure, p: &Parameters) -> anyhow::Result<Sec
                 .push(save(dir, "fig6c", "ΔṀ vs V with the fit ρV", &c)?);
             s.panels
                 .push(save(dir, "fig6d", "t(Ṁ+) and t(Ṁ−) vs V", &d)?);
+            data(
+                dir,
+                &mut s,
+                "fig6cd",
+                &metrics_table("velocity_m_per_s", &sw.velocity, &sw.metrics),
+            )?;
         }
         Figure::Fig7 => {
             let sw = reproduce::fig7(p)?;
@@ -327,9 +429,238 @@ fn figure_section(dir: &Path, fig: Figure, p: &Parameters) -> anyhow::Result<Sec
             s.panels.push(save(dir, "fig7a", "ΔṀ, Ṁ+ and Ṁ− vs ε", &a)?);
             s.panels
                 .push(save(dir, "fig7b", "t(Ṁ+) and t(Ṁ−) vs ε", &b)?);
+            data(
+                dir,
+                &mut s,
+                "fig7",
+                &metrics_table("contact_epsilon", &sw.contact, &sw.metrics),
+            )?;
+        }
+        Figure::Fig9 => fig9_section(dir, p, &mut s)?,
+        Figure::Fig10 => {
+            let owned;
+            let m = match map {
+                Some(m) => m,
+                None => {
+                    owned = reproduce::fig10(p)?;
+                    &owned
+                }
+            };
+            fig10_section(dir, p, m, &mut s)?;
         }
     }
     Ok(s)
+}
+
+/// Shock metrics over a swept variable, as table columns.
+fn metrics_table(name: &str, x: &[f64], m: &[vibrissa::shock_metrics::ShockMetrics]) -> Table {
+    let col = |f: fn(&vibrissa::shock_metrics::ShockMetrics) -> f64| m.iter().map(f).collect();
+    Table::new()
+        .with(name, x.to_vec())
+        .with("delta_mdot_Nm_per_s", col(|m| m.delta_mdot))
+        .with("mdot_plus_Nm_per_s", col(|m| m.mdot_plus))
+        .with("mdot_minus_Nm_per_s", col(|m| m.mdot_minus))
+        .with("t_mdot_plus_s", col(|m| m.t_plus))
+        .with("t_mdot_minus_s", col(|m| m.t_minus))
+}
+
+fn ms_text(t: Option<f64>) -> String {
+    t.map_or("undetected".to_string(), |t| format!("{:.2} ms", t * 1e3))
+}
+
+/// Fig. 9: per contact an overview (one whisking period before to 0.9 after the onset) and a close-up
+/// of the first milliseconds, both normalized by the free-whisking thresholds.
+fn fig9_section(dir: &Path, p: &Parameters, s: &mut Section) -> anyhow::Result<()> {
+    let f = reproduce::fig9(p)?;
+    s.title = "Fig. 9: normalized total and band-passed torque at a contact".into();
+    s.paragraphs.push(format!(
+        "Rat C1 whisking at {} Hz, {:.0}° against a fixed object at ε = {:.3} (d = {} cm, H2 of \
+         Fig. 8A), from the modal whisking-with-contact engine ({} + {} modes, {} Hz). σ_w = {:.3e} N·m \
+         and σ_M̃ = {:.3e} N·m are the standard deviations over whole cycles of steady free whisking \
+         (§3.4), M̃ the torque through the causal first-order 80–1000 Hz Butterworth band-pass. A \
+         contact is detected when M/σ_w > {k}, resp. M̃/σ_M̃ > {k} (dashed line); the first dotted line \
+         is the onset, the next ones τ_M and τ_M̃ when detected. The paper's Fig. 9 is the measured \
+         approach experiment; this is the model's counterpart for one contact at a time.",
+        p.whisking.frequency,
+        p.whisking.amplitude.to_degrees(),
+        f.contact,
+        p.fig9_distance * 100.0,
+        p.map_modes,
+        p.map_modes,
+        p.map_rate,
+        f.sigma_w,
+        f.sigma_filtered,
+        k = f.factor
+    ));
+    for (i, c) in f.contacts.iter().enumerate() {
+        let n = i + 1;
+        s.paragraphs.push(format!(
+            "Contact {n} (φ_c/φ0 = {}): τ_M {}, τ_M̃ {}; the contact lasts {}.",
+            c.phase,
+            ms_text(c.tau_total_s),
+            ms_text(c.tau_filtered_s),
+            c.end_s
+                .map_or("past the plotted window".to_string(), |e| format!(
+                    "{:.1} ms",
+                    e * 1e3
+                ))
+        ));
+        let t = scaled(&c.time, 1e3);
+        let mut marks = vec![0.0];
+        marks.extend(c.tau_total_s.map(|x| x * 1e3));
+        marks.extend(c.tau_filtered_s.map(|x| x * 1e3));
+        let mut whole = LinePlot::new(
+            &format!(
+                "Fig. 9, contact {n}: φ_c/φ0 = {}, ε = {:.3}",
+                c.phase, f.contact
+            ),
+            "time from the contact onset (ms)",
+            "normalized torque (1)",
+        )
+        .with(Series::line("M/σ_w", t.clone(), c.torque.clone()))
+        .with(Series::line("M̃/σ_M̃", t.clone(), c.filtered.clone()));
+        whole.hlines = vec![f.factor];
+        whole.vlines = marks.clone();
+        // The close-up: 2 ms before the onset to 3 ms after the later detection (at least 8 ms).
+        let last = c
+            .tau_total_s
+            .into_iter()
+            .chain(c.tau_filtered_s)
+            .fold(5e-3, f64::max);
+        let hi = (last + 3e-3) * 1e3;
+        let keep: Vec<usize> = (0..t.len())
+            .filter(|&j| t[j] >= -2.0 && t[j] <= hi)
+            .collect();
+        let pick = |v: &[f64]| keep.iter().map(|&j| v[j]).collect::<Vec<_>>();
+        let mut zoom = LinePlot::new(
+            &format!("Fig. 9, contact {n}, close-up"),
+            "time from the contact onset (ms)",
+            "normalized torque (1)",
+        )
+        .with(Series::line("M/σ_w", pick(&t), pick(&c.torque)))
+        .with(Series::line("M̃/σ_M̃", pick(&t), pick(&c.filtered)));
+        zoom.hlines = vec![f.factor];
+        zoom.vlines = marks;
+        s.panels.push(save(
+            dir,
+            &format!("fig9-{n}"),
+            &format!(
+                "Contact {n}, φ_c/φ0 = {}: M/σ_w and M̃/σ_M̃, threshold {} (dashed)",
+                c.phase, f.factor
+            ),
+            &whole,
+        )?);
+        s.panels.push(save(
+            dir,
+            &format!("fig9-{n}-zoom"),
+            &format!("Contact {n}: close-up; dotted lines at the onset, τ_M and τ_M̃"),
+            &zoom,
+        )?);
+        data(
+            dir,
+            s,
+            &format!("fig9-{n}"),
+            &Table::new()
+                .with("time_from_onset_s", c.time.clone())
+                .with("torque_over_sigma_w", c.torque.clone())
+                .with("filtered_over_sigma_filtered", c.filtered.clone()),
+        )?;
+    }
+    Ok(())
+}
+
+/// Fig. 10A–B: the maps of τ_M and τ_M̃ (ms) with one colour range, white where undetected, the
+/// Fig. 9 contacts marked.
+fn fig10_section(
+    dir: &Path,
+    p: &Parameters,
+    m: &reproduce::Fig10,
+    s: &mut Section,
+) -> anyhow::Result<()> {
+    s.title = "Fig. 10A–B: detection-time maps".into();
+    let (nc, np) = (m.grid.contacts.len(), m.grid.phases.len());
+    let pct = |x: f64| x * 100.0;
+    s.paragraphs.push(format!(
+        "τ_M (M > 3σ_w) and τ_M̃ (M̃ > 3σ_M̃) over {nc} contacts ε × {np} phases φ_c/φ0 of rat C1 whisking \
+         at {} Hz, {:.0}° ({} + {} modes, {} Hz); white: undetected before the contact ends. Detected: \
+         {:.1} % of the cells with the total torque, {:.1} % with the band-passed torque. Median τ_M = \
+         {:.3} ms (IQR {:.3} ms), median τ_M̃ = {:.3} ms (IQR {:.3} ms). The paper's maps (§3.4): more \
+         white with the total torque, and an almost flat τ_M̃. Marks: the Fig. 9 contacts.",
+        p.whisking.frequency,
+        p.whisking.amplitude.to_degrees(),
+        p.map_modes,
+        p.map_modes,
+        p.map_rate,
+        pct(m.total.detected_fraction),
+        pct(m.filtered.detected_fraction),
+        m.total.median_s * 1e3,
+        m.total.iqr_s * 1e3,
+        m.filtered.median_s * 1e3,
+        m.filtered.iqr_s * 1e3,
+    ));
+    // x = ε, y = φ_c/φ0: z[ip·nc + ic]; cells are contact-major (ic·np + ip).
+    let z = |pick: fn(&vibrissa::map::CellResult) -> Option<f64>| {
+        let mut z = vec![f64::NAN; nc * np];
+        for (k, r) in m.cells.iter().enumerate() {
+            z[(k % np) * nc + k / np] = pick(r).map_or(f64::NAN, |t| t * 1e3);
+        }
+        z
+    };
+    let zt = z(|r| r.tau_total_s);
+    let zf = z(|r| r.tau_filtered_s);
+    let (lo, hi) = zt
+        .iter()
+        .chain(&zf)
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    let range = lo
+        .is_finite()
+        .then_some((lo, if hi > lo { hi } else { lo + 1e-3 }));
+    let eps9 = reproduce::fig9_contact(p)?;
+    let marks = Series::points(
+        "Fig. 9 contacts",
+        vec![eps9; p.fig9_phases.len()],
+        p.fig9_phases.to_vec(),
+    );
+    for (name, title, z) in [
+        ("fig10a", "Fig. 10A, τ_M: M > 3σ_w", zt),
+        ("fig10b", "Fig. 10B, τ_M̃: M̃ > 3σ_M̃", zf),
+    ] {
+        let mut h = Heatmap::new(
+            title,
+            "contact ε (1)",
+            "φ_c/φ0 (1)",
+            "τ (ms)",
+            m.grid.contacts.clone(),
+            m.grid.phases.clone(),
+            z,
+        );
+        h.z_range = range;
+        h.overlay = vec![marks.clone()];
+        s.panels.push(save_map(
+            dir,
+            name,
+            &format!("{title}; colour bar in ms, white where undetected"),
+            &h,
+        )?);
+    }
+    let col = |f: fn(&vibrissa::map::CellResult) -> f64| m.cells.iter().map(f).collect();
+    data(
+        dir,
+        s,
+        "fig10",
+        &Table::new()
+            .with("contact", col(|r| r.cell.contact))
+            .with("phase", col(|r| r.cell.phase))
+            .with("tau_total_s", col(|r| tau_or_nan(r.tau_total_s)))
+            .with("tau_filtered_s", col(|r| tau_or_nan(r.tau_filtered_s))),
+    )?;
+    s.paragraphs
+        .push("In fig10.csv an undetected cell has NaN in its τ column.".into());
+    Ok(())
 }
 
 /// A value in a readable unit for the table.
@@ -353,6 +684,8 @@ fn row(c: &Comparison) -> Row {
         },
         Tolerance::Factor(_) => format!("~{}", show(c.paper, c.unit)),
         Tolerance::Rounding(_) => format!("{} (expected)", show(c.paper, c.unit)),
+        Tolerance::Above => format!("> {}", show(c.paper, c.unit)),
+        Tolerance::Below => format!("< {}", show(c.paper, c.unit)),
     };
     let verdict = match (c.agrees(), c.tolerance) {
         (true, Tolerance::ErrorBar(_)) => "agrees within the error bar".to_string(),
@@ -366,6 +699,12 @@ fn row(c: &Comparison) -> Row {
         }
         (true, Tolerance::Rounding(_)) => "agrees to the printed digits".to_string(),
         (false, Tolerance::Rounding(_)) => "does not agree to the printed digits".to_string(),
+        (true, Tolerance::Above | Tolerance::Below) => {
+            "agrees with the stated inequality".to_string()
+        }
+        (false, Tolerance::Above | Tolerance::Below) => {
+            "does not agree: the stated inequality fails".to_string()
+        }
     };
     Row {
         quantity: c.quantity.clone(),
@@ -376,7 +715,13 @@ fn row(c: &Comparison) -> Row {
     }
 }
 
-fn summary(rows: &[Comparison], p: &Parameters, figs: &[Figure], quick: bool) -> serde_json::Value {
+fn summary(
+    rows: &[Comparison],
+    p: &Parameters,
+    figs: &[Figure],
+    quick: bool,
+    map: &reproduce::Fig10,
+) -> serde_json::Value {
     let values: serde_json::Map<String, serde_json::Value> = rows
         .iter()
         .map(|r| (r.key.to_string(), num(r.ours)))
@@ -395,6 +740,19 @@ fn summary(rows: &[Comparison], p: &Parameters, figs: &[Figure], quick: bool) ->
             "ours": num(r.ours),
             "agrees": r.agrees(),
         })).collect::<Vec<_>>(),
+        "detection_map": {
+            "cells": map.cells.len(),
+            "contacts": map.grid.contacts.len(),
+            "phases": map.grid.phases.len(),
+            "sigma_w_Nm": num(map.sigma_w),
+            "sigma_filtered_Nm": num(map.sigma_filtered),
+            "detected_fraction_total": num(map.total.detected_fraction),
+            "detected_fraction_filtered": num(map.filtered.detected_fraction),
+            "tau_total_median_s": num(map.total.median_s),
+            "tau_total_iqr_s": num(map.total.iqr_s),
+            "tau_filtered_median_s": num(map.filtered.median_s),
+            "tau_filtered_iqr_s": num(map.filtered.iqr_s),
+        },
         "parameters": p.describe().into_iter().map(|(k, v)| json!({"name": k, "value": v})).collect::<Vec<_>>(),
     })
 }
@@ -410,13 +768,14 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         .with_context(|| format!("creating the report folder {}", a.out.display()))?;
     let bar = progress(figs.len() as u64 + 2);
     bar.set_message("paper numbers");
-    let comparisons = reproduce::comparisons(&p)?;
+    let map = reproduce::fig10(&p)?;
+    let comparisons = reproduce::comparisons_with(&p, &map)?;
     let rows: Vec<Row> = comparisons.iter().map(row).collect();
     bar.inc(1);
     let mut sections = Vec::new();
     for &f in &figs {
         bar.set_message(f.name());
-        sections.push(figure_section(&a.out, f, &p)?);
+        sections.push(figure_section(&a.out, f, &p, Some(&map))?);
         bar.inc(1);
     }
     bar.set_message("report");
@@ -439,12 +798,12 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     };
     let disagree = comparisons.iter().filter(|c| !c.agrees()).count();
     sections.push(Section {
-        title: "Fig. 8–10: whisking against an object and detection maps".into(),
+        title: "Fig. 8B–D: the whisking approach experiment".into(),
         paragraphs: vec![
-            "Absent in this version. Fig. 8B–D (base torque, PSD and spectrogram of whisking against an \
-             object), Fig. 9 (detection against the free-whisking threshold) and Fig. 10 (maps of τ_M and \
-             τ_M̃ over ε and φ_c/φ0) need the detection maps and the time-domain simulator, which are being \
-             built. Only σ_w and f0, which come from the eigenmodes and Eq. 11 alone, are in the table above."
+            "Absent in this version. Fig. 8B–D (base torque, PSD over 14.7 ms after each contact and \
+             spectrogram of the approach at H1–H3) need the time-domain simulator (an object moving \
+             toward the whisking whisker), which is being built. f0, which comes from the eigenmodes \
+             alone, is in the table above."
                 .into(),
         ],
         panels: Vec::new(),
@@ -472,7 +831,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         sections,
     };
     write_report(&a.out, &report)?;
-    let json = serde_json::to_string_pretty(&summary(&comparisons, &p, &figs, a.quick))?;
+    let json = serde_json::to_string_pretty(&summary(&comparisons, &p, &figs, a.quick, &map))?;
     write_bytes_atomic(&a.out.join("summary.json"), format!("{json}\n").as_bytes())?;
     bar.inc(1);
     bar.finish_and_clear();
