@@ -372,3 +372,23 @@ fn resume_refuses_files_of_other_settings() {
     assert_eq!(v["computed"], 0, "{v}");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn the_map_file_is_the_same_with_one_and_two_threads() {
+    let d = temp_dir("threads");
+    let mut files = Vec::new();
+    for n in ["1", "2"] {
+        let out = d.join(format!("t{n}.csv"));
+        let mut a = map_args(&out);
+        a.extend(["--noise".to_string(), "2e-8".to_string()]);
+        let o = Command::new(env!("CARGO_BIN_EXE_vibrissa"))
+            .args(&a)
+            .env("RAYON_NUM_THREADS", n)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        files.push(std::fs::read(&out).unwrap());
+    }
+    assert_eq!(files[0], files[1]);
+    std::fs::remove_dir_all(&d).unwrap();
+}

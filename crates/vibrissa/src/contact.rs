@@ -513,8 +513,12 @@ impl WhiskingContact {
         let mut t_prev = t0;
         let mut g_prev = self.gap(t0, &qf);
         let (mut qa, mut va) = (vec![0.0; nf.max(np)], vec![0.0; nf.max(np)]);
+        // φ(t) once per sample, reused by the contact and release tests and the output (the same
+        // value as evaluating it again, and a third of the sines).
+        let mut angle_prev = (f64::NAN, 0.0);
         for k in 0..n {
             let t = t0 + k as f64 * dt;
+            let angle_t = self.whisking.angle(t);
             if k > 0 {
                 match phase {
                     Phase::Free => free.step(&mut prop),
@@ -526,7 +530,7 @@ impl WhiskingContact {
                 let te = match phase {
                     Phase::Free => {
                         let g1 = free.value(&prop, &self.free_at_eps)
-                            - l * (1.0 - self.eps) * self.whisking.angle(t)
+                            - l * (1.0 - self.eps) * angle_t
                             - self.u_obj;
                         if k > 0 && g_prev > 0.0 && g1 <= 0.0 {
                             let g = |x: f64| {
@@ -553,7 +557,12 @@ impl WhiskingContact {
                     }
                     Phase::Pinned => {
                         let h = |x: f64| Ok(self.whisking.angle(x) - self.phi_c);
-                        let (h0, h1) = (h(t_prev)?, h(t)?);
+                        let h0 = if angle_prev.0 == t_prev {
+                            angle_prev.1 - self.phi_c
+                        } else {
+                            h(t_prev)?
+                        };
+                        let h1 = angle_t - self.phi_c;
                         if h0 > 0.0 && h1 <= 0.0 {
                             Some(crate::modes::brent_root(h, t_prev, t, h0, h1)?)
                         } else {
@@ -602,7 +611,8 @@ impl WhiskingContact {
                 t_ev = te;
                 t_prev = te;
             }
-            let angle = self.whisking.angle(t);
+            let angle = angle_t;
+            angle_prev = (t, angle_t);
             let m = match phase {
                 Phase::Free => k_torque * free.value(&prop, &free_m),
                 Phase::Pinned => {

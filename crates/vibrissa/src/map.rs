@@ -47,7 +47,7 @@ use crate::contact::{EventKind, Placement, Start, WhiskingContact};
 use crate::detect::{Contact, Crossing, NoiseMeasure, TimeWindow, detection_time, noise_level};
 use crate::error::{Error, Result};
 use crate::modes::{Boundary, ModeSet};
-use crate::signal::filter::{Band, FilterSpec, Sos, butter, sosfilt};
+use crate::signal::filter::{Band, FilterSpec, Sos, SosFilter, butter, sosfilt};
 use crate::whisker::Whisker;
 use crate::whisking::{FreeWhisking, Whisking};
 use rand::SeedableRng;
@@ -363,7 +363,7 @@ impl DetectionMap {
         let mut phases: Vec<u64> = cells.iter().map(|c| c.phase.to_bits()).collect();
         phases.sort_unstable();
         phases.dedup();
-        let pre_cache: Vec<std::sync::OnceLock<Vec<f64>>> =
+        let pre_cache: Vec<std::sync::OnceLock<(Vec<f64>, SosFilter)>> =
             phases.iter().map(|_| std::sync::OnceLock::new()).collect();
         let done: Vec<Vec<(usize, CellResult)>> = groups
             .par_iter()
@@ -390,8 +390,9 @@ impl DetectionMap {
                                 detail: "phase missing from the cache".into(),
                             }
                         })?;
-                        let pre = pre_cache[slot].get_or_init(|| self.warm_up_trace(&engine));
-                        let r = self.cell_with(&engine, cell, pre)?;
+                        let (pre, state) =
+                            pre_cache[slot].get_or_init(|| self.warm_up_filtered(&engine));
+                        let r = self.cell_with(&engine, cell, pre, state)?;
                         on_done(&r);
                         Ok((k, r))
                     })
@@ -448,8 +449,8 @@ impl DetectionMap {
             &self.free,
             c.n_pinned,
         )?;
-        let pre = self.warm_up_trace(&engine);
-        let result = self.cell_with(&engine, cell, &pre)?;
+        let (pre, state) = self.warm_up_filtered(&engine);
+        let result = self.cell_with(&engine, cell, &pre, &state)?;
         let t_e = engine.next_rigid_contact_time(0.0) - 0.5 / fs;
         let run = engine.run(t_e, Start::Steady, after_s + 0.5 / fs, fs)?;
         let onset_s = run
@@ -494,8 +495,28 @@ impl DetectionMap {
             .collect()
     }
 
-    /// The cell with an engine whose object is already placed for it, and its warm-up trace.
-    fn cell_with(&self, engine: &WhiskingContact, cell: Cell, pre: &[f64]) -> Result<CellResult> {
+    /// The warm-up trace and the filter's state after it (from rest): shared by every cell of the
+    /// phase when there is no noise.
+    fn warm_up_filtered(&self, engine: &WhiskingContact) -> (Vec<f64>, SosFilter) {
+        let pre = self.warm_up_trace(engine);
+        let mut state = SosFilter::new(&self.sos);
+        if self.config.noise_rms == 0.0 {
+            state.process(&pre);
+        }
+        (pre, state)
+    }
+
+    /// The cell with an engine whose object is already placed for it, its warm-up trace and the
+    /// filter state after it ([`DetectionMap::warm_up_filtered`]). Without noise the warm-up is not
+    /// filtered again: the run continues from a copy of the state, which is bit for bit the filter of
+    /// the whole trace ([`SosFilter`]); with noise (a stream per cell) the whole trace is filtered.
+    fn cell_with(
+        &self,
+        engine: &WhiskingContact,
+        cell: Cell,
+        pre: &[f64],
+        state: &SosFilter,
+    ) -> Result<CellResult> {
         let c = &self.config;
         let fs = c.rate;
         let w = c.whisking;
@@ -538,11 +559,17 @@ impl DetectionMap {
                 .iter()
                 .find(|e| e.kind == EventKind::Detach)
                 .map(|e| e.time);
-            let mut trace = Vec::with_capacity(n_pre + run.torque.len());
-            trace.extend_from_slice(pre);
-            trace.extend_from_slice(&run.torque);
-            self.add_noise(&mut trace, cell.index.wrapping_add(1));
-            let filtered = sosfilt(&self.sos, &trace);
+            let (trace, filtered) = if c.noise_rms == 0.0 {
+                let filtered = state.clone().process(&run.torque);
+                (run.torque, filtered)
+            } else {
+                let mut trace = Vec::with_capacity(n_pre + run.torque.len());
+                trace.extend_from_slice(pre);
+                trace.extend_from_slice(&run.torque);
+                self.add_noise(&mut trace, cell.index.wrapping_add(1));
+                let filtered = sosfilt(&self.sos, &trace);
+                (trace.split_off(n_pre), filtered[n_pre..].to_vec())
+            };
             let contact = Contact {
                 onset_s: onset,
                 end_s: end,
@@ -550,8 +577,8 @@ impl DetectionMap {
             let tau = |x: &[f64], level: f64| {
                 detection_time(x, fs, t_e, contact, level, Crossing::Signed, c.max_delay_s)
             };
-            let tau_total_s = tau(&trace[n_pre..], level_total)?;
-            let tau_filtered_s = tau(&filtered[n_pre..], level_filtered)?;
+            let tau_total_s = tau(&trace, level_total)?;
+            let tau_filtered_s = tau(&filtered, level_filtered)?;
             let finished = tau_total_s.is_some() && tau_filtered_s.is_some();
             if finished || end.is_some() || duration >= full {
                 return Ok(CellResult {

@@ -150,6 +150,29 @@ pub fn sosfilt(sos: &Sos, x: &[f64]) -> Vec<f64> {
     sci_rs::signal::filter::sosfilt_dyn(x.iter(), &mut state)
 }
 
+/// A causal cascade with its state, to filter a signal in pieces: feeding `x[..k]` and then `x[k..]`
+/// gives, bit for bit, [`sosfilt`] of `x` (the same transposed direct form II recurrence, carried
+/// across the pieces). The detection map filters the warm-up shared by many cells once and continues
+/// from a copy of the state for each cell.
+#[derive(Debug, Clone)]
+pub struct SosFilter {
+    sections: Vec<SciSos<f64>>,
+}
+
+impl SosFilter {
+    /// The cascade at rest (zero state), as [`sosfilt`] starts.
+    pub fn new(sos: &Sos) -> Self {
+        Self {
+            sections: sos.to_sci(),
+        }
+    }
+
+    /// Filters the next piece of the signal and keeps the state for the following one.
+    pub fn process(&mut self, x: &[f64]) -> Vec<f64> {
+        sci_rs::signal::filter::sosfilt_dyn(x.iter(), &mut self.sections)
+    }
+}
+
 /// Filters `x` forward then backward (zero phase, magnitude response |H|²): scipy's
 /// `sosfiltfilt(sos, x)` with its defaults — odd extension of `padlen` = [`Sos::filtfilt_padlen`]
 /// samples at both ends and each pass started in the steady state of its first sample.
@@ -226,6 +249,25 @@ impl FilterSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn filtering_in_pieces_is_filtering_the_whole() {
+        for order in [1, 2, 3] {
+            let sos = butter(order, Band::Bandpass(80.0, 1000.0), 25e3).unwrap();
+            let x: Vec<f64> = (0..3000)
+                .map(|i| (i as f64 * 0.013).sin() + if i > 1700 { 1.0 } else { 0.0 })
+                .collect();
+            let whole = sosfilt(&sos, &x);
+            let mut f = SosFilter::new(&sos);
+            let mut pieces = f.process(&x[..1234]);
+            let mut g = f.clone();
+            pieces.extend(f.process(&x[1234..]));
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&pieces), bits(&whole), "order {order}");
+            // A copy of the state continues the same way.
+            assert_eq!(bits(&g.process(&x[1234..])), bits(&whole[1234..]));
+        }
+    }
 
     const FS: f64 = 25_000.0;
 

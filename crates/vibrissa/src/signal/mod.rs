@@ -8,5 +8,7 @@ pub mod spectral;
 
 pub use contact_spectra::{RunSpectra, RunSpectraConfig, run_spectra};
 pub use derivative::central_difference;
-pub use filter::{Band, FilterSpec, Section, Sos, butter, sosfilt, sosfiltfilt, sosfreqz};
+pub use filter::{
+    Band, FilterSpec, Section, Sos, SosFilter, butter, sosfilt, sosfiltfilt, sosfreqz,
+};
 pub use spectral::{Spectrogram, spectrogram, welch, welch_nfft};
