@@ -1,8 +1,7 @@
 //! Speed of the detection maps of Fig. 10: a 100 × 100 map of rat C1 at the paper's settings
 //! (20 + 20 modes, 50 kHz; issue target ≤ 1 s on 2 cores).
-//! Run: `cargo bench -p vibrissa --bench map`. Not yet run in release; the dev-profile binary
-//! (`vibrissa map --contact 0.1:0.9:100 --phase -0.95:0.95:100`) took 1.62 s wall, 1.0 s user, on the
-//! 2 shared, loaded cores.
+//! Run: `cargo bench -p vibrissa --bench map`; the figures and the release-binary wall times are in
+//! docs/performance.md.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use vibrissa::Whisker;
