@@ -478,9 +478,10 @@ fn fig9_section(dir: &Path, p: &Parameters, s: &mut Section) -> anyhow::Result<(
          Fig. 8A), from the modal whisking-with-contact engine ({} + {} modes, {} Hz). σ_w = {:.3e} N·m \
          and σ_M̃ = {:.3e} N·m are the standard deviations over whole cycles of steady free whisking \
          (§3.4), M̃ the torque through the causal first-order 80–1000 Hz Butterworth band-pass. A \
-         contact is detected when M/σ_w > {k}, resp. M̃/σ_M̃ > {k} (dashed line); the first dotted line \
-         is the onset, the next ones τ_M and τ_M̃ when detected. The paper's Fig. 9 is the measured \
-         approach experiment; this is the model's counterpart for one contact at a time.",
+         contact is detected when M/σ_w > {k}, resp. M̃/σ_M̃ > {k} (horizontal dashed line); the \
+         vertical dashed lines mark the onset (at 0) and then τ_M and τ_M̃ when detected. The paper's \
+         Fig. 9 is the measured approach experiment; this is the model's counterpart for one contact at \
+         a time.",
         p.whisking.frequency,
         p.whisking.amplitude.to_degrees(),
         f.contact,
@@ -492,6 +493,23 @@ fn fig9_section(dir: &Path, p: &Parameters, s: &mut Section) -> anyhow::Result<(
         f.sigma_filtered,
         k = f.factor
     ));
+    // The paper's contact ① (§3.4): near the end of the protraction, missed by the total torque and
+    // caught by the band-passed torque. Say whether ours is.
+    if let Some(c) = f.contacts.first() {
+        let verdict = match (c.tau_total_s, c.tau_filtered_s) {
+            (None, Some(_)) => {
+                "as the paper's contact ①, it is missed by the total torque and detected \
+                                by the band-passed torque"
+            }
+            (Some(_), Some(_)) => "unlike the paper's contact ①, both detectors detect it",
+            (None, None) => "unlike the paper's contact ①, neither detector detects it",
+            (Some(_), None) => "unlike the paper's contact ①, only the total torque detects it",
+        };
+        s.paragraphs.push(format!(
+            "Contact 1 is met near the end of the protraction (φ_c/φ0 = {}): {verdict}.",
+            c.phase
+        ));
+    }
     for (i, c) in f.contacts.iter().enumerate() {
         let n = i + 1;
         s.paragraphs.push(format!(
