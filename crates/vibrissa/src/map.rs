@@ -49,7 +49,7 @@ use crate::contact::{EventKind, Placement, Start, WhiskingContact};
 use crate::detect::{Contact, Crossing, NoiseMeasure, TimeWindow, detection_time, noise_level};
 use crate::error::{Error, Result};
 use crate::modes::{Boundary, ModeSet};
-use crate::signal::filter::{Band, FilterSpec, Sos, butter, sosfilt};
+use crate::signal::filter::{Band, FilterSpec, Sos, SosFilter, butter, sosfilt};
 use crate::whisker::Whisker;
 use crate::whisking::{FreeWhisking, Whisking};
 use rand::SeedableRng;
@@ -365,7 +365,7 @@ impl DetectionMap {
         let mut phases: Vec<u64> = cells.iter().map(|c| c.phase.to_bits()).collect();
         phases.sort_unstable();
         phases.dedup();
-        let pre_cache: Vec<std::sync::OnceLock<Vec<f64>>> =
+        let pre_cache: Vec<std::sync::OnceLock<(Vec<f64>, SosFilter)>> =
             phases.iter().map(|_| std::sync::OnceLock::new()).collect();
         let done: Vec<Vec<(usize, CellResult)>> = groups
             .par_iter()
@@ -392,8 +392,9 @@ impl DetectionMap {
                                 detail: "phase missing from the cache".into(),
                             }
                         })?;
-                        let pre = pre_cache[slot].get_or_init(|| self.warm_up_trace(&engine));
-                        let r = self.cell_with(&engine, cell, pre)?;
+                        let (pre, state) =
+                            pre_cache[slot].get_or_init(|| self.warm_up_filtered(&engine));
+                        let r = self.cell_with(&engine, cell, pre, state)?;
                         on_done(&r);
                         Ok((k, r))
                     })
@@ -427,6 +428,65 @@ impl DetectionMap {
             })
     }
 
+    /// The trace of one cell (Fig. 9): [`DetectionMap::warm_up`] whole cycles of steady free whisking
+    /// before the engine starts half a sample before the rigid contact time, then `after_s` of the
+    /// engine's run (the whisker may touch the object again on later cycles).
+    ///
+    /// # Errors
+    /// As [`DetectionMap::check_cell`]; [`Error::InvalidParameter`] for `after_s` not finite and > 0
+    /// s or over 10 s; [`Error::Numerical`] if the run has no contact.
+    pub fn trace(&self, cell: Cell, after_s: f64) -> Result<CellTrace> {
+        self.check_cell(cell.contact, cell.phase)?;
+        if !(after_s.is_finite() && after_s > 0.0 && after_s <= 10.0) {
+            return Err(Error::invalid("after", after_s, "finite, in (0, 10] s"));
+        }
+        let c = &self.config;
+        let fs = c.rate;
+        let engine = WhiskingContact::with_free_modes(
+            &self.whisker,
+            c.whisking,
+            cell.contact,
+            cell.phase * c.whisking.amplitude,
+            Placement::SteadyContact,
+            &self.free,
+            c.n_pinned,
+        )?;
+        let (pre, state) = self.warm_up_filtered(&engine);
+        let result = self.cell_with(&engine, cell, &pre, &state)?;
+        let t_e = engine.next_rigid_contact_time(0.0) - 0.5 / fs;
+        let run = engine.run(t_e, Start::Steady, after_s + 0.5 / fs, fs)?;
+        let onset_s = run
+            .events
+            .iter()
+            .find(|e| e.kind == EventKind::Contact)
+            .map(|e| e.time)
+            .ok_or_else(|| Error::Numerical {
+                context: "map::trace",
+                detail: format!("no contact at ε = {}, R = {}", cell.contact, cell.phase),
+            })?;
+        let end_s = run
+            .events
+            .iter()
+            .find(|e| e.kind == EventKind::Detach)
+            .map(|e| e.time);
+        let n_pre = pre.len();
+        let mut torque = pre;
+        torque.extend_from_slice(&run.torque);
+        self.add_noise(&mut torque, cell.index.wrapping_add(1));
+        let filtered = sosfilt(&self.sos, &torque);
+        let time = (0..torque.len())
+            .map(|i| t_e + (i as f64 - n_pre as f64) / fs)
+            .collect();
+        Ok(CellTrace {
+            time,
+            torque,
+            filtered,
+            onset_s,
+            end_s,
+            result,
+        })
+    }
+
     /// The steady free-whisking torque at the warm-up samples before the engine's first sample.
     fn warm_up_trace(&self, engine: &WhiskingContact) -> Vec<f64> {
         let fs = self.config.rate;
@@ -437,8 +497,28 @@ impl DetectionMap {
             .collect()
     }
 
-    /// The cell with an engine whose object is already placed for it, and its warm-up trace.
-    fn cell_with(&self, engine: &WhiskingContact, cell: Cell, pre: &[f64]) -> Result<CellResult> {
+    /// The warm-up trace and the filter's state after it (from rest): shared by every cell of the
+    /// phase when there is no noise.
+    fn warm_up_filtered(&self, engine: &WhiskingContact) -> (Vec<f64>, SosFilter) {
+        let pre = self.warm_up_trace(engine);
+        let mut state = SosFilter::new(&self.sos);
+        if self.config.noise_rms == 0.0 {
+            state.process(&pre);
+        }
+        (pre, state)
+    }
+
+    /// The cell with an engine whose object is already placed for it, its warm-up trace and the
+    /// filter state after it ([`DetectionMap::warm_up_filtered`]). Without noise the warm-up is not
+    /// filtered again: the run continues from a copy of the state, which is bit for bit the filter of
+    /// the whole trace ([`SosFilter`]); with noise (a stream per cell) the whole trace is filtered.
+    fn cell_with(
+        &self,
+        engine: &WhiskingContact,
+        cell: Cell,
+        pre: &[f64],
+        state: &SosFilter,
+    ) -> Result<CellResult> {
         let c = &self.config;
         let fs = c.rate;
         let w = c.whisking;
@@ -481,11 +561,17 @@ impl DetectionMap {
                 .iter()
                 .find(|e| e.kind == EventKind::Detach)
                 .map(|e| e.time);
-            let mut trace = Vec::with_capacity(n_pre + run.torque.len());
-            trace.extend_from_slice(pre);
-            trace.extend_from_slice(&run.torque);
-            self.add_noise(&mut trace, cell.index.wrapping_add(1));
-            let filtered = sosfilt(&self.sos, &trace);
+            let (trace, filtered) = if c.noise_rms == 0.0 {
+                let filtered = state.clone().process(&run.torque);
+                (run.torque, filtered)
+            } else {
+                let mut trace = Vec::with_capacity(n_pre + run.torque.len());
+                trace.extend_from_slice(pre);
+                trace.extend_from_slice(&run.torque);
+                self.add_noise(&mut trace, cell.index.wrapping_add(1));
+                let filtered = sosfilt(&self.sos, &trace);
+                (trace.split_off(n_pre), filtered[n_pre..].to_vec())
+            };
             let contact = Contact {
                 onset_s: onset,
                 end_s: end,
@@ -493,8 +579,8 @@ impl DetectionMap {
             let tau = |x: &[f64], level: f64| {
                 detection_time(x, fs, t_e, contact, level, Crossing::Signed, c.max_delay_s)
             };
-            let tau_total_s = tau(&trace[n_pre..], level_total)?;
-            let tau_filtered_s = tau(&filtered[n_pre..], level_filtered)?;
+            let tau_total_s = tau(&trace, level_total)?;
+            let tau_filtered_s = tau(&filtered, level_filtered)?;
             let finished = tau_total_s.is_some() && tau_filtered_s.is_some();
             if finished || end.is_some() || duration >= full {
                 return Ok(CellResult {
@@ -506,6 +592,24 @@ impl DetectionMap {
             duration = (PROBE_GROWTH * duration).min(full);
         }
     }
+}
+
+/// One cell's torque around its contact, on the map's own pipeline (Fig. 9): the steady free-whisking
+/// warm-up, then the engine's run through the contact and `after_s` beyond its onset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CellTrace {
+    /// Sample times (s), uniform at the map's rate; the warm-up samples come first.
+    pub time: Vec<f64>,
+    /// Base torque M (N·m), with the sensor noise if any.
+    pub torque: Vec<f64>,
+    /// M̃: `torque` through the map's causal band-pass (N·m).
+    pub filtered: Vec<f64>,
+    /// Contact onset (s): the engine's first Contact event.
+    pub onset_s: f64,
+    /// End of that contact (s), if it ends within the trace.
+    pub end_s: Option<f64>,
+    /// The map's result for the cell (the same as [`DetectionMap::compute`] gives).
+    pub result: CellResult,
 }
 
 /// Statistics of the detection times over the detected cells of a map (s).
@@ -699,6 +803,65 @@ mod tests {
         let clean = DetectionMap::new(&w, coarse()).unwrap();
         let expect = (clean.sigma_w().powi(2) + 4e-16).sqrt();
         assert!((m.sigma_w() / expect - 1.0).abs() < 0.05, "{}", m.sigma_w());
+    }
+
+    #[test]
+    fn a_cell_trace_is_free_whisking_then_the_contact_and_gives_the_cell_result() {
+        let w = Whisker::rat_c1();
+        let m = DetectionMap::new(&w, coarse()).unwrap();
+        let fs = 25e3;
+        // Near the end of the protraction (Fig. 9, contact 1) and early in it (contact 2).
+        for (phase, after) in [(0.8, 0.03), (-0.5, 0.06)] {
+            let cell = Cell {
+                contact: 0.45,
+                phase,
+                index: 0,
+            };
+            let tr = m.trace(cell, after).unwrap();
+            assert_eq!(tr.result, m.cell(cell).unwrap());
+            assert_eq!(tr.time.len(), tr.torque.len());
+            assert!((tr.time[1] - tr.time[0] - 1.0 / fs).abs() < 1e-12);
+            // Before the onset: Eq. 11's steady torque, evaluated directly (not through c₁, c₂).
+            let fw = FreeWhisking::new(&w, Whisking::paper(), 8).unwrap();
+            let amp = fw.steady_amplitude();
+            for (t, x) in tr.time.iter().zip(&tr.torque).step_by(37) {
+                if *t < tr.onset_s - 1e-3 {
+                    assert!((x - fw.torque_steady(*t)).abs() < 1e-9 * amp, "t = {t}");
+                }
+            }
+            // The contact ends when φ falls back to φ_c: (π − 2 asin R)/Ω after the onset.
+            let expect = (std::f64::consts::PI - 2.0 * phase.asin()) / Whisking::paper().omega();
+            let end = tr.end_s.unwrap();
+            assert!(((end - tr.onset_s) / expect - 1.0).abs() < 0.05, "{end}");
+            // τ is the delay of the first sample after the onset above k·σ, read off the trace.
+            let first_above = |x: &[f64], level: f64| {
+                tr.time
+                    .iter()
+                    .zip(x)
+                    .find(|(t, v)| **t >= tr.onset_s && **t < end && **v > level)
+                    .map(|(t, _)| t - tr.onset_s)
+            };
+            let tf = first_above(&tr.filtered, 3.0 * m.sigma_filtered());
+            let tt = first_above(&tr.torque, 3.0 * m.sigma_w());
+            let close = |a: Option<f64>, b: Option<f64>| match (a, b) {
+                (Some(a), Some(b)) => (a - b).abs() < 1e-9,
+                (None, None) => true,
+                _ => false,
+            };
+            assert!(
+                close(tf, tr.result.tau_filtered_s),
+                "{tf:?} {:?}",
+                tr.result
+            );
+            assert!(close(tt, tr.result.tau_total_s), "{tt:?} {:?}", tr.result);
+        }
+        let bad = Cell {
+            contact: 0.45,
+            phase: 0.0,
+            index: 0,
+        };
+        assert!(m.trace(bad, 0.0).is_err());
+        assert!(m.trace(bad, f64::NAN).is_err());
     }
 
     #[test]
