@@ -25,7 +25,7 @@ fn temp_dir(test: &str) -> PathBuf {
     d
 }
 
-const PANELS: [&str; 16] = [
+const PANELS: [&str; 20] = [
     "table2-fixed",
     "table2-rotating",
     "fig4d",
@@ -36,6 +36,10 @@ const PANELS: [&str; 16] = [
     "fig6d",
     "fig7a",
     "fig7b",
+    "fig8b",
+    "fig8b-angle",
+    "fig8c",
+    "fig8d",
     "fig9-1",
     "fig9-1-zoom",
     "fig9-2",
@@ -45,7 +49,7 @@ const PANELS: [&str; 16] = [
 ];
 
 /// The data files beside the figures, with a column each must have.
-const DATA: [(&str, &str); 12] = [
+const DATA: [(&str, &str); 14] = [
     ("table2", "rate_fixed_rat_c1_Nm_per_m"),
     ("fig4d", "master_curve"),
     ("fig4d-points", "ordinate_artificial"),
@@ -54,6 +58,8 @@ const DATA: [(&str, &str); 12] = [
     ("fig6ab", "mdot_Nm_per_s"),
     ("fig6cd", "delta_mdot_Nm_per_s"),
     ("fig7", "t_mdot_plus_s"),
+    ("fig8b", "torque_H2_Nm"),
+    ("fig8c", "psd_contact_H2_Nm2_per_Hz"),
     ("fig9-1", "filtered_over_sigma_filtered"),
     ("fig9-2", "torque_over_sigma_w"),
     ("fig10", "tau_filtered_s"),
@@ -71,7 +77,7 @@ const MAP_KEYS: [&str; 8] = [
     "tau_filtered_iqr_s",
 ];
 
-const KEYS: [&str; 16] = [
+const KEYS: [&str; 19] = [
     "tau_t_mdot_plus_s",
     "tau_t_mdot_minus_s",
     "delta_mdot_per_velocity_N",
@@ -84,6 +90,9 @@ const KEYS: [&str; 16] = [
     "f0_h1_hz",
     "f0_h2_hz",
     "f0_h3_hz",
+    "f0_sim_h1_hz",
+    "f0_sim_h2_hz",
+    "f0_sim_h3_hz",
     "detected_fraction_total",
     "detected_fraction_filtered",
     "tau_median_filtered_over_total",
@@ -152,7 +161,7 @@ fn quick_run_writes_every_figure_the_pages_and_a_finite_summary() {
         PANELS.len()
     );
     assert!(!html.contains("http://") && !html.contains("https://"));
-    assert!(html.contains("Fig. 8B–D") && html.contains("Absent in this version"));
+    assert!(html.contains("Fig. 8B–D") && !html.contains("Absent in this version"));
     for (file, column) in DATA {
         let (header, _) = read_csv(&out.join(format!("{file}.csv")));
         assert!(header.iter().any(|h| h == column), "{file}.csv: {header:?}");

@@ -1,7 +1,7 @@
 //! The model side of the paper, figure by figure, from the built-in presets (Table 1): the data of
 //! Table 2, Fig. 4D, 5E, 6A–D, 7, 9 and 10A–B, and the paper's headline numbers beside ours
 //! ([`comparisons`]). Fig. 9 and 10 come from the modal whisking-with-contact engine through the
-//! detection map ([`crate::map`]); Fig. 8B–D need the time-domain simulator and are not here.
+//! detection map ([`crate::map`]); Fig. 8B–D from the time-domain simulator ([`fig8`]).
 //!
 //! Every number is computed here from the whisker model (no value is copied from the paper except the
 //! paper's own values in [`Comparison::paper`], which are what we compare against). The module returns
@@ -42,6 +42,8 @@ pub enum Figure {
     Fig6cd,
     /// Fig. 7: ΔṀ, Ṁ+, Ṁ− and the delays vs ε.
     Fig7,
+    /// Fig. 8B–D: the whisking approach at H1–H3 from the simulator: torque, contact PSD, spectrogram.
+    Fig8,
     /// Fig. 9: normalized total and band-passed torque around two contacts, with the 3σ line.
     Fig9,
     /// Fig. 10A–B: the detection-time maps τ_M and τ_M̃ over ε × φ_c/φ0.
@@ -50,13 +52,14 @@ pub enum Figure {
 
 impl Figure {
     /// Every figure, in the paper's order.
-    pub const ALL: [Figure; 8] = [
+    pub const ALL: [Figure; 9] = [
         Figure::Table2,
         Figure::Fig4d,
         Figure::Fig5e,
         Figure::Fig6ab,
         Figure::Fig6cd,
         Figure::Fig7,
+        Figure::Fig8,
         Figure::Fig9,
         Figure::Fig10,
     ];
@@ -70,6 +73,7 @@ impl Figure {
             Figure::Fig6ab => "fig6ab",
             Figure::Fig6cd => "fig6cd",
             Figure::Fig7 => "fig7",
+            Figure::Fig8 => "fig8",
             Figure::Fig9 => "fig9",
             Figure::Fig10 => "fig10",
         }
@@ -137,6 +141,8 @@ pub struct Parameters {
     /// Phases φ_c/φ0 of the two Fig. 9 contacts: near the end of the protraction (the paper's
     /// undetected contact ①) and early in it.
     pub fig9_phases: [f64; 2],
+    /// The simulated approach runs of Fig. 8B–D.
+    pub fig8: fig8::Fig8Parameters,
 }
 
 /// `count` evenly spaced values from `a` to `b` inclusive (one value: `a`).
@@ -179,6 +185,7 @@ impl Parameters {
             map_phases: (-0.95, 0.95, 39),
             fig9_distance: 2.60e-2,
             fig9_phases: [0.8, -0.5],
+            fig8: fig8::Fig8Parameters::paper(),
         }
     }
 
@@ -197,6 +204,7 @@ impl Parameters {
             map_rate: 25e3,
             map_contacts: (0.15, 0.9, 8),
             map_phases: (-0.9, 0.9, 8),
+            fig8: fig8::Fig8Parameters::quick(),
             ..Parameters::full()
         }
     }
@@ -302,6 +310,19 @@ impl Parameters {
                     self.fig9_distance * 100.0,
                     self.fig9_phases[0],
                     self.fig9_phases[1]
+                ),
+            ),
+            (
+                "Fig. 8 approach (simulator)".into(),
+                format!(
+                    "rat C1, H = {} cm, wedge from {:.0}° to {:.0}°, in reach at {} s; {} s at {} Hz, {} elements",
+                    list(&self.fig8.distances.map(|d| d * 100.0)),
+                    self.fig8.approach.0.to_degrees(),
+                    self.fig8.approach.2.to_degrees(),
+                    self.fig8.approach.1,
+                    self.fig8.duration,
+                    self.fig8.rate,
+                    self.fig8.elements
                 ),
             ),
             (
@@ -804,14 +825,19 @@ fn presets() -> [(&'static str, Whisker); 2] {
 /// # Errors
 /// A library error of a computation, or [`Error::Numerical`] if a value comes out non-finite.
 pub fn comparisons(p: &Parameters) -> Result<Vec<Comparison>> {
-    comparisons_with(p, &fig10(p)?)
+    comparisons_with(p, &fig10(p)?, &fig8::fig8(&p.fig8)?)
 }
 
-/// [`comparisons`] with the Fig. 10 map already computed (by [`fig10`] with the same parameters).
+/// [`comparisons`] with the Fig. 10 map and the Fig. 8 runs already computed (by [`fig10`] and
+/// [`fig8::fig8`] with the same parameters).
 ///
 /// # Errors
 /// As [`comparisons`].
-pub fn comparisons_with(p: &Parameters, map: &Fig10) -> Result<Vec<Comparison>> {
+pub fn comparisons_with(
+    p: &Parameters,
+    map: &Fig10,
+    approach: &[fig8::ApproachRun],
+) -> Result<Vec<Comparison>> {
     let art = Whisker::artificial();
     let rat = Whisker::rat_c1();
     let sweep = fig6cd(p)?;
@@ -938,6 +964,24 @@ pub fn comparisons_with(p: &Parameters, map: &Fig10) -> Result<Vec<Comparison>> 
             tolerance: Tolerance::Factor(2.0),
             ours: f0,
             note: "§3.4, Fig. 8C–D (“around 300 Hz”); ours: first clamped–pinned mode".into(),
+        });
+    }
+    for (i, (r, h)) in approach.iter().zip(["H1", "H2", "H3"]).enumerate() {
+        rows.push(Comparison {
+            key: ["f0_sim_h1_hz", "f0_sim_h2_hz", "f0_sim_h3_hz"][i],
+            quantity: format!(
+                "f0 after simulated contacts at {h} (d = {:.2} cm)",
+                r.distance * 100.0
+            ),
+            unit: "Hz",
+            paper: 300.0,
+            tolerance: Tolerance::Factor(2.0),
+            ours: r.spectra.f0.unwrap_or(f64::NAN),
+            note: format!(
+                "Fig. 8C (“around 300 Hz”, decreasing with d); ours: peak above 80 Hz of the PSD over \
+                 14.7 ms after each of {} simulated contacts (finite elements, whole whisker)",
+                r.onsets.len()
+            ),
         });
     }
     let grid = format!(

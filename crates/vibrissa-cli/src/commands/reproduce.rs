@@ -9,6 +9,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use vibrissa::reproduce::fig8::ApproachRun;
 use vibrissa::reproduce::{self, Comparison, Figure, Parameters, Tolerance};
 use vibrissa_io::plot::{Heatmap, LinePlot, Series, save_heatmap, save_line_plot};
 use vibrissa_io::report::{Panel, Report, Row, Section, write_report};
@@ -133,6 +134,7 @@ fn figure_section(
     fig: Figure,
     p: &Parameters,
     map: Option<&reproduce::Fig10>,
+    approach: &[ApproachRun],
 ) -> anyhow::Result<Section> {
     let mut s = Section::default();
     match fig {
@@ -436,6 +438,7 @@ fn figure_section(
                 &metrics_table("contact_epsilon", &sw.contact, &sw.metrics),
             )?;
         }
+        Figure::Fig8 => fig8_section(dir, p, approach, &mut s)?,
         Figure::Fig9 => fig9_section(dir, p, &mut s)?,
         Figure::Fig10 => {
             let owned;
@@ -466,6 +469,188 @@ fn metrics_table(name: &str, x: &[f64], m: &[vibrissa::shock_metrics::ShockMetri
 
 fn ms_text(t: Option<f64>) -> String {
     t.map_or("undetected".to_string(), |t| format!("{:.2} ms", t * 1e3))
+}
+
+/// Fig. 8B–D: the simulated approach at H1–H3: the base torque (shifted per H, as in the paper) with
+/// the contact instants, the base angle, the PSD over 14.7 ms after the contacts beside the free
+/// whisking PSD, and the spectrogram at H2.
+fn fig8_section(
+    dir: &Path,
+    p: &Parameters,
+    runs: &[ApproachRun],
+    s: &mut Section,
+) -> anyhow::Result<()> {
+    let f = &p.fig8;
+    s.title = "Fig. 8B–D: the whisking approach, from the time-domain simulator".into();
+    s.paragraphs.push(format!(
+        "Rat C1 whisks at {} Hz, {:.0}° while a point wedge at horizontal distance H approaches from where \
+         the rigid whisker would meet it at {:.0}°, reaches the swept region at {} s and stops where it \
+         is met at {:.0}° (Fig. 8A). Finite elements ({} elements, the whole whisker), unilateral plastic \
+         contacts, small deflections (the wedge acts at radial distance H). A contact is counted as the \
+         paper counts it: the bounces of one impact (contacts after less than a quarter cycle in air) \
+         belong to it.",
+        f.whisking.frequency,
+        f.whisking.amplitude.to_degrees(),
+        f.approach.0.to_degrees(),
+        f.approach.1,
+        f.approach.2.to_degrees(),
+        f.elements
+    ));
+    for (r, h) in runs.iter().zip(["H1", "H2", "H3"]) {
+        s.paragraphs.push(format!(
+            "{h} = {:.2} cm: {} contacts (onsets {} s at φ_c = {}°; {} simulator events with the \
+             bounces); f_w = {} Hz in free whisking, f0 = {} Hz after the contacts.",
+            r.distance * 100.0,
+            r.onsets.len(),
+            r.onsets
+                .iter()
+                .map(|t| format!("{t:.3}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            r.onset_angles
+                .iter()
+                .map(|a| format!("{:.1}", a.to_degrees()))
+                .collect::<Vec<_>>()
+                .join(", "),
+            r.events,
+            r.spectra.f_w.map_or("—".into(), |x| format!("{x:.1}")),
+            r.spectra.f0.map_or("—".into(), |x| format!("{x:.0}")),
+        ));
+    }
+    // B: torque, shifted by a multiple of the largest |M| as in the paper.
+    let shift = runs
+        .iter()
+        .flat_map(|r| r.torque.iter())
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    let mut b = LinePlot::new(
+        "Fig. 8B: base torque during the approach (curves shifted)",
+        "time (s)",
+        "base torque M (N m), shifted",
+    );
+    for (i, (r, h)) in runs.iter().zip(["H1", "H2", "H3"]).enumerate() {
+        let off = 2.0 * shift * i as f64;
+        b.series.push(Series::line(
+            &format!("{h} (+{:.1e} N m)", off),
+            r.time.clone(),
+            r.torque.iter().map(|m| m + off).collect(),
+        ));
+        b.series.push(Series::points(
+            &format!("contacts at {h}"),
+            r.onsets.clone(),
+            r.onsets
+                .iter()
+                .map(|t| {
+                    let k = ((t * f.rate).round() as usize).min(r.torque.len() - 1);
+                    r.torque[k] + off
+                })
+                .collect(),
+        ));
+    }
+    s.panels.push(save(
+        dir,
+        "fig8b",
+        "Base torque M vs time at H1–H3, contacts marked",
+        &b,
+    )?);
+    let mut angle = LinePlot::new(
+        "Fig. 8B inset: base angle",
+        "time (s)",
+        "base angle φ (deg)",
+    );
+    if let Some(r) = runs.first() {
+        angle.series.push(Series::line(
+            "φ",
+            r.time.clone(),
+            r.angle.iter().map(|a| a.to_degrees()).collect(),
+        ));
+        angle.vlines = r.onsets.clone();
+    }
+    s.panels.push(save(
+        dir,
+        "fig8b-angle",
+        "Base angle φ(t) (contacts at H1 dashed)",
+        &angle,
+    )?);
+    // C: PSDs up to 2 kHz, log scale.
+    let mut c = LinePlot::new(
+        "Fig. 8C: PSD over 14.7 ms after the contacts, and in free whisking",
+        "frequency (Hz)",
+        "log10 PSD of M (N² m²/Hz)",
+    );
+    c.vlines = vec![80.0, 1000.0];
+    let keep = |f: &[f64], y: &[f64]| -> (Vec<f64>, Vec<f64>) {
+        f.iter()
+            .zip(y)
+            .filter(|(f, y)| **f > 0.0 && **f <= 2000.0 && **y > 0.0)
+            .map(|(f, y)| (*f, y.log10()))
+            .unzip()
+    };
+    if let Some(r) = runs.get(1) {
+        let (x, y) = keep(&r.spectra.f, &r.spectra.free_psd);
+        c.series.push(Series::line("free whisking (H2 run)", x, y));
+    }
+    let mut table = Table::new();
+    if let Some(r) = runs.first() {
+        table = table.with("frequency_Hz", r.spectra.f.clone());
+        table = table.with("psd_free_Nm2_per_Hz", r.spectra.free_psd.clone());
+    }
+    for (r, h) in runs.iter().zip(["H1", "H2", "H3"]) {
+        if let Some(psd) = &r.spectra.contact_psd {
+            let (x, y) = keep(&r.spectra.f, psd);
+            c.series
+                .push(Series::line(&format!("after contacts, {h}"), x, y));
+            if table.rows() == psd.len() {
+                table = table.with(&format!("psd_contact_{h}_Nm2_per_Hz"), psd.clone());
+            }
+        }
+    }
+    s.panels.push(save(
+        dir,
+        "fig8c",
+        "PSD after the contacts (H1–H3) and in free whisking; dashed: 80 and 1000 Hz",
+        &c,
+    )?);
+    data(dir, s, "fig8c", &table)?;
+    // D: spectrogram at H2, up to 2 kHz.
+    if let Some(r) = runs.get(1) {
+        let sp = &r.spectra.spectrogram;
+        let rows: Vec<usize> = (0..sp.f.len()).filter(|&i| sp.f[i] <= 2000.0).collect();
+        let y: Vec<f64> = rows.iter().map(|&i| sp.f[i]).collect();
+        let z: Vec<f64> = rows
+            .iter()
+            .flat_map(|&i| sp.sxx[i].iter().map(|v| v.max(1e-40)))
+            .collect();
+        let mut d = Heatmap::new(
+            "Fig. 8D: spectrogram of M at H2",
+            "time (s)",
+            "frequency (Hz)",
+            "PSD (N² m²/Hz)",
+            sp.t.clone(),
+            y,
+            z,
+        );
+        d.log_z = true;
+        d.vlines = r.onsets.clone();
+        s.panels.push(save_map(
+            dir,
+            "fig8d",
+            "Spectrogram of M at H2 (log colour), contacts dashed",
+            &d,
+        )?);
+    }
+    let mut tb = Table::new();
+    if let Some(r) = runs.first() {
+        tb = tb
+            .with("time_s", r.time.clone())
+            .with("angle_rad", r.angle.clone());
+    }
+    for (r, h) in runs.iter().zip(["H1", "H2", "H3"]) {
+        if tb.rows() == r.torque.len() {
+            tb = tb.with(&format!("torque_{h}_Nm"), r.torque.clone());
+        }
+    }
+    data(dir, s, "fig8b", &tb)?;
+    Ok(())
 }
 
 /// Fig. 9: per contact an overview (one whisking period before to 0.9 after the onset) and a close-up
@@ -787,13 +972,14 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     let bar = progress(figs.len() as u64 + 2);
     bar.set_message("paper numbers");
     let map = reproduce::fig10(&p)?;
-    let comparisons = reproduce::comparisons_with(&p, &map)?;
+    let approach = reproduce::fig8::fig8(&p.fig8)?;
+    let comparisons = reproduce::comparisons_with(&p, &map, &approach)?;
     let rows: Vec<Row> = comparisons.iter().map(row).collect();
     bar.inc(1);
     let mut sections = Vec::new();
     for &f in &figs {
         bar.set_message(f.name());
-        sections.push(figure_section(&a.out, f, &p, Some(&map))?);
+        sections.push(figure_section(&a.out, f, &p, Some(&map), &approach)?);
         bar.inc(1);
     }
     bar.set_message("report");
@@ -815,17 +1001,6 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         _ => "Both t(Ṁ+) and t(Ṁ−) match the paper's τ within its error bar.".to_string(),
     };
     let disagree = comparisons.iter().filter(|c| !c.agrees()).count();
-    sections.push(Section {
-        title: "Fig. 8B–D: the whisking approach experiment".into(),
-        paragraphs: vec![
-            "Absent in this version. Fig. 8B–D (base torque, PSD over 14.7 ms after each contact and \
-             spectrogram of the approach at H1–H3) need the time-domain simulator (an object moving \
-             toward the whisking whisker), which is being built. f0, which comes from the eigenmodes \
-             alone, is in the table above."
-                .into(),
-        ],
-        panels: Vec::new(),
-    });
     let report = Report {
         title: "vibrissa: reproduction of Claverie et al. 2017 (model side)".into(),
         intro: vec![
