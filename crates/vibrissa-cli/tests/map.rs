@@ -392,3 +392,53 @@ fn the_map_file_is_the_same_with_one_and_two_threads() {
     assert_eq!(files[0], files[1]);
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// `--engine fem`: the simulator's map has the same thresholds as the modal one (both the steady free
+/// whisking of the same cone), the paper's qualitative result (the band-passed detector detects at
+/// least as many cells), refuses sensor noise, and its partial files are not resumed by the modal
+/// engine (the engine is part of the settings).
+#[test]
+fn the_fem_engine_gives_the_modal_thresholds_and_the_papers_ordering() {
+    let d = temp_dir("fem-engine");
+    let fem = [
+        "--engine",
+        "fem",
+        "--elements",
+        "30",
+        "--contact",
+        "0.3:0.7:3",
+        "--phase",
+        "-0.6:0.6:3",
+    ];
+    let (vf, rows) = summary_and_rows(&d, "fem", &fem);
+    let (vm, _) = summary_and_rows(
+        &d,
+        "modal",
+        &["--contact", "0.3:0.7:3", "--phase", "-0.6:0.6:3"],
+    );
+    let s = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap();
+    assert!((s(&vf, "sigma_w_Nm") / s(&vm, "sigma_w_Nm") - 1.0).abs() < 2e-2);
+    let total = rows.iter().filter(|r| r.0.is_some()).count();
+    let filtered = rows.iter().filter(|r| r.1.is_some()).count();
+    assert_eq!(rows.len(), 9);
+    assert!(filtered >= total && filtered > 0, "{filtered} vs {total}");
+    let (code, _, err) = run_map(
+        &d.join("noisy.csv"),
+        &["--engine", "fem", "--noise", "1e-8"],
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--noise"), "{err}");
+    // A partial file of the fem engine is refused by a modal run on the same grid, naming --engine.
+    let settings = vf["settings"].as_str().unwrap().to_string();
+    let fem_csv = std::fs::read_to_string(d.join("fem.csv")).unwrap();
+    let row = fem_csv.lines().nth(1).unwrap().to_string();
+    let out = d.join("mixed.csv");
+    std::fs::write(
+        d.join("mixed.csv.partial"),
+        format!("# settings: {settings}\n{row}\n"),
+    )
+    .unwrap();
+    let (code, _, err) = run_map(&out, &["--contact", "0.3:0.7:3", "--phase", "-0.6:0.6:3"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--engine"), "{err}");
+}

@@ -20,6 +20,7 @@ use std::collections::HashMap;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
+use vibrissa::map::fem::FemDetectionMap;
 use vibrissa::map::{Cell, CellResult, DetectionMap, Grid, MapConfig, TauSummary};
 use vibrissa::signal::{Band, FilterSpec};
 use vibrissa::whisking::Whisking;
@@ -64,6 +65,43 @@ fn torque(s: &str) -> Result<f64, String> {
     crate::units::parse(s, crate::units::Dim::Torque)
 }
 
+/// The engine behind the map's cells.
+enum Engine {
+    Modal(Box<DetectionMap>),
+    Fem(Box<FemDetectionMap>),
+}
+
+impl Engine {
+    fn check_cell(&self, contact: f64, phase: f64) -> vibrissa::Result<()> {
+        match self {
+            Engine::Modal(m) => m.check_cell(contact, phase),
+            Engine::Fem(m) => m.check_cell(contact, phase),
+        }
+    }
+    fn compute(
+        &self,
+        cells: &[Cell],
+        on_done: &(dyn Fn(&CellResult) + Sync),
+    ) -> vibrissa::Result<Vec<CellResult>> {
+        match self {
+            Engine::Modal(m) => m.compute(cells, on_done),
+            Engine::Fem(m) => m.compute(cells, on_done),
+        }
+    }
+    fn sigma_w(&self) -> f64 {
+        match self {
+            Engine::Modal(m) => m.sigma_w(),
+            Engine::Fem(m) => m.sigma_w(),
+        }
+    }
+    fn sigma_filtered(&self) -> f64 {
+        match self {
+            Engine::Modal(m) => m.sigma_filtered(),
+            Engine::Fem(m) => m.sigma_filtered(),
+        }
+    }
+}
+
 /// Flags of `vibrissa map`.
 #[derive(clap::Args)]
 pub struct Args {
@@ -75,9 +113,17 @@ pub struct Args {
     /// Phases R = phi_c/phi0: START:END:COUNT, inside (-1, 1) (-1: start of the protraction).
     #[arg(long, value_name = "START:END:COUNT", default_value = "-0.95:0.95:39", value_parser = range, allow_hyphen_values = true)]
     phase: (f64, f64, usize),
-    /// Number of clamped-free and of clamped-pinned modes.
+    /// Number of clamped-free and of clamped-pinned modes (modal engine).
     #[arg(long, default_value_t = 20)]
     modes: usize,
+    /// The whisking-with-contact engine: `modal` (the paper's model, Eq. 6-11: the part beyond the
+    /// contact dropped, contact held until phi returns to phi_c) or `fem` (the time-domain simulator:
+    /// the whole whisker, unilateral plastic contacts with bounces; no --noise; see docs/simulator.md).
+    #[arg(long, default_value = "modal", value_parser = ["modal", "fem"])]
+    engine: String,
+    /// Finite elements of the fem engine.
+    #[arg(long, default_value_t = 100)]
+    elements: usize,
     /// Sampling rate of the torque (Hz; `50kHz`).
     #[arg(long, default_value = "50kHz", value_parser = crate::units::frequency)]
     rate: f64,
@@ -153,6 +199,8 @@ fn settings(a: &Args, w: &vibrissa::Whisker) -> String {
         ("contact", r(a.contact)),
         ("phase", r(a.phase)),
         ("modes", a.modes.to_string()),
+        ("engine", a.engine.clone()),
+        ("elements", a.elements.to_string()),
         ("rate", f(a.rate)),
         ("frequency", f(a.frequency)),
         ("amplitude", f(a.amplitude)),
@@ -302,7 +350,23 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             "--plot needs the whole map: not with --shard (plot the merged file)",
         ));
     }
-    let map = DetectionMap::new(&w, config)?;
+    let map = if a.engine == "fem" {
+        if a.noise != 0.0 {
+            return Err(usage(
+                "--noise is only modelled by the modal engine (not with --engine fem)",
+            ));
+        }
+        if !(1..=vibrissa::fem::mesh::MAX_ELEMENTS).contains(&a.elements) {
+            return Err(usage(format!(
+                "invalid elements = {}: must be in [1, {}]",
+                a.elements,
+                vibrissa::fem::mesh::MAX_ELEMENTS
+            )));
+        }
+        Engine::Fem(Box::new(FemDetectionMap::new(&w, config, a.elements)?))
+    } else {
+        Engine::Modal(Box::new(DetectionMap::new(&w, config)?))
+    };
     // Validate the corners before any work (exit 2 naming the flag).
     for &e in &[a.contact.0, a.contact.1] {
         map.check_cell(e, 0.0)

@@ -135,6 +135,19 @@ impl FemDetectionMap {
         Ok(map)
     }
 
+    /// Checks that (contact, phase) is a valid cell: ε in (s_tip, 1), R in (−1, 1).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `contact` or `phase`.
+    pub fn check_cell(&self, contact: f64, phase: f64) -> Result<()> {
+        self.experiment(Cell {
+            contact,
+            phase,
+            index: 0,
+        })
+        .map(|_| ())
+    }
+
     /// σ_w of the finite-element whisker (N·m).
     pub fn sigma_w(&self) -> f64 {
         self.sigma_w
