@@ -1061,7 +1061,8 @@ mod tests {
             assert_eq!(Figure::from_name(f.name()), Some(f));
         }
         assert_eq!(Figure::from_name(" FIG7 "), Some(Figure::Fig7));
-        assert_eq!(Figure::from_name("fig8"), None);
+        assert_eq!(Figure::from_name("fig8"), Some(Figure::Fig8));
+        assert_eq!(Figure::from_name("fig11"), None);
     }
 
     #[test]
