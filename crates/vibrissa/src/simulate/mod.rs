@@ -919,6 +919,9 @@ impl<'a> Runner<'a> {
         }
         let mut same_instant = 0usize;
         let mut last_event_time = f64::NEG_INFINITY;
+        // Grazes: an object that touches and lets go at the same instant (zero relative velocity and
+        // zero force, where the signs are rounding) is left free for one event-check step.
+        let mut graze_until = vec![f64::NEG_INFINITY; n_obj];
         for n in 0..n_samples {
             let tn = n as f64 / exp.rate;
             // Advance from self.t to tn by event-check steps, handling breaks and events on the way.
@@ -969,7 +972,7 @@ impl<'a> Runner<'a> {
                             }
                         }
                         None => {
-                            if obs.gap[o] < 0.0 {
+                            if obs.gap[o] < 0.0 && t_end > graze_until[o] {
                                 candidates.push((o, false));
                             }
                         }
@@ -988,7 +991,7 @@ impl<'a> Runner<'a> {
                 self.t = te;
                 if te - last_event_time <= 1e-12 * (1.0 + te) {
                     same_instant += 1;
-                    if same_instant > 8 {
+                    if same_instant > 64 {
                         return Err(Error::Numerical {
                             context: "simulate (contact events)",
                             detail: format!(
@@ -1001,6 +1004,11 @@ impl<'a> Runner<'a> {
                     same_instant = 0;
                 }
                 last_event_time = te;
+                if same_instant >= 2 && !release {
+                    // A graze: stay free for one check step; a real penetration is caught after it.
+                    graze_until[o] = te + self.dt;
+                    continue;
+                }
                 let new_mask = if release {
                     self.set.mask & !(1u64 << o)
                 } else {
