@@ -962,7 +962,7 @@ impl<'a> Runner<'a> {
                 };
                 let obs = self.observe(t_end, &z_end);
                 let mut candidates = Vec::new();
-                for o in 0..n_obj {
+                for (o, &grazing_until) in graze_until.iter().enumerate() {
                     match self.set.slot[o] {
                         Some(c) => {
                             if exp.objects[o].release
@@ -972,7 +972,7 @@ impl<'a> Runner<'a> {
                             }
                         }
                         None => {
-                            if obs.gap[o] < 0.0 && t_end > graze_until[o] {
+                            if obs.gap[o] < 0.0 && t_end > grazing_until {
                                 candidates.push((o, false));
                             }
                         }
