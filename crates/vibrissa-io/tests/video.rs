@@ -43,6 +43,10 @@ fn read_all(src: &mut dyn FrameSource) -> Vec<Frame> {
     out
 }
 
+fn is_u8(f: &Frame) -> bool {
+    matches!(f.pixels(), vibrissa::track::Pixels::U8(_))
+}
+
 fn frame_of(w: usize, h: usize, f: impl Fn(usize, usize) -> u16) -> Frame {
     let px = (0..h)
         .flat_map(|y| (0..w).map(move |x| (x, y)))
@@ -124,7 +128,7 @@ fn video_beam_pixels_match_hand_decoded_bytes() {
     // The first bytes 4c 00 53 00: 76 and 83 at the start of frame 0.
     assert_eq!((frames[0].get(0, 0), frames[0].get(1, 0)), (0x4c, 0x53));
     // 12 effective bits on the lower side: no value above 4095.
-    assert!(frames.iter().all(|f| f.pixels().iter().all(|&v| v <= 4095)));
+    assert!(frames.iter().all(|f| f.pixels().iter().all(|v| v <= 4095)));
 }
 
 #[test]
@@ -213,7 +217,10 @@ fn video_mraw_round_trips_at_8_12_16_bits() {
             (m.fps, m.exposure_s, m.pixel_size_m),
             (meta.fps, meta.exposure_s, meta.pixel_size_m)
         );
-        assert_eq!(read_all(src.as_mut()), frames, "{bits}-bit round trip");
+        let read = read_all(src.as_mut());
+        assert_eq!(read, frames, "{bits}-bit round trip");
+        // 8-bit recordings are held in bytes, deeper ones in u16.
+        assert!(read.iter().all(|f| is_u8(f) == (bits == 8)));
         // A value beyond the depth is refused.
         let too_big = frame_of(7, 5, |_, _| (max + 1).min(65535) as u16);
         if bits < 16 {
@@ -282,7 +289,9 @@ fn video_tiff_round_trips_and_takes_fps() {
             (VideoFormat::Tiff, 9, 4, 3, bits)
         );
         assert_eq!(m.fps, Some(1000.0));
-        assert_eq!(read_all(src.as_mut()), frames);
+        let read = read_all(src.as_mut());
+        assert_eq!(read, frames);
+        assert!(read.iter().all(|f| is_u8(f) == (bits == 8)));
         src.seek(1).unwrap();
         let mut f = Frame::default();
         assert!(src.read_frame(&mut f).unwrap());
@@ -309,7 +318,9 @@ fn video_image_sequences_in_natural_order() {
     }
     std::fs::write(dir.join("notes.txt"), "not an image").unwrap();
     let mut src = open_video(&dir, &OpenOptions { fps: Some(250.0) }).unwrap();
-    let order: Vec<u16> = read_all(src.as_mut()).iter().map(|f| f.get(0, 0)).collect();
+    let read = read_all(src.as_mut());
+    assert!(read.iter().all(is_u8));
+    let order: Vec<u16> = read.iter().map(|f| f.get(0, 0)).collect();
     assert_eq!(order, [1, 2, 3, 10, 20]);
     assert_eq!(src.metadata().fps, Some(250.0));
     // A glob, 16-bit PNGs and TIFF images in one folder.
@@ -319,7 +330,11 @@ fn video_image_sequences_in_natural_order() {
     img16.save(dir.join("deep_11.png")).unwrap();
     let mut src = open_video(&dir.join("deep_*.png"), &OpenOptions::default()).unwrap();
     assert_eq!((src.metadata().frames, src.metadata().bit_depth), (2, 16));
-    assert!(read_all(src.as_mut()).iter().all(|f| f.get(4, 2) == 40000));
+    assert!(
+        read_all(src.as_mut())
+            .iter()
+            .all(|f| f.get(4, 2) == 40000 && !is_u8(f))
+    );
     // Single-page TIFF images, through the tiff decoder.
     let tifs = dir.join("tifs");
     std::fs::create_dir_all(&tifs).unwrap();

@@ -322,8 +322,7 @@ impl Renderer {
         rng.set_stream(index);
         let read = Normal::new(0.0, cam.read_noise_dn)
             .map_err(|e| Error::invalid("read noise", cam.read_noise_dn, e.to_string()))?;
-        out.resize(cam.width, cam.height);
-        for (o, l) in out.pixels_mut().iter_mut().zip(level) {
+        let mut quantize = |l: f64| -> u16 {
             let mut dn = l * max;
             if cam.full_well_electrons > 0.0 {
                 let mean = l * cam.full_well_electrons;
@@ -337,7 +336,19 @@ impl Renderer {
             if cam.read_noise_dn > 0.0 {
                 dn += read.sample(&mut rng);
             }
-            *o = dn.round().clamp(0.0, max) as u16;
+            dn.round().clamp(0.0, max) as u16
+        };
+        // 8-bit frames are stored as bytes (the values are at most 255 there).
+        if cam.bit_depth == 8 {
+            let px = out.reset_u8(cam.width, cam.height);
+            for (o, l) in px.iter_mut().zip(level) {
+                *o = quantize(l) as u8;
+            }
+        } else {
+            let px = out.reset_u16(cam.width, cam.height);
+            for (o, l) in px.iter_mut().zip(level) {
+                *o = quantize(l);
+            }
         }
         Ok(())
     }
@@ -528,7 +539,7 @@ mod tests {
         r.render(&[0.0; 10], 4, &mut c).unwrap();
         assert_eq!(a, b);
         assert_ne!(a, c);
-        let v: Vec<f64> = a.pixels().iter().map(|&p| p as f64).collect();
+        let v: Vec<f64> = a.pixels().iter().map(|p| p as f64).collect();
         let n = v.len() as f64;
         let mean = v.iter().sum::<f64>() / n;
         let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);

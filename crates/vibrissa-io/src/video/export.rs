@@ -49,7 +49,7 @@ pub fn export_npy(
             if wide {
                 buf.extend(f.pixels().iter().flat_map(|v| v.to_le_bytes()));
             } else {
-                buf.extend(f.pixels().iter().map(|&v| v as u8));
+                buf.extend(f.pixels().iter().map(|v| v as u8));
             }
             w.write_all(&buf).map_err(|e| IoError::os(out, e))
         });

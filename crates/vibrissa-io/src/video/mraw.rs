@@ -10,6 +10,7 @@
 
 use super::cih;
 use super::{Frame, FrameSource, VideoFormat, VideoMetadata, format_error};
+use vibrissa::track::Pixels;
 use crate::error::IoError;
 use std::fs::File;
 use std::io::{Read, Seek, SeekFrom};
@@ -138,20 +139,21 @@ impl FrameSource for MrawReader {
                 IoError::os(&self.mraw_path, e)
             });
         }
-        frame.resize(m.width, m.height);
-        let out = frame.pixels_mut();
         match m.bit_depth {
-            8 => {
-                for (o, &b) in out.iter_mut().zip(&self.bytes) {
-                    *o = b as u16;
-                }
-            }
+            8 => frame
+                .reset_u8(m.width, m.height)
+                .copy_from_slice(&self.bytes),
             16 => {
+                let out = frame.reset_u16(m.width, m.height);
                 for (o, b) in out.iter_mut().zip(self.bytes.chunks_exact(2)) {
                     *o = u16::from_le_bytes([b[0], b[1]]);
                 }
             }
-            _ => unpack12(&self.bytes, (first % 2) as usize, out),
+            _ => unpack12(
+                &self.bytes,
+                (first % 2) as usize,
+                frame.reset_u16(m.width, m.height),
+            ),
         }
         self.next += 1;
         Ok(true)
@@ -197,8 +199,8 @@ pub struct Pack12 {
 
 impl Pack12 {
     /// Appends the packed bytes of `samples` (each ≤ 4095) to `out`.
-    pub fn push(&mut self, samples: &[u16], out: &mut Vec<u8>) {
-        let mut it = samples.iter().copied();
+    pub fn push(&mut self, samples: impl IntoIterator<Item = u16>, out: &mut Vec<u8>) {
+        let mut it = samples.into_iter();
         if let Some(p) = self.pending.take() {
             match it.next() {
                 Some(q) => push_pair(p, q, out),
@@ -278,7 +280,7 @@ pub fn write_mraw(
                 )));
                 return Err(std::io::Error::other("bad frame"));
             }
-            if let Some(&v) = f.pixels().iter().find(|&&v| v > max) {
+            if let Some(v) = f.pixels().iter().find(|&v| v > max) {
                 bad = Some(invalid(vibrissa::Error::invalid(
                     format!("pixel of frame {count}"),
                     v,
@@ -288,9 +290,13 @@ pub fn write_mraw(
             }
             buf.clear();
             match meta.bit_depth {
-                8 => buf.extend(f.pixels().iter().map(|&v| v as u8)),
+                8 => match f.pixels() {
+                    Pixels::U8(p) => buf.extend_from_slice(p),
+                    // Checked ≤ 255 above.
+                    p => buf.extend(p.iter().map(|v| v as u8)),
+                },
                 16 => buf.extend(f.pixels().iter().flat_map(|v| v.to_le_bytes())),
-                _ => pack.push(f.pixels(), &mut buf),
+                _ => pack.push(f.pixels().iter(), &mut buf),
             }
             w.write_all(&buf)?;
             count += 1;

@@ -151,16 +151,13 @@ pub fn read_image(path: &Path, frame: &mut Frame) -> Result<u32, IoError> {
                 .decode()
                 .map_err(|e| format_error(path, format!("not a readable PNG: {e}")))?;
             let (w, h) = (img.width() as usize, img.height() as usize);
-            frame.resize(w, h);
             match img {
                 image::DynamicImage::ImageLuma8(b) => {
-                    for (o, &x) in frame.pixels_mut().iter_mut().zip(b.as_raw()) {
-                        *o = x as u16;
-                    }
+                    frame.reset_u8(w, h).copy_from_slice(b.as_raw());
                     Ok(8)
                 }
                 image::DynamicImage::ImageLuma16(b) => {
-                    frame.pixels_mut().copy_from_slice(b.as_raw());
+                    frame.reset_u16(w, h).copy_from_slice(b.as_raw());
                     Ok(16)
                 }
                 other => Err(format_error(

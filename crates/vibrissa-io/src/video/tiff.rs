@@ -3,6 +3,7 @@
 //! [`super::OpenOptions::fps`].
 
 use super::{Frame, FrameSource, VideoFormat, VideoMetadata, format_error};
+use vibrissa::track::Pixels;
 use crate::error::IoError;
 use std::fs::File;
 use std::io::BufReader;
@@ -111,15 +112,10 @@ pub(crate) fn decode_page(
     let (w, h) = d.dimensions().map_err(|e| tiff_error(path, e))?;
     let img = d.read_image().map_err(|e| tiff_error(path, e))?;
     let n = w as usize * h as usize;
-    frame.resize(w as usize, h as usize);
-    let out = frame.pixels_mut();
+    let (w, h) = (w as usize, h as usize);
     match img {
-        DecodingResult::U8(v) if v.len() == n => {
-            for (o, &x) in out.iter_mut().zip(&v) {
-                *o = x as u16;
-            }
-        }
-        DecodingResult::U16(v) if v.len() == n => out.copy_from_slice(&v),
+        DecodingResult::U8(v) if v.len() == n => frame.reset_u8(w, h).copy_from_slice(&v),
+        DecodingResult::U16(v) if v.len() == n => frame.reset_u16(w, h).copy_from_slice(&v),
         _ => {
             return Err(format_error(
                 path,
@@ -190,6 +186,7 @@ pub fn write_tiff(
         let mut enc = tiff::encoder::TiffEncoder::new(w).map_err(to_io)?;
         let mut shape = None;
         let mut bytes = Vec::new();
+        let mut wide: Vec<u16> = Vec::new();
         for f in frames {
             let s = (f.width(), f.height());
             if *shape.get_or_insert(s) != s || s.0 == 0 || s.1 == 0 {
@@ -200,7 +197,7 @@ pub fn write_tiff(
                 )));
                 return Err(std::io::Error::other("bad frame"));
             }
-            if let Some(&v) = f.pixels().iter().find(|&&v| v > max) {
+            if let Some(v) = f.pixels().iter().find(|&v| v > max) {
                 bad = Some(invalid(vibrissa::Error::invalid(
                     format!("pixel of frame {count}"),
                     v,
@@ -210,12 +207,27 @@ pub fn write_tiff(
             }
             let (w, h) = (s.0 as u32, s.1 as u32);
             if bits == 8 {
-                bytes.clear();
-                bytes.extend(f.pixels().iter().map(|&v| v as u8));
-                enc.write_image::<tiff::encoder::colortype::Gray8>(w, h, &bytes)
+                let page = match f.pixels() {
+                    Pixels::U8(p) => p,
+                    p => {
+                        // Checked ≤ 255 above.
+                        bytes.clear();
+                        bytes.extend(p.iter().map(|v| v as u8));
+                        &bytes
+                    }
+                };
+                enc.write_image::<tiff::encoder::colortype::Gray8>(w, h, page)
                     .map_err(to_io)?;
             } else {
-                enc.write_image::<tiff::encoder::colortype::Gray16>(w, h, f.pixels())
+                let page = match f.pixels() {
+                    Pixels::U16(p) => p,
+                    p => {
+                        wide.clear();
+                        wide.extend(p.iter());
+                        &wide
+                    }
+                };
+                enc.write_image::<tiff::encoder::colortype::Gray16>(w, h, page)
                     .map_err(to_io)?;
             }
             count += 1;

@@ -30,7 +30,7 @@ impl Background {
         Background {
             width: frame.width(),
             height: frame.height(),
-            values: frame.pixels().iter().map(|&v| v as f32).collect(),
+            values: frame.pixels().iter().map(f32::from).collect(),
         }
     }
 
@@ -53,7 +53,7 @@ impl Background {
         let values = (0..w * h)
             .map(|i| {
                 for (c, f) in column.iter_mut().zip(frames) {
-                    *c = f.pixels()[i];
+                    *c = f.pixels().at(i);
                 }
                 column.sort_unstable();
                 if n % 2 == 1 {

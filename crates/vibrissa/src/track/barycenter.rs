@@ -4,7 +4,7 @@
 //! pixels around it, above the window's lowest level. A column whose peak does not rise
 //! `min_contrast` above that level holds no whisker and gives NaN: it is flagged, never guessed.
 
-use super::{Background, Frame, Polarity};
+use super::{Background, Frame, Pixels, Polarity, Sample};
 use crate::error::{Error, Result};
 
 /// The image axis the whisker runs along.
@@ -155,13 +155,30 @@ pub fn barycenters(
             format!("{}×{} like the frames", frame.width(), frame.height()),
         ));
     }
+    match frame.pixels() {
+        Pixels::U8(p) => barycenters_in(p, frame.width(), background, roi, axis, options, out),
+        Pixels::U16(p) => barycenters_in(p, frame.width(), background, roi, axis, options, out),
+    }
+    Ok(())
+}
+
+/// [`barycenters`] on the checked pixels of a `width`-column frame, in either storage.
+fn barycenters_in<P: Sample>(
+    pixels: &[P],
+    width: usize,
+    background: Option<&Background>,
+    roi: &Roi,
+    axis: Axis,
+    options: &BarycenterOptions,
+    out: &mut Vec<f64>,
+) {
     let sign: f32 = match options.polarity {
         Polarity::Bright => 1.0,
         Polarity::Dark => -1.0,
     };
     let h = options.half_window;
     let signal_at = |x: usize, y: usize| -> f32 {
-        let v = frame.pixels()[y * frame.width() + x] as f32;
+        let v = pixels[y * width + x].value() as f32;
         let b = background.map_or(0.0, |b| b.row(y)[x]);
         sign * (v - b)
     };
@@ -173,9 +190,9 @@ pub fn barycenters(
             match background {
                 // The usual case: stored integers compared as integers (no background to subtract).
                 None if roi.y1 - roi.y0 <= 1 << 16 => {
-                    column_peaks_integer(frame, roi, options.polarity, &mut arg)
+                    column_peaks_integer(pixels, width, roi, options.polarity, &mut arg)
                 }
-                _ => column_peaks_float(frame, background, roi, sign, &mut arg),
+                _ => column_peaks_float(pixels, width, background, roi, sign, &mut arg),
             }
             for (i, &peak) in arg.iter().enumerate() {
                 let lo = peak.saturating_sub(h).max(roi.y0);
@@ -201,13 +218,13 @@ pub fn barycenters(
             }
         }
     }
-    Ok(())
 }
 
 /// The row of the first maximum of `sign·(frame − background)` in each column of `roi`, into
-/// `arg` (one per column).
-fn column_peaks_float(
-    frame: &Frame,
+/// `arg` (one per column), for pixels of a `width`-column frame.
+fn column_peaks_float<P: Sample>(
+    pixels: &[P],
+    width: usize,
     background: Option<&Background>,
     roi: &Roi,
     sign: f32,
@@ -219,17 +236,17 @@ fn column_peaks_float(
     for y in roi.y0..roi.y1 {
         // Two simple loops that the compiler vectorizes: the row's signal, then the running
         // maximum of each column.
-        let row = &frame.row(y)[roi.x0..roi.x1];
+        let row = &pixels[y * width + roi.x0..y * width + roi.x1];
         match background {
             Some(b) => {
                 let bg = &b.row(y)[roi.x0..roi.x1];
                 for ((s, &v), &b) in sig.iter_mut().zip(row).zip(bg) {
-                    *s = sign * (v as f32 - b);
+                    *s = sign * (v.value() as f32 - b);
                 }
             }
             None => {
                 for (s, &v) in sig.iter_mut().zip(row) {
-                    *s = sign * v as f32;
+                    *s = sign * v.value() as f32;
                 }
             }
         }
@@ -243,8 +260,14 @@ fn column_peaks_float(
 
 /// [`column_peaks_float`] without a background, on the stored integers: the same first maximum
 /// (`sign·v` and `v` or `!v` order the samples alike), found in 16-bit lanes. The region must be at
-/// most 2¹⁶ rows high.
-fn column_peaks_integer(frame: &Frame, roi: &Roi, polarity: Polarity, arg: &mut [usize]) {
+/// most 2¹⁶ rows high. 8-bit samples are widened to 16 bits, where `!v` orders them as it does in 8.
+fn column_peaks_integer<P: Sample>(
+    pixels: &[P],
+    width: usize,
+    roi: &Roi,
+    polarity: Polarity,
+    arg: &mut [usize],
+) {
     let n = roi.x1 - roi.x0;
     // `!v` reverses the order of u16 values: the brightest of `!v` is the darkest of `v`.
     let flip: u16 = match polarity {
@@ -256,12 +279,12 @@ fn column_peaks_integer(frame: &Frame, roi: &Roi, polarity: Polarity, arg: &mut 
     let mut best = vec![0u16; n];
     let mut rel = vec![0u16; n];
     for (k, y) in (roi.y0..roi.y1).enumerate() {
-        let row = &frame.row(y)[roi.x0..roi.x1];
+        let row = &pixels[y * width + roi.x0..y * width + roi.x1];
         let k = k as u16;
         for ((b, a), &v) in best.iter_mut().zip(rel.iter_mut()).zip(row) {
             // Branch-free lane selects (a mask of all ones where the sample is brighter), which the
             // compiler turns into 16-bit vector compares and blends.
-            let s = v ^ flip;
+            let s = v.value() ^ flip;
             let mask = ((s > *b) as u16).wrapping_neg();
             *b = (*b & !mask) | (s & mask);
             *a = (*a & !mask) | (k & mask);

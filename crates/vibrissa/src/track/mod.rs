@@ -16,7 +16,7 @@ pub mod whisking;
 
 pub use background::{Background, Polarity};
 pub use barycenter::{Axis, BarycenterOptions, Direction, Roi, barycenters};
-pub use frame::Frame;
+pub use frame::{Frame, Pixels, Sample, Values};
 pub use profile::{ClampedCubic, Geometry, arc_profile, mean_profile, sliding_mean};
 pub use wavefront::front_position;
 pub use whisking::{ProfileSeries, PulsationRanges, SineFit, WhiskingCorrection};
