@@ -10,11 +10,11 @@
 
 use super::cih;
 use super::{Frame, FrameSource, VideoFormat, VideoMetadata, format_error};
-use vibrissa::track::Pixels;
 use crate::error::IoError;
 use std::fs::File;
 use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
+use vibrissa::track::Pixels;
 
 /// Number of bytes of `pixels` samples of `bits` bits (12-bit samples packed), or None on overflow.
 pub fn byte_len(pixels: u64, bits: u32) -> Option<u64> {

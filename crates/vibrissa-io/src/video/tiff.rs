@@ -3,13 +3,13 @@
 //! [`super::OpenOptions::fps`].
 
 use super::{Frame, FrameSource, VideoFormat, VideoMetadata, format_error};
-use vibrissa::track::Pixels;
 use crate::error::IoError;
 use std::fs::File;
 use std::io::BufReader;
 use std::path::{Path, PathBuf};
 use tiff::ColorType;
 use tiff::decoder::{Decoder, DecodingResult};
+use vibrissa::track::Pixels;
 
 /// A multi-page TIFF, read page by page.
 pub struct TiffReader {

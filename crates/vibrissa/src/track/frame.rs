@@ -237,10 +237,16 @@ mod tests {
         assert!(matches!(b.pixels(), Pixels::U16(_)));
         assert_eq!(a, b);
         assert_eq!(a.get(2, 1), 255);
-        assert_eq!(a.pixels().iter().collect::<Vec<_>>(), [0, 1, 2, 253, 254, 255]);
+        assert_eq!(
+            a.pixels().iter().collect::<Vec<_>>(),
+            [0, 1, 2, 253, 254, 255]
+        );
         let c = Frame::from_pixels(3, 2, vec![0, 1, 2, 253, 254, 256]).unwrap();
         assert_ne!(a, c);
-        assert_ne!(a, Frame::from_pixels_u8(2, 3, vec![0, 1, 2, 253, 254, 255]).unwrap());
+        assert_ne!(
+            a,
+            Frame::from_pixels_u8(2, 3, vec![0, 1, 2, 253, 254, 255]).unwrap()
+        );
         assert!(Frame::from_pixels_u8(3, 2, vec![0; 5]).is_err());
     }
 

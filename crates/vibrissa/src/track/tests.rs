@@ -270,14 +270,28 @@ fn eight_bit_storage_tracks_bit_identically() {
     use rand::{Rng, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
     let centre = |x: f64| Some(17.2 + 4.0 * (x / 13.0).sin());
-    let line = render(71, 39, 1.4, 180.0, |x, y| 30.0 + ((x * 7 + y * 3) % 9) as f64, centre);
+    let line = render(
+        71,
+        39,
+        1.4,
+        180.0,
+        |x, y| 30.0 + ((x * 7 + y * 3) % 9) as f64,
+        centre,
+    );
     let noisy: Vec<u16> = (0..71 * 39).map(|_| rng.random_range(0..=255)).collect();
     for wide in [line, Frame::from_pixels(71, 39, noisy).unwrap()] {
-        let bytes: Vec<u8> = wide.pixels().iter().map(|v| u8::try_from(v).unwrap()).collect();
+        let bytes: Vec<u8> = wide
+            .pixels()
+            .iter()
+            .map(|v| u8::try_from(v).unwrap())
+            .collect();
         let narrow = Frame::from_pixels_u8(71, 39, bytes).unwrap();
         assert!(matches!(narrow.pixels(), Pixels::U8(_)));
         let bg = Background::median(&[narrow.clone(), mirror_x(&wide), wide.clone()]).unwrap();
-        assert_eq!(bg, Background::median(&[wide.clone(), mirror_x(&narrow), narrow.clone()]).unwrap());
+        assert_eq!(
+            bg,
+            Background::median(&[wide.clone(), mirror_x(&narrow), narrow.clone()]).unwrap()
+        );
         let roi = Roi::new(2, 1, 69, 38, 71, 39).unwrap();
         for polarity in [Polarity::Bright, Polarity::Dark] {
             let opts = BarycenterOptions {
@@ -292,7 +306,12 @@ fn eight_bit_storage_tracks_bit_identically() {
                     barycenters(&narrow, background, &roi, axis, &opts, &mut b).unwrap();
                     assert!(a.iter().any(|v| v.is_finite()));
                     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                    assert_eq!(bits(&a), bits(&b), "{polarity:?} {axis:?} {}", background.is_some());
+                    assert_eq!(
+                        bits(&a),
+                        bits(&b),
+                        "{polarity:?} {axis:?} {}",
+                        background.is_some()
+                    );
                 }
             }
         }
