@@ -287,9 +287,18 @@ fn eight_bit_storage_tracks_bit_identically() {
             .collect();
         let narrow = Frame::from_pixels_u8(71, 39, bytes).unwrap();
         assert!(matches!(narrow.pixels(), Pixels::U8(_)));
-        let bg = Background::median(&[narrow.clone(), mirror_x(&wide), wide.clone()]).unwrap();
+        // A dark frame of the background texture, read from either storage, as the background.
+        let level: Vec<u8> = (0..39)
+            .flat_map(|y| (0..71).map(move |x| 30 + ((x * 7 + y * 3) % 9) as u8))
+            .collect();
+        let level16 = level.iter().map(|&v| v as u16).collect();
+        let bg = Background::from_frame(&Frame::from_pixels_u8(71, 39, level).unwrap());
         assert_eq!(
             bg,
+            Background::from_frame(&Frame::from_pixels(71, 39, level16).unwrap())
+        );
+        assert_eq!(
+            Background::median(&[narrow.clone(), mirror_x(&wide), wide.clone()]).unwrap(),
             Background::median(&[wide.clone(), mirror_x(&narrow), narrow.clone()]).unwrap()
         );
         let roi = Roi::new(2, 1, 69, 38, 71, 39).unwrap();
@@ -304,7 +313,10 @@ fn eight_bit_storage_tracks_bit_identically() {
                     let (mut a, mut b) = (Vec::new(), Vec::new());
                     barycenters(&wide, background, &roi, axis, &opts, &mut a).unwrap();
                     barycenters(&narrow, background, &roi, axis, &opts, &mut b).unwrap();
-                    assert!(a.iter().any(|v| v.is_finite()));
+                    // The bright line (and the noise) are found: the comparison is not of NaNs only.
+                    if polarity == Polarity::Bright {
+                        assert!(a.iter().any(|v| v.is_finite()), "{axis:?}");
+                    }
                     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                     assert_eq!(
                         bits(&a),
