@@ -129,7 +129,8 @@ fn roi(text: &str, width: usize, height: usize) -> anyhow::Result<Roi> {
     Ok(Roi::new(x0, y0, x1, y1, width, height)?)
 }
 
-/// Reads frames `range` in batches, tracking each batch in parallel; `each(index, positions)`.
+/// Reads frames `range` in batches, tracking each batch in parallel; `each(index, positions)`. A
+/// progress bar on stderr (when it is a terminal) counts the frames of long recordings.
 fn track_range(
     src: &mut dyn FrameSource,
     tracker: &Tracker,
@@ -141,8 +142,19 @@ fn track_range(
     let mut batch: Vec<Frame> = Vec::with_capacity(BATCH);
     let mut first = range.start;
     let mut pos = Vec::new();
+    use std::io::IsTerminal;
+    let bar = if std::io::stderr().is_terminal() && range.len() > 4 * BATCH {
+        indicatif::ProgressBar::new(range.len() as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} frames, {eta} left")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
     let mut flush = |batch: &mut Vec<Frame>, first: &mut usize| -> anyhow::Result<()> {
         tracker.positions_batch(batch, background, &mut pos)?;
+        bar.inc(batch.len() as u64);
         for (k, row) in pos.chunks(n).enumerate() {
             each(*first + k, row);
         }
@@ -168,6 +180,7 @@ fn track_range(
     if !batch.is_empty() {
         flush(&mut batch, &mut first)?;
     }
+    bar.finish_and_clear();
     Ok(())
 }
 
