@@ -166,7 +166,7 @@ impl FemDetectionMap {
     /// The experiment of a cell: the whisking phase shifted so that t = 0 is the end of a retraction
     /// (φ = −φ₀), and the object where the rigid whisker meets it at φ_c = Rφ₀, held until the run's
     /// end (the end of the contact for the rigid whisker, or the window).
-    fn experiment(&self, cell: Cell) -> Result<Experiment> {
+    fn experiment(&self, cell: Cell) -> Result<(Experiment, Whisking)> {
         let c = &self.config;
         let w = Whisking {
             phase: -0.5 * PI,
@@ -185,7 +185,7 @@ impl FemDetectionMap {
             Some(win) => contact_len.min(win),
             None => contact_len,
         };
-        Ok(Experiment {
+        let exp = Experiment {
             whisker: self.whisker,
             base: BaseMotion::Whisking(w),
             objects: vec![Object::fixed_at_angle(d, cell.phase * w.amplitude)],
@@ -198,17 +198,14 @@ impl FemDetectionMap {
             snapshots: Vec::new(),
             profile_points: 0,
             energy: false,
-        })
+        };
+        Ok((exp, w))
     }
 
     fn cell_with(&self, prep: &Prepared, cell: Cell) -> Result<CellResult> {
         let c = &self.config;
         let fs = c.rate;
-        let exp = self.experiment(cell)?;
-        let w = match exp.base {
-            BaseMotion::Whisking(w) => w,
-            _ => unreachable!("the cell's base motion is whisking"),
-        };
+        let (exp, w) = self.experiment(cell)?;
         let sim = simulate_prepared(prep, &exp)?;
         let Some((first, end)) = contact_intervals(&sim.events, 0, 0.25 / w.frequency)
             .into_iter()
@@ -263,7 +260,7 @@ impl FemDetectionMap {
         let done: Vec<Vec<(usize, CellResult)>> = groups
             .par_iter()
             .map(|(_, members)| {
-                let prep = prepare(&self.experiment(cells[members[0]])?)?;
+                let prep = prepare(&self.experiment(cells[members[0]])?.0)?;
                 members
                     .iter()
                     .map(|&k| {
