@@ -107,6 +107,109 @@ impl MapConfig {
     }
 }
 
+impl MapConfig {
+    /// Checks the settings every engine needs: whisking, rate (finite, at least twice f_w), a causal
+    /// filter, the threshold factor, the window and the noise level.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the setting.
+    pub fn validate(&self) -> Result<()> {
+        let c = self;
+        c.whisking.validate()?;
+        if !(c.rate.is_finite() && c.rate > 0.0) {
+            return Err(Error::invalid("rate", c.rate, "finite and > 0 Hz"));
+        }
+        if c.filter.zero_phase {
+            return Err(Error::invalid(
+                "filter",
+                "zero-phase",
+                "causal (a detector cannot look ahead)",
+            ));
+        }
+        if !(c.factor.is_finite() && c.factor > 0.0) {
+            return Err(Error::invalid("threshold", c.factor, "finite and > 0"));
+        }
+        if let Some(w) = c.max_delay_s {
+            if !(w.is_finite() && w > 0.0) {
+                return Err(Error::invalid("window", w, "finite and > 0 s"));
+            }
+        }
+        if !(c.noise_rms.is_finite() && c.noise_rms >= 0.0) {
+            return Err(Error::invalid("noise", c.noise_rms, "finite and >= 0 N·m"));
+        }
+        if c.whisking.frequency * 2.0 > c.rate {
+            return Err(Error::invalid(
+                "rate",
+                c.rate,
+                "at least twice the whisking frequency",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The times of the threshold trace: `n_warm` warm-up cycles, then [`SIGMA_CYCLES`] whole cycles,
+    /// sampled at the rate from t = 0.
+    pub(crate) fn threshold_times(&self, n_warm: usize) -> Vec<f64> {
+        let total = (n_warm + SIGMA_CYCLES) as f64 / self.whisking.frequency;
+        let n = (total * self.rate).ceil() as usize + 2;
+        (0..n).map(|i| i as f64 / self.rate).collect()
+    }
+
+    /// σ_w and σ_M̃ (§3.4) from a steady free-whisking `torque` sampled at
+    /// [`MapConfig::threshold_times`]: the standard deviations over the whole cycles after the warm-up,
+    /// of the torque and of its causal filtering by `sos`.
+    pub(crate) fn thresholds(
+        &self,
+        torque: &[f64],
+        sos: &Sos,
+        n_warm: usize,
+    ) -> Result<(f64, f64)> {
+        let period = 1.0 / self.whisking.frequency;
+        let total = (n_warm + SIGMA_CYCLES) as f64 * period;
+        let filtered = sosfilt(sos, torque);
+        let window = TimeWindow::new(n_warm as f64 * period, total + 0.5 / self.rate);
+        let f = self.whisking.frequency;
+        let sigma = |x: &[f64]| noise_level(x, self.rate, 0.0, window, f, NoiseMeasure::StdDev);
+        Ok((sigma(torque)?, sigma(&filtered)?))
+    }
+}
+
+/// Cell indices grouped by contact ε (bitwise), in first-seen order: every engine builds its model
+/// once per contact.
+pub(crate) fn group_by_contact(cells: &[Cell]) -> Vec<(f64, Vec<usize>)> {
+    let mut groups: Vec<(f64, Vec<usize>)> = Vec::new();
+    for (k, c) in cells.iter().enumerate() {
+        match groups
+            .iter_mut()
+            .find(|g| g.0.to_bits() == c.contact.to_bits())
+        {
+            Some(g) => g.1.push(k),
+            None => groups.push((c.contact, vec![k])),
+        }
+    }
+    groups
+}
+
+/// The results of the groups put back in the order of the `n` cells.
+pub(crate) fn in_cell_order(
+    done: Vec<Vec<(usize, CellResult)>>,
+    n: usize,
+    context: &'static str,
+) -> Result<Vec<CellResult>> {
+    let mut out: Vec<Option<CellResult>> = vec![None; n];
+    for (k, r) in done.into_iter().flatten() {
+        out[k] = Some(r);
+    }
+    out.into_iter()
+        .map(|r| {
+            r.ok_or(Error::Numerical {
+                context,
+                detail: "a cell was not computed".into(),
+            })
+        })
+        .collect()
+}
+
 /// A cell of the map: the contact ε, the phase R = φ_c/φ₀ and the cell's index in the whole grid
 /// (which selects its noise stream).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -211,35 +314,7 @@ impl DetectionMap {
     /// factor, window, or noise.
     pub fn new(whisker: &Whisker, config: MapConfig) -> Result<Self> {
         let c = &config;
-        c.whisking.validate()?;
-        if !(c.rate.is_finite() && c.rate > 0.0) {
-            return Err(Error::invalid("rate", c.rate, "finite and > 0 Hz"));
-        }
-        if c.filter.zero_phase {
-            return Err(Error::invalid(
-                "filter",
-                "zero-phase",
-                "causal (a detector cannot look ahead)",
-            ));
-        }
-        if !(c.factor.is_finite() && c.factor > 0.0) {
-            return Err(Error::invalid("threshold", c.factor, "finite and > 0"));
-        }
-        if let Some(w) = c.max_delay_s {
-            if !(w.is_finite() && w > 0.0) {
-                return Err(Error::invalid("window", w, "finite and > 0 s"));
-            }
-        }
-        if !(c.noise_rms.is_finite() && c.noise_rms >= 0.0) {
-            return Err(Error::invalid("noise", c.noise_rms, "finite and >= 0 N·m"));
-        }
-        if c.whisking.frequency * 2.0 > c.rate {
-            return Err(Error::invalid(
-                "rate",
-                c.rate,
-                "at least twice the whisking frequency",
-            ));
-        }
+        c.validate()?;
         let sos = butter(c.filter.order, c.filter.band, c.rate)?;
         let free = ModeSet::new(
             Boundary::ClampedFree {
@@ -272,20 +347,13 @@ impl DetectionMap {
             sigma_w: 0.0,
             sigma_filtered: 0.0,
         };
-        // The threshold trace: warm-up, then SIGMA_CYCLES whole cycles, starting at t = 0.
-        let period = 1.0 / w.frequency;
-        let total = (n_warm + SIGMA_CYCLES) as f64 * period;
-        let n = (total * c.rate).ceil() as usize + 2;
-        let mut torque: Vec<f64> = (0..n)
-            .map(|i| map.steady_torque(i as f64 / c.rate))
+        let mut torque: Vec<f64> = c
+            .threshold_times(n_warm)
+            .iter()
+            .map(|&t| map.steady_torque(t))
             .collect();
         map.add_noise(&mut torque, 0);
-        let filtered = sosfilt(&map.sos, &torque);
-        let window = TimeWindow::new(n_warm as f64 * period, total + 0.5 / c.rate);
-        let sigma =
-            |x: &[f64]| noise_level(x, c.rate, 0.0, window, w.frequency, NoiseMeasure::StdDev);
-        map.sigma_w = sigma(&torque)?;
-        map.sigma_filtered = sigma(&filtered)?;
+        (map.sigma_w, map.sigma_filtered) = c.thresholds(&torque, &map.sos, n_warm)?;
         Ok(map)
     }
 
@@ -349,17 +417,7 @@ impl DetectionMap {
         for c in cells {
             self.check_cell(c.contact, c.phase)?;
         }
-        // Group by contact (bitwise), keeping the first-seen order.
-        let mut groups: Vec<(f64, Vec<usize>)> = Vec::new();
-        for (k, c) in cells.iter().enumerate() {
-            match groups
-                .iter_mut()
-                .find(|g| g.0.to_bits() == c.contact.to_bits())
-            {
-                Some(g) => g.1.push(k),
-                None => groups.push((c.contact, vec![k])),
-            }
-        }
+        let groups = group_by_contact(cells);
         // The warm-up trace depends on the phase only: computed once per phase, by the first cell
         // that needs it (every engine gives the same onset time for the same phase).
         let mut phases: Vec<u64> = cells.iter().map(|c| c.phase.to_bits()).collect();
@@ -401,18 +459,7 @@ impl DetectionMap {
                     .collect::<Result<Vec<_>>>()
             })
             .collect::<Result<Vec<_>>>()?;
-        let mut out: Vec<Option<CellResult>> = vec![None; cells.len()];
-        for (k, r) in done.into_iter().flatten() {
-            out[k] = Some(r);
-        }
-        out.into_iter()
-            .map(|r| {
-                r.ok_or(Error::Numerical {
-                    context: "map",
-                    detail: "a cell was not computed".into(),
-                })
-            })
-            .collect()
+        in_cell_order(done, cells.len(), "map")
     }
 
     /// One cell, alone (builds its own engine).

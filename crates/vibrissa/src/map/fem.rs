@@ -14,13 +14,13 @@
 //! The model (mesh, reduced basis) is built once per contact ε and reused for every phase
 //! ([`crate::simulate::prepare`]); cells are computed in parallel (rayon), deterministically.
 
-use crate::detect::{Contact, Crossing, NoiseMeasure, TimeWindow, detection_time, noise_level};
+use crate::detect::{Contact, Crossing, detection_time};
 use crate::error::{Error, Result};
-use crate::map::{Cell, CellResult, MapConfig, SIGMA_CYCLES, warm_up_cycles};
+use crate::map::{Cell, CellResult, MapConfig, group_by_contact, in_cell_order, warm_up_cycles};
 use crate::signal::{Sos, butter, sosfilt};
 use crate::simulate::experiments::contact_intervals;
 use crate::simulate::{
-    BaseMotion, Experiment, Model, Object, Prepared, prepare, simulate, simulate_prepared,
+    BaseMotion, Experiment, Object, Prepared, prepare, simulate, simulate_prepared,
 };
 use crate::whisker::Whisker;
 use crate::whisking::Whisking;
@@ -50,29 +50,7 @@ impl FemDetectionMap {
     /// [`Error::InvalidParameter`] for bad settings or sensor noise; the simulator's errors.
     pub fn new(whisker: &Whisker, config: MapConfig, elements: usize) -> Result<Self> {
         let c = &config;
-        c.whisking.validate()?;
-        if !(c.rate.is_finite() && c.rate > 2.0 * c.whisking.frequency) {
-            return Err(Error::invalid(
-                "rate",
-                c.rate,
-                "finite and at least twice the whisking frequency",
-            ));
-        }
-        if c.filter.zero_phase {
-            return Err(Error::invalid(
-                "filter",
-                "zero-phase",
-                "causal (a detector cannot look ahead)",
-            ));
-        }
-        if !(c.factor.is_finite() && c.factor > 0.0) {
-            return Err(Error::invalid("threshold", c.factor, "finite and > 0"));
-        }
-        if let Some(w) = c.max_delay_s {
-            if !(w.is_finite() && w > 0.0) {
-                return Err(Error::invalid("window", w, "finite and > 0 s"));
-            }
-        }
+        c.validate()?;
         if c.noise_rms != 0.0 {
             return Err(Error::invalid(
                 "noise",
@@ -84,20 +62,15 @@ impl FemDetectionMap {
         let w = c.whisking;
         // One whisking period of steady free whisking; the torque is then exactly a sinusoid at Ω,
         // fitted by least squares on the samples (sin and cos of Ωt + ψ).
-        let free = simulate(&Experiment {
-            whisker: *whisker,
-            base: BaseMotion::Whisking(w),
-            objects: Vec::new(),
-            duration: 1.0 / w.frequency,
-            rate: c.rate,
-            model: Model {
-                elements,
-                ..Model::default()
-            },
-            snapshots: Vec::new(),
-            profile_points: 0,
-            energy: false,
-        })?;
+        let mut one_period = Experiment::new(
+            *whisker,
+            BaseMotion::Whisking(w),
+            Vec::new(),
+            1.0 / w.frequency,
+            c.rate,
+        );
+        one_period.model.elements = elements;
+        let free = simulate(&one_period)?;
         let (mut ss, mut sc, mut cc, mut ys, mut yc) = (0.0, 0.0, 0.0, 0.0, 0.0);
         for (t, m) in free.time.iter().zip(&free.torque) {
             let (s, co) = (w.omega() * t + w.phase).sin_cos();
@@ -120,18 +93,12 @@ impl FemDetectionMap {
             sigma_w: 0.0,
             sigma_filtered: 0.0,
         };
-        let period = 1.0 / w.frequency;
-        let total = (n_warm + SIGMA_CYCLES) as f64 * period;
-        let n = (total * c.rate).ceil() as usize + 2;
-        let torque: Vec<f64> = (0..n)
-            .map(|i| map.steady_torque(&w, i as f64 / c.rate))
+        let torque: Vec<f64> = c
+            .threshold_times(n_warm)
+            .iter()
+            .map(|&t| map.steady_torque(&w, t))
             .collect();
-        let filtered = sosfilt(&map.sos, &torque);
-        let window = TimeWindow::new(n_warm as f64 * period, total + 0.5 / c.rate);
-        let sigma =
-            |x: &[f64]| noise_level(x, c.rate, 0.0, window, w.frequency, NoiseMeasure::StdDev);
-        map.sigma_w = sigma(&torque)?;
-        map.sigma_filtered = sigma(&filtered)?;
+        (map.sigma_w, map.sigma_filtered) = c.thresholds(&torque, &map.sos, n_warm)?;
         Ok(map)
     }
 
@@ -185,20 +152,14 @@ impl FemDetectionMap {
             Some(win) => contact_len.min(win),
             None => contact_len,
         };
-        let exp = Experiment {
-            whisker: self.whisker,
-            base: BaseMotion::Whisking(w),
-            objects: vec![Object::fixed_at_angle(d, cell.phase * w.amplitude)],
-            duration: t_c + span + 0.25 / w.frequency,
-            rate: c.rate,
-            model: Model {
-                elements: self.elements,
-                ..Model::default()
-            },
-            snapshots: Vec::new(),
-            profile_points: 0,
-            energy: false,
-        };
+        let mut exp = Experiment::new(
+            self.whisker,
+            BaseMotion::Whisking(w),
+            vec![Object::fixed_at_angle(d, cell.phase * w.amplitude)],
+            t_c + span + 0.25 / w.frequency,
+            c.rate,
+        );
+        exp.model.elements = self.elements;
         Ok((exp, w))
     }
 
@@ -250,13 +211,7 @@ impl FemDetectionMap {
         for c in cells {
             self.experiment(*c)?;
         }
-        let mut groups: Vec<(u64, Vec<usize>)> = Vec::new();
-        for (k, c) in cells.iter().enumerate() {
-            match groups.iter_mut().find(|g| g.0 == c.contact.to_bits()) {
-                Some(g) => g.1.push(k),
-                None => groups.push((c.contact.to_bits(), vec![k])),
-            }
-        }
+        let groups = group_by_contact(cells);
         let done: Vec<Vec<(usize, CellResult)>> = groups
             .par_iter()
             .map(|(_, members)| {
@@ -271,18 +226,7 @@ impl FemDetectionMap {
                     .collect::<Result<Vec<_>>>()
             })
             .collect::<Result<Vec<_>>>()?;
-        let mut out: Vec<Option<CellResult>> = vec![None; cells.len()];
-        for (k, r) in done.into_iter().flatten() {
-            out[k] = Some(r);
-        }
-        out.into_iter()
-            .map(|r| {
-                r.ok_or(Error::Numerical {
-                    context: "map --engine fem",
-                    detail: "a cell was not computed".into(),
-                })
-            })
-            .collect()
+        in_cell_order(done, cells.len(), "map --engine fem")
     }
 }
 

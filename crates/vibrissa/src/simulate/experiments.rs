@@ -1,7 +1,7 @@
 //! The paper's experiments as simulator inputs (§2.1, Fig. 1C, Fig. 8A), shared by `examples/`, the
 //! benchmarks and the reproduction of Fig. 8.
 
-use crate::simulate::{BaseMotion, Event, EventKind, Experiment, Model, Object};
+use crate::simulate::{BaseMotion, Event, EventKind, Experiment, Object};
 use crate::whisker::Whisker;
 use crate::whisking::Whisking;
 
@@ -19,21 +19,18 @@ pub fn approach(
     rate: f64,
 ) -> Experiment {
     let speed = h * (from - whisking.amplitude) / arrival;
-    Experiment {
+    let wedge = Object {
+        velocity: speed,
+        stop: Some(-h * to),
+        ..Object::fixed_at_angle(h, from)
+    };
+    Experiment::new(
         whisker,
-        base: BaseMotion::Whisking(whisking),
-        objects: vec![Object {
-            velocity: speed,
-            stop: Some(-h * to),
-            ..Object::fixed_at_angle(h, from)
-        }],
+        BaseMotion::Whisking(whisking),
+        vec![wedge],
         duration,
         rate,
-        model: Model::default(),
-        snapshots: Vec::new(),
-        profile_points: 0,
-        energy: false,
-    }
+    )
 }
 
 /// The paper's horizontal distances of the whisking experiment (Fig. 8A), m.

@@ -150,14 +150,32 @@ pub struct Experiment {
     pub energy: bool,
 }
 
-/// What happened at an event.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum EventKind {
-    /// The whisker reaches the object.
-    Contact,
-    /// The object lets go (its force would pull).
-    Detach,
+impl Experiment {
+    /// An experiment with the default [`Model`], no profile snapshots and no energy record.
+    pub fn new(
+        whisker: Whisker,
+        base: BaseMotion,
+        objects: Vec<Object>,
+        duration: f64,
+        rate: f64,
+    ) -> Self {
+        Experiment {
+            whisker,
+            base,
+            objects,
+            duration,
+            rate,
+            model: Model::default(),
+            snapshots: Vec::new(),
+            profile_points: 0,
+            energy: false,
+        }
+    }
 }
+
+/// What happened at an event: the kinds of the modal engine ([`crate::contact::EventKind`]); a
+/// detachment here is decided by the contact force (it would pull).
+pub use crate::contact::EventKind;
 
 /// A contact onset or detachment.
 #[derive(Debug, Clone, Copy, PartialEq)]

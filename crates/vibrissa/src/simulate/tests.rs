@@ -19,17 +19,7 @@ fn experiment(
     duration: f64,
     rate: f64,
 ) -> Experiment {
-    Experiment {
-        whisker,
-        base,
-        objects,
-        duration,
-        rate,
-        model: Model::default(),
-        snapshots: Vec::new(),
-        profile_points: 0,
-        energy: false,
-    }
+    Experiment::new(whisker, base, objects, duration, rate)
 }
 
 /// An indenter at distance d moving at V from the whisker's rest line.
