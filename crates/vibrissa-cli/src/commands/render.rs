@@ -279,27 +279,6 @@ fn from_experiment(a: &Args, w: &Whisker) -> anyhow::Result<(Profiles, Truth)> {
     ))
 }
 
-fn pair<const N: usize>(flag: &str, text: &str, sep: char) -> anyhow::Result<[f64; N]> {
-    let parts: Vec<&str> = text.split(sep).map(str::trim).collect();
-    let bad = || {
-        usage(format!(
-            "invalid --{flag} '{text}': expected {N} numbers separated by '{sep}'"
-        ))
-    };
-    if parts.len() != N {
-        return Err(bad());
-    }
-    let mut out = [0.0; N];
-    for (o, p) in out.iter_mut().zip(parts) {
-        *o = p
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(bad)?;
-    }
-    Ok(out)
-}
-
 pub fn run(a: &Args) -> anyhow::Result<()> {
     let w = a.whisker.load()?;
     let (profiles, truth) = match (&a.profiles, a.shock || a.quasi_static) {
@@ -342,14 +321,15 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     let pad = w.base_radius() / px + 4.0 * a.blur.max(0.0) + margin;
     let (width, height, base) = match (&a.size, &a.base) {
         (Some(t), b) => {
-            let [sw, sh] = pair::<2>("size", &t.to_ascii_lowercase(), 'x')?;
+            let [sw, sh] =
+                crate::commands::track::numbers_sep::<2>("size", &t.to_ascii_lowercase(), 'x')?;
             if sw < 1.0 || sh < 1.0 || sw.fract() != 0.0 || sh.fract() != 0.0 {
                 return Err(usage(format!(
                     "invalid --size '{t}': expected WxH with whole W, H >= 1"
                 )));
             }
             let base = match b {
-                Some(b) => pair::<2>("base", b, ',')?,
+                Some(b) => crate::commands::track::numbers_sep::<2>("base", b, ',')?,
                 None => {
                     // 10 pixels in from the edge the whisker leaves from, centred across.
                     match (direction.axis, direction.increasing) {

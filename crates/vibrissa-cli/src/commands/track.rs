@@ -97,11 +97,21 @@ pub struct Args {
     json: bool,
 }
 
-fn numbers<const N: usize>(flag: &str, text: &str) -> anyhow::Result<[f64; N]> {
-    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+/// N numbers separated by commas (a flag's value such as `--base 40,300`).
+pub(crate) fn numbers<const N: usize>(flag: &str, text: &str) -> anyhow::Result<[f64; N]> {
+    numbers_sep(flag, text, ',')
+}
+
+/// N finite numbers separated by `sep`; the error names the flag.
+pub(crate) fn numbers_sep<const N: usize>(
+    flag: &str,
+    text: &str,
+    sep: char,
+) -> anyhow::Result<[f64; N]> {
+    let parts: Vec<&str> = text.split(sep).map(str::trim).collect();
     let bad = || {
         usage(format!(
-            "invalid --{flag} '{text}': expected {N} numbers separated by commas"
+            "invalid --{flag} '{text}': expected {N} numbers separated by '{sep}'"
         ))
     };
     if parts.len() != N {
