@@ -71,12 +71,18 @@ fn progress(steps: u64) -> ProgressBar {
     bar
 }
 
-/// Saves `plot` as `<name>.png` and `<name>.svg` in `dir` and returns the report panel.
-fn save(dir: &Path, name: &str, caption: &str, plot: &LinePlot) -> anyhow::Result<Panel> {
+/// Draws a figure as `<name>.png` and `<name>.svg` in `dir` with `draw(path)` and returns the report
+/// panel (the PNG read back to embed it).
+fn save_panel(
+    dir: &Path,
+    name: &str,
+    caption: &str,
+    draw: impl Fn(&Path) -> Result<(), vibrissa_io::IoError>,
+) -> anyhow::Result<Panel> {
     let png_file = format!("{name}.png");
     let svg_file = format!("{name}.svg");
-    save_line_plot(&dir.join(&png_file), plot)?;
-    save_line_plot(&dir.join(&svg_file), plot)?;
+    draw(&dir.join(&png_file))?;
+    draw(&dir.join(&svg_file))?;
     let png = std::fs::read(dir.join(&png_file))
         .with_context(|| format!("reading back {}", dir.join(&png_file).display()))?;
     Ok(Panel {
@@ -87,20 +93,14 @@ fn save(dir: &Path, name: &str, caption: &str, plot: &LinePlot) -> anyhow::Resul
     })
 }
 
+/// Saves `plot` as `<name>.png` and `<name>.svg` in `dir` and returns the report panel.
+fn save(dir: &Path, name: &str, caption: &str, plot: &LinePlot) -> anyhow::Result<Panel> {
+    save_panel(dir, name, caption, |p| save_line_plot(p, plot))
+}
+
 /// Saves a heatmap as `<name>.png` and `<name>.svg` in `dir` and returns the report panel.
 fn save_map(dir: &Path, name: &str, caption: &str, map: &Heatmap) -> anyhow::Result<Panel> {
-    let png_file = format!("{name}.png");
-    let svg_file = format!("{name}.svg");
-    save_heatmap(&dir.join(&png_file), map)?;
-    save_heatmap(&dir.join(&svg_file), map)?;
-    let png = std::fs::read(dir.join(&png_file))
-        .with_context(|| format!("reading back {}", dir.join(&png_file).display()))?;
-    Ok(Panel {
-        caption: caption.to_string(),
-        png_file,
-        svg_file,
-        png,
-    })
+    save_panel(dir, name, caption, |p| save_heatmap(p, map))
 }
 
 /// Writes a figure's data as `<name>.csv` in `dir` (atomically) and names it in the section.
