@@ -108,9 +108,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     }
     if let Some(path) = &a.shapes {
         let s0 = boundary.start();
-        let s: Vec<f64> = (0..a.points)
-            .map(|j| s0 + (1.0 - s0) * j as f64 / (a.points - 1) as f64)
-            .collect();
+        let s = vibrissa::numeric::grid::linspace(s0, 1.0, a.points);
         let mut t = Table::new().with("s", s.clone());
         for (i, m) in modes.iter().enumerate() {
             let v = s

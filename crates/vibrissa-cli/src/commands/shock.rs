@@ -166,9 +166,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     }
     if let Some(path) = &a.profiles {
         let eps = shock.contact();
-        let s: Vec<f64> = (0..=200)
-            .map(|j| eps + (1.0 - eps) * j as f64 / 200.0)
-            .collect();
+        let s = vibrissa::numeric::grid::linspace(eps, 1.0, 201);
         let grid = shock.profile_grid(&s)?;
         let mut t = Table::new().with("s", s.clone());
         for &time in &a.profile_times {

@@ -31,9 +31,7 @@ pub fn shock_front_track(
         return Err(Error::invalid("points", points, "at least 3"));
     }
     let eps = shock.contact();
-    let s: Vec<f64> = (0..points)
-        .map(|j| eps + (1.0 - eps) * j as f64 / (points - 1) as f64)
-        .collect();
+    let s = crate::numeric::grid::linspace(eps, 1.0, points);
     let grid = shock.profile_grid(&s)?;
     let mut out = Vec::with_capacity(times.len());
     for &t in times {

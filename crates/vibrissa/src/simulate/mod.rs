@@ -867,9 +867,7 @@ impl<'a> Runner<'a> {
         snapshots.sort_by(f64::total_cmp);
         let mut profiles = Profiles::default();
         let a = w.s_tip();
-        profiles.s = (0..exp.profile_points.max(2))
-            .map(|i| a + (1.0 - a) * i as f64 / (exp.profile_points.max(2) - 1) as f64)
-            .collect();
+        profiles.s = crate::numeric::grid::linspace(a, 1.0, exp.profile_points.max(2));
         if snapshots.is_empty() {
             profiles.s.clear();
         }
