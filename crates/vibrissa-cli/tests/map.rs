@@ -128,6 +128,19 @@ fn resume_and_shards_give_the_uninterrupted_file() {
         joined.extend(t.lines().skip(1).map(|l| format!("{l}\n")));
     }
     assert_eq!(joined, reference);
+
+    // docs/cluster.md's merge step: the shards' rows in any order, then the whole map's command
+    // resumes from them, computes nothing and writes the map in grid order.
+    let merged = d.join("merged.csv");
+    let mut any_order = String::from("contact,phase,tau_total_s,tau_filtered_s\n");
+    for i in [3, 1, 2] {
+        let t = std::fs::read_to_string(d.join(format!("shard{i}.csv"))).unwrap();
+        any_order.extend(t.lines().skip(1).map(|l| format!("{l}\n")));
+    }
+    std::fs::write(&merged, any_order).unwrap();
+    let v = run_map(&merged, &["--json"]).json();
+    assert_eq!(v["computed"], 0, "{v}");
+    assert_eq!(std::fs::read_to_string(&merged).unwrap(), reference);
 }
 
 #[test]

@@ -212,13 +212,9 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         map.check_cell(0.5 * (1.0 + w.s_tip()), r)
             .map_err(|err| usage(format!("--phase: {err}")))?;
     }
-    let all = grid.cells();
     let cells: Vec<Cell> = match a.shard {
-        None => all,
-        Some((i, n)) => {
-            let (lo, hi) = ((i - 1) * all.len() / n, i * all.len() / n);
-            all[lo..hi].to_vec()
-        }
+        None => grid.cells(),
+        Some((i, n)) => grid.shard(i, n)?,
     };
 
     let partial = PathBuf::from(format!("{}.partial", a.out.display()));

@@ -96,4 +96,25 @@ impl Grid {
             })
             .collect()
     }
+
+    /// The `i`-th of `n` contiguous blocks of [`Grid::cells`] (1 ≤ i ≤ n): cells
+    /// ⌊(i−1)·len/n⌋ .. ⌊i·len/n⌋, so that the n shards cover the grid once, in order, and differ in
+    /// size by at most one cell. Each cell keeps its index in the whole grid (its noise stream), so
+    /// the shards of a map, merged, are the map computed at once. The CLI's `--shard i/n` and the
+    /// Python package's Dask sweep both split by this rule.
+    ///
+    /// # Errors
+    /// [`crate::Error::InvalidParameter`] naming `shard` unless 1 ≤ i ≤ n.
+    pub fn shard(&self, i: usize, n: usize) -> crate::Result<Vec<Cell>> {
+        if n == 0 || i == 0 || i > n {
+            return Err(crate::Error::invalid(
+                "shard",
+                format!("{i}/{n}"),
+                "i/n with 1 <= i <= n",
+            ));
+        }
+        let all = self.cells();
+        let (lo, hi) = ((i - 1) * all.len() / n, i * all.len() / n);
+        Ok(all[lo..hi].to_vec())
+    }
 }

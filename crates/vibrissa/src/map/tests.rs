@@ -220,3 +220,21 @@ fn summary_statistics() {
     assert!((s.std_s - 1.25f64.sqrt()).abs() < 1e-15);
     assert!(TauSummary::of([None]).median_s.is_nan());
 }
+
+#[test]
+fn shards_cover_the_grid_once_in_order() {
+    let grid = Grid {
+        contacts: linspace(0.2, 0.8, 7),
+        phases: linspace(-0.5, 0.5, 3),
+    };
+    for n in [1, 2, 3, 5, 21, 22] {
+        let merged: Vec<Cell> = (1..=n).flat_map(|i| grid.shard(i, n).unwrap()).collect();
+        assert_eq!(merged, grid.cells(), "n = {n}");
+        let sizes: Vec<usize> = (1..=n).map(|i| grid.shard(i, n).unwrap().len()).collect();
+        let (lo, hi) = (sizes.iter().min().unwrap(), sizes.iter().max().unwrap());
+        assert!(hi - lo <= 1, "n = {n}: {sizes:?}");
+    }
+    for (i, n) in [(0, 3), (4, 3), (1, 0)] {
+        assert!(grid.shard(i, n).unwrap_err().is_invalid_input());
+    }
+}
