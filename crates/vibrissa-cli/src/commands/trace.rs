@@ -9,7 +9,7 @@ use crate::output::{emit, num};
 use crate::whisker_arg::WhiskerArgs;
 use serde_json::json;
 use std::path::PathBuf;
-use vibrissa::trace::{CurvatureAt, Seed, TraceOptions, Traced, Tracer};
+use vibrissa::trace::{CurvatureAt, Seed, TorqueGauge, TraceOptions, Traced, Tracer};
 use vibrissa::track::{Polarity, Roi};
 use vibrissa_io::video::FrameSource;
 use vibrissa_io::{NamedArray, Table, write_npz, write_table};
@@ -203,7 +203,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         CurvatureAt::Point { arc_px, .. } => arc_px,
         CurvatureAt::Interval { from_px, to_px } => 0.5 * (from_px + to_px),
     };
-    let stiffness = match &a.whisker {
+    let gauge = match &a.whisker {
         Some(w) => {
             let whisker = WhiskerArgs {
                 whisker: w.clone(),
@@ -213,15 +213,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             .load()?;
             let px =
                 pixel.ok_or_else(|| usage("--whisker needs --pixel-size (the header has none)"))?;
-            // EI(s) = E·π·(b·s)⁴/4 of the cone (Eq. 2), s = 1 − a/L.
-            let s = 1.0 - arc_used_px * px / whisker.length();
-            if s <= whisker.s_tip() {
-                return Err(usage(format!(
-                    "invalid --at: arc {arc_used_px} px is beyond the whisker's tip ({} px)",
-                    whisker.real_length() / px
-                )));
-            }
-            Some(whisker.bending_stiffness_base() * s.powi(4))
+            Some(TorqueGauge::new(&whisker, arc_used_px, px)?)
         }
         None => None,
     };
@@ -234,7 +226,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     let polarity = tracer.polarity();
 
     // Reference curvature per whisker: a fresh tracer over the reference frames.
-    let kappa_ref: Vec<f64> = if stiffness.is_some() {
+    let kappa_ref: Vec<f64> = if gauge.is_some() {
         let rr = parse_frame_range(&a.reference, n_frames).map_err(|_| {
             usage(format!(
                 "invalid --reference '{}': FRAME or A..B within 0..{n_frames}",
@@ -242,18 +234,13 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             ))
         })?;
         let mut t = Tracer::new(&seeds, options, meta.width, meta.height)?;
-        let mut sums = vec![(0.0, 0usize); nw];
+        let mut seen: Vec<Vec<f64>> = vec![Vec::new(); nw];
         trace_range(src.as_mut(), &mut t, rr, |_, row| {
-            for (s, tr) in sums.iter_mut().zip(&row) {
-                if tr.curvature_per_px.is_finite() {
-                    s.0 += tr.curvature_per_px;
-                    s.1 += 1;
-                }
+            for (s, tr) in seen.iter_mut().zip(&row) {
+                s.push(tr.curvature_per_px);
             }
         })?;
-        sums.iter()
-            .map(|&(s, n)| if n > 0 { s / n as f64 } else { f64::NAN })
-            .collect()
+        seen.into_iter().map(TorqueGauge::reference).collect()
     } else {
         Vec::new()
     };
@@ -318,14 +305,11 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     if let Some(c) = &curv_m {
         arrays.push(arr("curvature_per_m", vec![nw, nf], c.clone()));
     }
-    let torque: Option<Vec<f64>> = match (stiffness, pixel) {
-        (Some(ei), Some(p)) => Some(
-            (0..nw * nf)
-                .map(|i| ei * (curv[i] - kappa_ref[i / nf.max(1)]) / p)
-                .collect(),
-        ),
-        _ => None,
-    };
+    let torque: Option<Vec<f64>> = gauge.map(|g| {
+        (0..nw * nf)
+            .map(|i| g.torque(curv[i], kappa_ref[i / nf.max(1)]))
+            .collect()
+    });
     if let Some(t) = &torque {
         arrays.push(arr("torque_Nm", vec![nw, nf], t.clone()));
     }

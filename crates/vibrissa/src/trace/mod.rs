@@ -33,9 +33,11 @@
 pub mod follow;
 pub mod measure;
 pub mod ridge;
+pub mod torque;
 
 pub use follow::Curve;
 pub use measure::CurvatureAt;
+pub use torque::TorqueGauge;
 
 use crate::error::{Error, Result};
 use crate::track::{Frame, Polarity, Roi};
