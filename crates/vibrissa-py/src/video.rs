@@ -1,0 +1,373 @@
+//! Recordings (any FFmpeg-readable video, StreamPix `.seq`, Photron MRAW, TIFF, image folders) as
+//! numpy frames, and whiskers traced in them as curves (`vibrissa trace`), with their base torque.
+
+use crate::convert::{arr, invalid, io_err, lib_err};
+use crate::whisker::{PyWhisker, py_dict};
+use numpy::{IntoPyArray, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::PathBuf;
+use vibrissa::trace::{CurvatureAt, Seed, TorqueGauge, TraceOptions, Traced, Tracer};
+use vibrissa::track::{Frame, Pixels, Polarity, Roi};
+use vibrissa_io::video::{FrameSource, OpenOptions, open_video};
+
+/// An open recording. Its reader holds a file (or an FFmpeg process), so it stays on the thread
+/// that opened it.
+#[pyclass(name = "_Video", module = "vibrissa", unsendable)]
+pub struct PyVideo {
+    src: Box<dyn FrameSource>,
+    frame: Frame,
+    next: usize,
+}
+
+fn frame_array<'py>(py: Python<'py>, f: &Frame) -> PyResult<Bound<'py, PyAny>> {
+    let shape = [f.height(), f.width()];
+    Ok(match f.pixels() {
+        Pixels::U8(p) => p.to_vec().into_pyarray(py).reshape(shape)?.into_any(),
+        Pixels::U16(p) => p.to_vec().into_pyarray(py).reshape(shape)?.into_any(),
+    })
+}
+
+impl PyVideo {
+    fn read_into(&mut self, index: usize) -> PyResult<()> {
+        let n = self.src.metadata().frames;
+        if index >= n {
+            return Err(pyo3::exceptions::PyIndexError::new_err(format!(
+                "frame {index} out of range: the recording has {n} frames"
+            )));
+        }
+        if index != self.next {
+            self.src.seek(index).map_err(io_err)?;
+        }
+        let ok = self.src.read_frame(&mut self.frame).map_err(io_err)?;
+        if !ok {
+            return Err(pyo3::exceptions::PyIndexError::new_err(format!(
+                "frame {index}: the recording ended before it"
+            )));
+        }
+        self.next = index + 1;
+        Ok(())
+    }
+}
+
+#[pymethods]
+impl PyVideo {
+    #[new]
+    #[pyo3(signature = (path, fps = None))]
+    fn new(path: PathBuf, fps: Option<f64>) -> PyResult<Self> {
+        let src = open_video(&path, &OpenOptions { fps }).map_err(io_err)?;
+        Ok(PyVideo {
+            src,
+            frame: Frame::default(),
+            next: 0,
+        })
+    }
+
+    /// Frame `index` as a (height, width) array of the stored samples (uint8 or uint16).
+    fn read<'py>(&mut self, py: Python<'py>, index: usize) -> PyResult<Bound<'py, PyAny>> {
+        self.read_into(index)?;
+        frame_array(py, &self.frame)
+    }
+
+    /// The header: size, depth, rate, calibration, camera (the keys of `vibrissa video info --json`).
+    fn metadata<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let m = self.src.metadata();
+        let d = py_dict(py)?;
+        d.set_item("path", self.src.path().display().to_string())?;
+        d.set_item("format", m.format.name())?;
+        d.set_item("width", m.width)?;
+        d.set_item("height", m.height)?;
+        d.set_item("frames", m.frames)?;
+        d.set_item("bit_depth", m.bit_depth)?;
+        d.set_item("effective_bit_depth", m.effective_bit_depth)?;
+        d.set_item("fps", m.fps)?;
+        d.set_item("start_frame", m.start_frame)?;
+        d.set_item("exposure_s", m.exposure_s)?;
+        d.set_item("pixel_size_m", m.pixel_size_m)?;
+        d.set_item("camera", m.camera.clone())?;
+        d.set_item("date", m.date.clone())?;
+        d.set_item("comment", m.comment.clone())?;
+        d.set_item("codec", m.codec.clone())?;
+        d.set_item("notes", m.notes.clone())?;
+        Ok(d)
+    }
+
+    /// Traces the whiskers seeded at `bases` over frames `start..stop` (`vibrissa trace`): the
+    /// arrays of its NPZ file, whisker-major, and with `whisker` the base torque EI(s)·(κ − κ_ref).
+    #[pyo3(signature = (bases, directions, polarity, sigma, spacing, at, window, min_contrast, roi, start, stop, whisker, pixel_size, reference))]
+    #[allow(clippy::too_many_arguments)]
+    fn trace<'py>(
+        &mut self,
+        py: Python<'py>,
+        bases: Vec<(f64, f64)>,
+        directions: Option<Vec<f64>>,
+        polarity: &str,
+        sigma: f64,
+        spacing: f64,
+        at: Vec<f64>,
+        window: f64,
+        min_contrast: Option<f64>,
+        roi: Option<(usize, usize, usize, usize)>,
+        start: usize,
+        stop: usize,
+        whisker: Option<PyWhisker>,
+        pixel_size: Option<f64>,
+        reference: (usize, usize),
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let meta = self.src.metadata().clone();
+        if bases.is_empty() {
+            return Err(invalid("bases", "[]", "at least one (x, y) base point"));
+        }
+        if let Some(d) = &directions {
+            if !(d.len() == 1 || d.len() == bases.len()) {
+                return Err(invalid(
+                    "directions",
+                    format!("{} values", d.len()),
+                    &format!("one, or one per base ({})", bases.len()),
+                ));
+            }
+        }
+        if !(start < stop && stop <= meta.frames) {
+            return Err(invalid(
+                "frames",
+                format!("{start}..{stop}"),
+                &format!("a non-empty range within 0..{}", meta.frames),
+            ));
+        }
+        if !(reference.0 < reference.1 && reference.1 <= meta.frames) {
+            return Err(invalid(
+                "reference",
+                format!("{}..{}", reference.0, reference.1),
+                &format!("a non-empty range within 0..{}", meta.frames),
+            ));
+        }
+        if !(spacing.is_finite() && spacing > 0.0) {
+            return Err(invalid("spacing", spacing, "finite and > 0 px"));
+        }
+        let seeds: Vec<Seed> = bases
+            .iter()
+            .enumerate()
+            .map(|(k, &(x, y))| Seed {
+                base_x: x,
+                base_y: y,
+                direction_deg: directions
+                    .as_ref()
+                    .map(|d| if d.len() == 1 { d[0] } else { d[k] }),
+            })
+            .collect();
+        let curvature_at = match at.as_slice() {
+            [s] => CurvatureAt::Point {
+                arc_px: *s,
+                window_px: window,
+            },
+            [a, b] => CurvatureAt::Interval {
+                from_px: *a,
+                to_px: *b,
+            },
+            _ => {
+                return Err(invalid(
+                    "at",
+                    format!("{} values", at.len()),
+                    "an arc S or an interval (S0, S1) in px from the base",
+                ));
+            }
+        };
+        let options = TraceOptions {
+            sigma_px: sigma,
+            polarity: match polarity {
+                "auto" => None,
+                "dark" => Some(Polarity::Dark),
+                "bright" => Some(Polarity::Bright),
+                other => {
+                    return Err(invalid(
+                        "polarity",
+                        format!("'{other}'"),
+                        "'auto', 'dark' or 'bright'",
+                    ));
+                }
+            },
+            min_contrast: min_contrast.unwrap_or(0.04 * meta.max_value() as f64),
+            spacing_px: spacing,
+            curvature_at,
+            roi: roi
+                .map(|(x0, y0, x1, y1)| Roi::new(x0, y0, x1, y1, meta.width, meta.height))
+                .transpose()
+                .map_err(lib_err)?,
+            ..TraceOptions::default()
+        };
+        let pixel = pixel_size.or(meta.pixel_size_m);
+        let gauge = match whisker {
+            None => None,
+            Some(w) => {
+                let px = pixel.ok_or_else(|| {
+                    invalid(
+                        "pixel_size",
+                        "None",
+                        "the pixel size (m) when a whisker is given (the header has none)",
+                    )
+                })?;
+                let arc = match curvature_at {
+                    CurvatureAt::Point { arc_px, .. } => arc_px,
+                    CurvatureAt::Interval { from_px, to_px } => 0.5 * (from_px + to_px),
+                };
+                Some(TorqueGauge::new(&w.0, arc, px).map_err(lib_err)?)
+            }
+        };
+        let mut tracer = Tracer::new(&seeds, options, meta.width, meta.height).map_err(lib_err)?;
+        let rows = self.trace_range(py, &mut tracer, start..stop)?;
+        let polarity_used = tracer.polarity();
+        let nw = seeds.len();
+        let nf = rows.len();
+        let points = rows.iter().flatten().map(|t| t.x.len()).max().unwrap_or(0);
+        let mut x_px = vec![f64::NAN; nw * nf * points];
+        let mut y_px = vec![f64::NAN; nw * nf * points];
+        for (j, row) in rows.iter().enumerate() {
+            for (k, t) in row.iter().enumerate() {
+                let o = (k * nf + j) * points;
+                x_px[o..o + t.x.len()].copy_from_slice(&t.x);
+                y_px[o..o + t.y.len()].copy_from_slice(&t.y);
+            }
+        }
+        let per = |f: &dyn Fn(&Traced) -> f64| -> Vec<f64> {
+            let mut v = vec![f64::NAN; nw * nf];
+            for (j, row) in rows.iter().enumerate() {
+                for (k, t) in row.iter().enumerate() {
+                    v[k * nf + j] = f(t);
+                }
+            }
+            v
+        };
+        let curvature = per(&|t| t.curvature_per_px);
+        let d = py_dict(py)?;
+        let shaped = |v: Vec<f64>, shape: &[usize]| -> PyResult<Bound<'py, PyAny>> {
+            Ok(v.into_pyarray(py).reshape(shape)?.into_any())
+        };
+        d.set_item("x_px", shaped(x_px, &[nw, nf, points])?)?;
+        d.set_item("y_px", shaped(y_px, &[nw, nf, points])?)?;
+        d.set_item(
+            "arc_px",
+            arr(py, (0..points).map(|i| i as f64 * spacing).collect()),
+        )?;
+        d.set_item(
+            "base_px",
+            shaped(bases.iter().flat_map(|&(x, y)| [x, y]).collect(), &[nw, 2])?,
+        )?;
+        d.set_item("length_px", shaped(per(&|t| t.length_px), &[nw, nf])?)?;
+        d.set_item("angle_deg", shaped(per(&|t| t.angle_deg), &[nw, nf])?)?;
+        d.set_item(
+            "lost",
+            shaped(per(&|t| f64::from(u8::from(t.lost))), &[nw, nf])?,
+        )?;
+        d.set_item("bridged_px", shaped(per(&|t| t.bridged_px), &[nw, nf])?)?;
+        d.set_item("frame", arr(py, (start..stop).map(|i| i as f64).collect()))?;
+        d.set_item(
+            "time_s",
+            arr(
+                py,
+                (start..stop)
+                    .map(|i| meta.time_s(i).unwrap_or(f64::NAN))
+                    .collect(),
+            ),
+        )?;
+        if let Some(px) = pixel {
+            d.set_item(
+                "curvature_per_m",
+                shaped(curvature.iter().map(|c| c / px).collect(), &[nw, nf])?,
+            )?;
+            d.set_item("pixel_size_m", px)?;
+        }
+        if let Some(g) = gauge {
+            let mut ref_tracer =
+                Tracer::new(&seeds, options, meta.width, meta.height).map_err(lib_err)?;
+            let ref_rows = self.trace_range(py, &mut ref_tracer, reference.0..reference.1)?;
+            let kappa_ref: Vec<f64> = (0..nw)
+                .map(|k| TorqueGauge::reference(ref_rows.iter().map(|r| r[k].curvature_per_px)))
+                .collect();
+            let torque: Vec<f64> = (0..nw * nf)
+                .map(|i| g.torque(curvature[i], kappa_ref[i / nf.max(1)]))
+                .collect();
+            d.set_item("torque_Nm", shaped(torque, &[nw, nf])?)?;
+            d.set_item("curvature_ref_per_px", arr(py, kappa_ref))?;
+        }
+        d.set_item("curvature_per_px", shaped(curvature, &[nw, nf])?)?;
+        d.set_item(
+            "polarity",
+            polarity_used.map(|p| match p {
+                Polarity::Dark => "dark",
+                Polarity::Bright => "bright",
+            }),
+        )?;
+        Ok(d)
+    }
+}
+
+impl PyVideo {
+    /// Traces frames `range` in batches: frames are read holding the GIL (the reader is not
+    /// thread-safe), and each batch is traced without it, in parallel.
+    fn trace_range(
+        &mut self,
+        py: Python<'_>,
+        tracer: &mut Tracer,
+        range: std::ops::Range<usize>,
+    ) -> PyResult<Vec<Vec<Traced>>> {
+        const BATCH: usize = 32;
+        let mut out = Vec::with_capacity(range.len());
+        let mut batch: Vec<Frame> = Vec::with_capacity(BATCH);
+        let mut index = range.start;
+        while index < range.end {
+            batch.clear();
+            while index < range.end && batch.len() < BATCH {
+                self.read_into(index)?;
+                batch.push(self.frame.clone());
+                index += 1;
+            }
+            let rows = py.detach(|| tracer.trace_batch(&batch)).map_err(lib_err)?;
+            out.extend(rows);
+        }
+        Ok(out)
+    }
+}
+
+/// Base torque EI(s)·(κ − κ_ref) (N·m) from curvatures (1/px) of shape (whiskers, frames) measured
+/// at `arc_px` from the base; κ_ref per whisker is the mean over frames `reference` (indices into
+/// the frames axis).
+#[pyfunction]
+fn torque_from_curvature<'py>(
+    py: Python<'py>,
+    whisker: PyWhisker,
+    curvature_per_px: numpy::PyReadonlyArray2<'py, f64>,
+    arc_px: f64,
+    pixel_size: f64,
+    reference: (usize, usize),
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, numpy::PyArray1<f64>>)> {
+    let gauge = TorqueGauge::new(&whisker.0, arc_px, pixel_size).map_err(lib_err)?;
+    let c = curvature_per_px.as_array();
+    let (nw, nf) = (c.nrows(), c.ncols());
+    if !(reference.0 < reference.1 && reference.1 <= nf) {
+        return Err(invalid(
+            "reference",
+            format!("{}..{}", reference.0, reference.1),
+            &format!("a non-empty range of frames within 0..{nf}"),
+        ));
+    }
+    let kappa_ref: Vec<f64> = (0..nw)
+        .map(|k| TorqueGauge::reference((reference.0..reference.1).map(|j| c[[k, j]])))
+        .collect();
+    let torque: Vec<f64> = (0..nw)
+        .flat_map(|k| {
+            let r = kappa_ref[k];
+            c.row(k)
+                .iter()
+                .map(move |&v| gauge.torque(v, r))
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    let torque = torque.into_pyarray(py).reshape([nw, nf])?.into_any();
+    Ok((torque, arr(py, kappa_ref)))
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyVideo>()?;
+    m.add_function(wrap_pyfunction!(torque_from_curvature, m)?)?;
+    Ok(())
+}

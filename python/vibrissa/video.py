@@ -1,0 +1,222 @@
+"""Recordings as numpy frames, and whiskers traced in them as curves, with their angle, curvature
+and base torque (§2.2; `vibrissa trace`).
+
+Any FFmpeg-readable video (FFmpeg must be installed), StreamPix ``.seq``, Photron MRAW
+(``.cih``/``.cihx``), multi-page TIFF and image folders are read; frames are the stored samples
+(uint8, or uint16 for deeper recordings), shape (height, width), pixel centres at integer
+coordinates with x to the right and y down.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from typing import Dict, Iterator, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _core
+from ._results import _pandas
+from .mechanics import _whisker
+
+__all__ = ["Video", "open_video", "Traced", "trace", "torque"]
+
+
+class Video:
+    """An open recording: ``len(video)`` frames, ``video[i]`` a frame, ``video[a:b]`` a stack of
+    shape (frames, height, width), iteration over frames; ``fps`` (Hz, None when the file has no
+    rate), ``shape`` (height, width), ``metadata`` (the header).
+
+    A ``Video`` reads through one file handle (or FFmpeg process): use it from one thread.
+    """
+
+    def __init__(self, path: Union[str, os.PathLike], fps: Optional[float] = None):
+        self._path = os.fspath(path)
+        self._v = _core._Video(self._path, None if fps is None else float(fps))
+        self._meta = self._v.metadata()
+
+    @property
+    def metadata(self) -> Dict[str, object]:
+        """The header: format, size, bit depth, rate, exposure, pixel size, camera, notes."""
+        return dict(self._meta)
+
+    @property
+    def fps(self) -> Optional[float]:
+        """Frame rate (Hz), or None when the file stores none (give ``fps=`` to open_video)."""
+        return self._meta["fps"]
+
+    @property
+    def shape(self) -> Tuple[int, int]:
+        """(height, width) of a frame, in pixels."""
+        return (self._meta["height"], self._meta["width"])
+
+    @property
+    def pixel_size(self) -> Optional[float]:
+        """Size of a pixel in the object plane (m), when the header is calibrated."""
+        return self._meta["pixel_size_m"]
+
+    @property
+    def path(self) -> str:
+        return self._path
+
+    def __len__(self) -> int:
+        return self._meta["frames"]
+
+    def __getitem__(self, index):
+        n = len(self)
+        if isinstance(index, slice):
+            idx = range(*index.indices(n))
+            frames = [self._v.read(i) for i in idx]
+            if not frames:
+                dtype = np.uint8 if self._meta["bit_depth"] <= 8 else np.uint16
+                return np.zeros((0,) + self.shape, dtype=dtype)
+            return np.stack(frames)
+        if isinstance(index, (int, np.integer)) and not isinstance(index, bool):
+            i = int(index)
+            if i < 0:
+                i += n
+            if not 0 <= i < n:
+                raise IndexError(f"frame {index} out of range: the recording has {n} frames")
+            return self._v.read(i)
+        raise TypeError(f"frame indices must be integers or slices, not {type(index).__name__}")
+
+    def __iter__(self) -> Iterator[np.ndarray]:
+        for i in range(len(self)):
+            yield self._v.read(i)
+
+    def time_s(self) -> np.ndarray:
+        """Time of each frame (s) from the frame rate (NaN without one)."""
+        fps = self.fps
+        return np.arange(len(self)) / fps if fps else np.full(len(self), np.nan)
+
+    def __repr__(self) -> str:
+        return (f"Video({self._path!r}, frames={len(self)}, shape={self.shape}, fps={self.fps}, "
+                f"bit_depth={self._meta['bit_depth']})")
+
+
+def open_video(path: Union[str, os.PathLike], fps: Optional[float] = None) -> Video:
+    """Opens a recording by its path (``.mp4``/``.avi``/``.mov``/… through FFmpeg, ``.seq``,
+    ``.cih``/``.cihx``/``.mraw``, ``.tif``, a folder or a pattern of images). ``fps`` gives the rate
+    of files that store none, or replaces a container's.
+    """
+    return Video(path, fps)
+
+
+@dataclass(frozen=True)
+class Traced:
+    """Whiskers traced in frames (``vibrissa trace``'s NPZ arrays): whisker-major arrays of shape
+    (whiskers, frames) — ``angle_deg``, ``length_px``, ``curvature_per_px`` (and ``_per_m`` with a
+    pixel size), ``torque_Nm`` (with a whisker) — and the curves ``x_px``, ``y_px`` of shape
+    (whiskers, frames, points) at arcs ``arc_px`` from the base (NaN past a curve's end)."""
+
+    x_px: np.ndarray = field(repr=False)
+    y_px: np.ndarray = field(repr=False)
+    arc_px: np.ndarray = field(repr=False)
+    base_px: np.ndarray = field(repr=False)
+    length_px: np.ndarray = field(repr=False)
+    angle_deg: np.ndarray = field(repr=False)
+    curvature_per_px: np.ndarray = field(repr=False)
+    lost: np.ndarray = field(repr=False)
+    bridged_px: np.ndarray = field(repr=False)
+    frame: np.ndarray = field(repr=False)
+    time_s: np.ndarray = field(repr=False)
+    fps: Optional[float] = None
+    pixel_size_m: Optional[float] = None
+    curvature_per_m: Optional[np.ndarray] = field(default=None, repr=False)
+    torque_Nm: Optional[np.ndarray] = field(default=None, repr=False)
+    curvature_ref_per_px: Optional[np.ndarray] = field(default=None, repr=False)
+    polarity: Optional[str] = None
+    settings: Dict[str, object] = field(default_factory=dict)
+
+    @property
+    def whiskers(self) -> int:
+        return self.angle_deg.shape[0]
+
+    def to_pandas(self):
+        """One row per frame and whisker: frame, time_s, whisker (0-based), angle_deg, length_px,
+        curvature (and torque_Nm), as ``vibrissa trace --csv``."""
+        nw, nf = self.angle_deg.shape
+        cols = {"frame": np.tile(self.frame, nw), "time_s": np.tile(self.time_s, nw),
+                "whisker": np.repeat(np.arange(nw), nf),
+                "angle_deg": self.angle_deg.ravel(), "length_px": self.length_px.ravel(),
+                "curvature_per_px": self.curvature_per_px.ravel()}
+        if self.curvature_per_m is not None:
+            cols["curvature_per_m"] = self.curvature_per_m.ravel()
+        if self.torque_Nm is not None:
+            cols["torque_Nm"] = self.torque_Nm.ravel()
+        return _pandas().DataFrame(cols)
+
+
+def _range(v, n: int, name: str) -> Tuple[int, int]:
+    if v is None:
+        return (0, n)
+    if isinstance(v, (int, np.integer)):
+        return (int(v), int(v) + 1)
+    if isinstance(v, range):
+        return (v.start, v.stop)
+    try:
+        a, b = v
+    except (TypeError, ValueError):
+        raise ValueError(f"invalid {name} = {v!r}: a frame index, (start, stop) or a range") from None
+    return (int(a), int(b))
+
+
+def trace(video, bases: Sequence[Tuple[float, float]], *,
+          directions: Union[None, float, Sequence[float]] = None, polarity: str = "auto",
+          sigma: float = 1.5, spacing: float = 1.0,
+          at: Union[float, Tuple[float, float]] = (5.0, 55.0), window: float = 20.0,
+          min_contrast: Optional[float] = None, roi: Optional[Tuple[int, int, int, int]] = None,
+          frames=None, whisker=None, pixel_size: Optional[float] = None,
+          reference=0) -> Traced:
+    """Every whisker of a pad followed as a curve in every frame, from its base point (ridge
+    tracing, Steger 1998), as ``vibrissa trace``: points every ``spacing`` px of arc, the traced
+    length, the base angle (degrees counter-clockwise from +x as displayed) and the curvature at the
+    arc ``at`` px from the base (a fit over ``window`` px) or averaged over ``at`` = (S0, S1).
+
+    ``video`` is a :class:`Video` or a path; ``bases`` one (x, y) per whisker; ``directions`` a
+    rough direction toward the tip (degrees; one for all or one per whisker, default: from the
+    image); ``polarity`` ``"dark"``, ``"bright"`` or ``"auto"``; ``frames`` (start, stop) or a
+    range. With ``whisker`` (and a pixel size, from ``pixel_size`` or the header) the base torque
+    EI(s)·(κ − κ_ref) at the measuring arc (Eq. 2), κ_ref the mean over the ``reference`` frames.
+    """
+    v = video if isinstance(video, Video) else open_video(video)
+    n = len(v)
+    start, stop = _range(frames, n, "frames")
+    ref = _range(reference, n, "reference")
+    if directions is not None and not isinstance(directions, (list, tuple, np.ndarray)):
+        directions = [float(directions)]
+    at_list = [float(a) for a in np.atleast_1d(np.asarray(at, dtype=np.float64))]
+    d = v._v.trace([(float(x), float(y)) for x, y in bases],
+                   None if directions is None else [float(a) for a in directions],
+                   polarity, float(sigma), float(spacing), at_list, float(window),
+                   None if min_contrast is None else float(min_contrast),
+                   None if roi is None else tuple(int(r) for r in roi),
+                   start, stop, None if whisker is None else _whisker(whisker),
+                   None if pixel_size is None else float(pixel_size), ref)
+    settings = {"source": v.path, "sigma_px": sigma, "spacing_px": spacing, "at_px": at_list,
+                "window_px": window, "polarity": d.get("polarity"), "reference": list(ref)}
+    return Traced(fps=v.fps, settings=settings, **d)
+
+
+def torque(traced: Traced, whisker, *, at: Union[float, Tuple[float, float], None] = None,
+           pixel_size: Optional[float] = None, reference=0) -> Traced:
+    """The base torque EI(s)·(κ − κ_ref) (N·m, Eq. 2) of traced whiskers, at the arc where their
+    curvature was measured (``at``: default the trace's), κ_ref the mean curvature over the
+    ``reference`` frames (an index or (start, stop) into the traced frames). Returns a copy of
+    ``traced`` with ``torque_Nm`` set."""
+    import dataclasses
+
+    px = pixel_size if pixel_size is not None else traced.pixel_size_m
+    if px is None:
+        raise ValueError("invalid pixel_size = None: the pixel size (m) is needed for a torque")
+    at = traced.settings.get("at_px") if at is None else at
+    if at is None:
+        raise ValueError("invalid at = None: the arc (px) where the curvature was measured")
+    a = np.atleast_1d(np.asarray(at, dtype=np.float64))
+    arc = float(a[0]) if len(a) == 1 else 0.5 * float(a[0] + a[1])
+    nf = traced.curvature_per_px.shape[1]
+    ref = _range(reference, nf, "reference")
+    c = np.ascontiguousarray(traced.curvature_per_px, dtype=np.float64)
+    m, kref = _core.torque_from_curvature(_whisker(whisker), c, arc, float(px), ref)
+    return dataclasses.replace(traced, torque_Nm=m, curvature_ref_per_px=kref, pixel_size_m=px,
+                               curvature_per_m=c / px)
