@@ -1,0 +1,137 @@
+"""Recordings as numpy frames (against independent decodings: numpy on the .seq layout, FFmpeg
+itself for an .mp4) and whiskers traced in them (against a rendered pad's true centre lines)."""
+
+import math
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+import vibrissa
+
+SCENE = """
+width = 200
+height = 140
+frames = 3
+[[whisker]]
+base = [14.0, 40.0]
+angle_deg = -10.0
+length_px = 160.0
+curvature_per_px = 0.002
+half_width_px = [1.5, 0.8]
+amplitude_deg = 4.0
+frequency_hz = 25.0
+[[whisker]]
+base = [14.0, 100.0]
+angle_deg = 20.0
+length_px = 150.0
+curvature_per_px = -0.002
+half_width_px = [1.5, 0.8]
+"""
+
+
+def _seq_by_numpy(path):
+    # StreamPix header version 5 (docs of the format, as pims reads it): CImageInfo at byte 548
+    # (width, height, bit depth, real bit depth, image bytes, format), AllocatedFrames at 572,
+    # TrueImageSize at 580, FrameRate (double) at 584; images from byte 8192, one per TrueImageSize.
+    raw = np.fromfile(path, dtype=np.uint8)
+    i32 = lambda off: int(np.frombuffer(raw[off:off + 4].tobytes(), "<u4")[0])
+    w, h, bits, nbytes = i32(548), i32(552), i32(556), i32(564)
+    count, true_size = i32(572), i32(580)
+    fps = float(np.frombuffer(raw[584:592].tobytes(), "<f8")[0])
+    dtype = np.uint8 if bits == 8 else np.dtype("<u2")
+    frames = [np.frombuffer(raw[8192 + k * true_size: 8192 + k * true_size + nbytes].tobytes(),
+                            dtype).reshape(h, w) for k in range(count)]
+    return frames, fps
+
+
+def test_a_seq_file_reads_as_numpy_decodes_it(shared_testdata):
+    path = shared_testdata / "norpix" / "pims_sample_norpix6.seq"
+    frames, fps = _seq_by_numpy(path)
+    v = vibrissa.open_video(path)
+    assert len(v) == len(frames) == 6 and v.shape == (32, 36) and v.fps == fps == 10.0
+    for k, f in enumerate(frames):
+        assert v[k].dtype == np.uint8
+        np.testing.assert_array_equal(v[k], f)
+    np.testing.assert_array_equal(v[-1], frames[-1])
+    stack = v[1:4]
+    assert stack.shape == (3, 32, 36)
+    np.testing.assert_array_equal(stack[2], frames[3])
+    assert sum(1 for _ in v) == 6
+    with pytest.raises(IndexError):
+        v[6]
+    deep = vibrissa.open_video(shared_testdata / "norpix" / "de_celeritas_256x128_top.seq")
+    ref, _ = _seq_by_numpy(shared_testdata / "norpix" / "de_celeritas_256x128_top.seq")
+    assert deep[0].dtype == np.uint16
+    np.testing.assert_array_equal(deep[4], ref[4])
+
+
+def test_an_mp4_frame_is_what_ffmpeg_decodes(shared_testdata):
+    if not shutil.which("ffmpeg"):
+        pytest.skip("skipped: ffmpeg is not installed")
+    path = shared_testdata / "whiskiwrap" / "test_video_10s.mp4"
+    v = vibrissa.open_video(path)
+    h, w = v.shape
+    raw = subprocess.run(["ffmpeg", "-v", "error", "-i", str(path), "-vf", r"select=eq(n\,7)",
+                          "-frames:v", "1", "-f", "rawvideo", "-pix_fmt", "gray", "-"],
+                         check=True, capture_output=True).stdout
+    np.testing.assert_array_equal(v[7], np.frombuffer(raw, np.uint8).reshape(h, w))
+    assert v.fps and v.fps > 0
+
+
+def test_missing_and_unreadable_files(tmp_path):
+    with pytest.raises(OSError):
+        vibrissa.open_video(tmp_path / "absent.seq")
+    bad = tmp_path / "bad.seq"
+    bad.write_bytes(b"\xed\xfe" + b"\0" * 100)
+    with pytest.raises((ValueError, OSError)):
+        vibrissa.open_video(bad)
+
+
+def _segment_distance(p, a, b):
+    d = b - a
+    t = np.clip(np.dot(p - a, d) / np.dot(d, d), 0, 1)
+    return np.hypot(*(p - a - t * d))
+
+
+def test_a_rendered_pad_is_traced_back_to_its_centre_lines(tmp_path, cli):
+    (tmp_path / "pad.toml").write_text(SCENE)
+    subprocess.run([cli, "render", "--pad", "pad.toml", "--polarity", "dark", "--out", "pad.tif"],
+                   cwd=tmp_path, check=True, capture_output=True)
+    truth = np.load(tmp_path / "pad-truth.npz")
+    v = vibrissa.open_video(tmp_path / "pad.tif", fps=500)
+    t = vibrissa.trace(v, [(14, 40), (14, 100)], pixel_size=30e-6, whisker="rat-c1")
+    assert t.angle_deg.shape == (2, 3) and t.polarity == "dark"
+    np.testing.assert_allclose(t.time_s, np.arange(3) / 500)
+    for k in range(2):
+        for j in range(3):
+            tx, ty = truth["x_px"][k, j], truth["y_px"][k, j]
+            pts = np.column_stack([tx, ty])[np.isfinite(tx)]
+            worst = 0.0
+            for p in np.column_stack([t.x_px[k, j], t.y_px[k, j]]):
+                if np.isfinite(p[0]):
+                    worst = max(worst, min(_segment_distance(p, pts[i], pts[i + 1])
+                                           for i in range(len(pts) - 1)))
+            assert worst < 1.0, (k, j, worst)
+    # The torque: EI(s)·(κ − κ_ref)/pixel at the middle of the default 5..55 px arc, by numpy.
+    w = vibrissa.Whisker.preset("rat-c1")
+    s = 1 - 30.0 * 30e-6 / w.length
+    kref = t.curvature_per_px[:, :1]
+    expected = w.E * math.pi * w.b ** 4 / 4 * s ** 4 * (t.curvature_per_px - kref) / 30e-6
+    np.testing.assert_allclose(t.torque_Nm, expected, rtol=1e-12, atol=1e-18)
+    again = vibrissa.torque(t, w, reference=0)
+    np.testing.assert_array_equal(again.torque_Nm, t.torque_Nm)
+    # The same traces as the program's.
+    subprocess.run([cli, "trace", "pad.tif", "--fps", "500", "--base", "14,40", "--base", "14,100",
+                    "--pixel-size", "3e-5", "-o", "cli.npz"], cwd=tmp_path, check=True,
+                   capture_output=True)
+    c = np.load(tmp_path / "cli.npz")
+    for name in ("x_px", "angle_deg", "curvature_per_px", "curvature_per_m", "length_px"):
+        np.testing.assert_array_equal(getattr(t, name), c[name], err_msg=name)
+    df = t.to_pandas()
+    assert len(df) == 6 and {"angle_deg", "torque_Nm"} <= set(df.columns)
+    with pytest.raises(ValueError, match="bases"):
+        vibrissa.trace(v, [])
+    with pytest.raises(ValueError, match="polarity"):
+        vibrissa.trace(v, [(14, 40)], polarity="grey")
