@@ -7,7 +7,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use vibrissa::Whisker;
 use vibrissa::dynamics::shock::{Shock, ShockKind};
-use vibrissa::map::{DetectionEngine, DetectionMap, Grid, MapConfig};
+use vibrissa::map::{DetectionMap, Grid, MapConfig};
 use vibrissa::modes::{Boundary, ModeSet};
 use vibrissa::numeric::grid::linspace;
 use vibrissa::numeric::sampling::Sampling;
@@ -29,8 +29,13 @@ fn bench(c: &mut Criterion) {
     let art = Whisker::artificial();
     c.bench_function("shock artificial eps=0.44 n=50 10ms 25kHz + metrics", |b| {
         b.iter(|| {
-            let s = Shock::new(&art, black_box(0.44), ShockKind::Fixed { velocity: 0.689 }, 50)
-                .unwrap();
+            let s = Shock::new(
+                &art,
+                black_box(0.44),
+                ShockKind::Fixed { velocity: 0.689 },
+                50,
+            )
+            .unwrap();
             let series = s.sample(25e3, 0.01, 0.0).unwrap();
             let sampling = Sampling {
                 fs: 25e3,

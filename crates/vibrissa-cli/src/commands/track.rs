@@ -9,15 +9,12 @@ use crate::whisker_arg::WhiskerArgs;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use vibrissa::track::{
-    Background, BarycenterOptions, CurvatureModel, Direction, Frame, Geometry, Polarity, Roi,
-    TrackConfig, TrackedProfiles, Tracker, mean_profile,
+    BackgroundChoice, BarycenterOptions, CurvatureModel, Direction, Geometry, Polarity, Roi,
+    TrackConfig, TrackRun, TrackedProfiles, Tracker, WhiskingReference,
 };
 use vibrissa_io::NamedArray;
 use vibrissa_io::plot::{LinePlot, Series, save_line_plot};
-use vibrissa_io::video::{FrameSource, for_each_frame};
 
-/// Frames sampled for a median background.
-const MEDIAN_FRAMES: usize = 25;
 /// Profiles drawn by --plot.
 const PLOT_PROFILES: usize = 5;
 
@@ -107,34 +104,6 @@ fn roi(text: &str, width: usize, height: usize) -> anyhow::Result<Roi> {
     Ok(Roi::new(x0, y0, x1, y1, width, height)?)
 }
 
-/// Reads frames `range` in batches, tracking each batch in parallel; `each(index, positions)`.
-fn track_range(
-    src: &mut dyn FrameSource,
-    tracker: &Tracker,
-    background: Option<&Background>,
-    range: std::ops::Range<usize>,
-    mut each: impl FnMut(usize, &[f64]),
-) -> anyhow::Result<()> {
-    let n = tracker.lines().len();
-    let mut pos = Vec::new();
-    crate::args::for_each_batch(src, range, |first, frames| {
-        tracker.positions_batch(frames, background, &mut pos)?;
-        for (k, row) in pos.chunks(n).enumerate() {
-            each(first + k, row);
-        }
-        Ok(())
-    })
-}
-
-fn read_frame(src: &mut dyn FrameSource, index: usize) -> anyhow::Result<Frame> {
-    let mut out = Frame::default();
-    for_each_frame(src, index..index + 1, |_, f| {
-        out = f.clone();
-        Ok(())
-    })?;
-    Ok(out)
-}
-
 /// The --plot files: the profiles (transverse position against arc length from the base), and
 /// C(t) and M(t) when a whisker was given.
 fn plots(
@@ -205,7 +174,8 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             min_contrast: a.min_contrast.unwrap_or(0.05 * meta.max_value() as f64),
         },
     };
-    let tracker = Tracker::new(config, meta.width, meta.height)?;
+    // Region and geometry checked before any frame is read.
+    Tracker::new(config, meta.width, meta.height)?;
     let model = match &a.whisker {
         Some(w) => {
             let whisker = WhiskerArgs {
@@ -228,18 +198,10 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         None => None,
     };
     let background = match a.background.as_str() {
-        "none" => None,
-        "median" => {
-            let k = MEDIAN_FRAMES.min(range.len());
-            let mut frames = Vec::with_capacity(k);
-            for j in 0..k {
-                let idx = range.start + j * range.len() / k;
-                frames.push(read_frame(src.as_mut(), idx)?);
-            }
-            Some(Background::median(&frames)?)
-        }
+        "none" => BackgroundChoice::None,
+        "median" => BackgroundChoice::Median,
         t => match t.parse::<usize>() {
-            Ok(i) if i < n_frames => Some(Background::from_frame(&read_frame(src.as_mut(), i)?)),
+            Ok(i) if i < n_frames => BackgroundChoice::Frame(i),
             _ => {
                 return Err(usage(format!(
                     "invalid --background '{t}': none, median or a frame index below {n_frames}"
@@ -247,8 +209,6 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             }
         },
     };
-    let bg = background.as_ref();
-
     // The reference profile: one frame or the mean of a range.
     let ref_range = parse_frame_range(&a.reference, n_frames).map_err(|_| {
         usage(format!(
@@ -256,44 +216,30 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             a.reference
         ))
     })?;
-    let mut ref_profiles: Vec<Vec<f64>> = Vec::new();
-    track_range(src.as_mut(), &tracker, bg, ref_range.clone(), |_, pos| {
-        let mut p = Vec::new();
-        tracker.profile(pos, &mut p);
-        ref_profiles.push(p);
-    })?;
-    let reference = mean_profile(ref_profiles.iter().map(|p| p.as_slice()));
-    let shock_profile = match a.shock {
-        Some(k) if !range.contains(&k) => {
-            return Err(usage(format!(
-                "invalid --shock {k}: must be a tracked frame, in {}..{}",
-                range.start, range.end
-            )));
-        }
-        Some(k) => {
-            let mut p = Vec::new();
-            track_range(src.as_mut(), &tracker, bg, k..k + 1, |_, pos| {
-                tracker.profile(pos, &mut p)
-            })?;
-            Some(p)
-        }
-        None => None,
-    };
+    if let Some(k) = a.shock
+        && !range.contains(&k)
+    {
+        return Err(usage(format!(
+            "invalid --shock {k}: must be a tracked frame, in {}..{}",
+            range.start, range.end
+        )));
+    }
+    let whisking = a
+        .whisking
+        .load()?
+        .map(|(settings, slow)| WhiskingReference { settings, slow });
+    if whisking.is_some() && model.is_none() {
+        return Err(usage(
+            "the whisking correction (--whisking-reference) needs --whisker",
+        ));
+    }
+    if whisking.is_some() && meta.fps.is_none() {
+        return Err(usage(
+            "the whisking correction needs the frame rate: give --fps",
+        ));
+    }
+    let is_whisking = whisking.is_some();
     let pixel = a.pixel_size.or(meta.pixel_size_m);
-    let front_arc: Vec<f64> = tracker
-        .grid_px()
-        .iter()
-        .map(|g| g * pixel.unwrap_or(1.0))
-        .collect();
-    let (mut front_frame, mut front_pos) = (Vec::new(), Vec::new());
-
-    let lines = tracker.lines().len();
-    let grid = tracker.grid_px().to_vec();
-    let mut positions: Vec<f64> = Vec::with_capacity(range.len() * lines);
-    let mut u_m: Vec<f64> = Vec::new();
-    let mut curvature = Vec::new();
-    let mut torque = Vec::new();
-    let mut profile = Vec::new();
     // Frames whose profile is plotted: up to PLOT_PROFILES spread over the range.
     let plotted: Vec<usize> = match &a.plot {
         Some(_) => {
@@ -302,91 +248,46 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         }
         None => Vec::new(),
     };
-    let mut plot_profiles: Vec<(usize, Vec<f64>)> = Vec::new();
-    let correction = a.whisking.load()?;
-    let whisking = correction.is_some();
-    if whisking && model.is_none() {
-        return Err(usage(
-            "the whisking correction (--whisking-reference) needs --whisker",
-        ));
-    }
-    if whisking && meta.fps.is_none() {
-        return Err(usage(
-            "the whisking correction needs the frame rate: give --fps",
-        ));
-    }
-    let mut all_profiles: Vec<Vec<f64>> = Vec::new();
-    track_range(src.as_mut(), &tracker, bg, range.clone(), |i, pos| {
-        positions.extend_from_slice(pos);
-        if model.is_some() || shock_profile.is_some() || !plotted.is_empty() {
-            tracker.profile(pos, &mut profile);
-        }
-        if plotted.contains(&i) {
-            plot_profiles.push((i, profile.clone()));
-        }
-        if let (Some(sp), Some(k)) = (&shock_profile, a.shock)
-            && i >= k
-        {
-            front_frame.push(i as f64);
-            front_pos.push(vibrissa::track::front_position(&front_arc, sp, &profile));
-        }
-        if whisking {
-            all_profiles.push(profile.clone());
-        } else if let Some(m) = &model {
-            let bc = m.analyse(&grid, &reference, &profile);
-            u_m.extend_from_slice(&bc.u_m);
-            curvature.push(bc.curvature_per_m);
-            torque.push(bc.torque_nm);
-        }
-    })?;
-    if whisking {
-        // §2.2, second bullet: the rigid motion, from sine fits of the slow twin and of the free-air
-        // frames, is the reference; it needs every profile first.
-        let m = model
-            .as_ref()
-            .expect("checked: the whisking correction requires --whisker");
-        let times: Vec<f64> = range
-            .clone()
-            .map(|i| meta.time_s(i).expect("checked: fps known"))
-            .collect();
-        let (settings, slow) = correction
-            .as_ref()
-            .expect("checked: the whisking correction was loaded");
-        let d = vibrissa::track::whisking_displacements(
-            *settings,
-            slow,
-            &config.geometry,
-            tracker.lines(),
-            &grid,
-            &times,
-            &all_profiles,
-        )
+    let request = TrackRun {
+        config,
+        frames: range.clone(),
+        reference: ref_range.clone(),
+        background,
+        model,
+        shock: a.shock,
+        whisking,
+        fps: meta.fps,
+        pixel_size_m: pixel,
+        keep_profiles: plotted,
+    };
+    let out = request
+        .run::<anyhow::Error>(meta.width, meta.height, n_frames, &mut |r, sink| {
+            crate::args::for_each_batch(src.as_mut(), r, |first, frames| sink(first, frames))
+        })
         .map_err(|e| {
-            usage(format!(
-                "the whisking correction (--whisking-reference, --free-until): {e}"
-            ))
+            if is_whisking && e.downcast_ref::<vibrissa::Error>().is_some() {
+                usage(format!(
+                    "the whisking correction (--whisking-reference, --free-until): {e}"
+                ))
+            } else {
+                e
+            }
         })?;
-        let zero = vec![0.0; grid.len()];
-        for p in &d {
-            let bc = m.analyse(&grid, &zero, p);
-            u_m.extend_from_slice(&bc.u_m);
-            curvature.push(bc.curvature_per_m);
-            torque.push(bc.torque_nm);
-        }
-    }
+    let lines = out.lines.len();
+    let grid = out.grid_px.clone();
+    let (curvature, torque) = (out.curvature_per_m.clone(), out.torque_nm.clone());
 
     let nf = range.len();
-    let tracked_fraction =
-        positions.iter().filter(|v| v.is_finite()).count() as f64 / positions.len().max(1) as f64;
+    let tracked_fraction = out.tracked_fraction;
     let arr = |name: &str, shape: Vec<usize>, data: Vec<f64>| NamedArray {
         name: name.into(),
         shape,
         data,
     };
     let mut arrays = vibrissa_io::tracked::tracked_arrays(&TrackedProfiles {
-        lines: tracker.lines(),
+        lines: out.lines.clone(),
         axis: direction.axis,
-        positions,
+        positions: out.positions,
         frames: range.clone().map(|i| i as f64).collect(),
         time_s: meta
             .fps
@@ -398,26 +299,27 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     if let Some(m) = &model {
         arrays.push(arr("arc_m", vec![grid.len()], m.arc_m(&grid)));
         arrays.push(arr("s", vec![grid.len()], m.s(&grid)));
-        arrays.push(arr("U_m", vec![nf, grid.len()], u_m));
+        arrays.push(arr("U_m", vec![nf, grid.len()], out.u_m));
         arrays.push(arr("curvature_per_m", vec![nf], curvature.clone()));
         arrays.push(arr("torque_Nm", vec![nf], torque.clone()));
     }
-    if shock_profile.is_some() {
-        let nfront = front_frame.len();
+    if a.shock.is_some() {
+        let nfront = out.front_frame.len();
         if meta.fps.is_some() {
-            let t = front_frame
+            let t = out
+                .front_frame
                 .iter()
                 .filter_map(|&i| meta.time_s(i as usize))
                 .collect();
             arrays.push(arr("front_time_s", vec![nfront], t));
         }
-        arrays.push(arr("front_frame", vec![nfront], front_frame));
+        arrays.push(arr("front_frame", vec![nfront], out.front_frame));
         let name = if pixel.is_some() {
             "front_arc_m"
         } else {
             "front_arc_px"
         };
-        arrays.push(arr(name, vec![nfront], front_pos));
+        arrays.push(arr(name, vec![nfront], out.front_arc));
     }
     vibrissa_io::write_npz(&a.out, &arrays)?;
     if let Some(path) = &a.plot {
@@ -432,7 +334,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         };
         plots(
             path,
-            &plot_profiles,
+            &out.profiles,
             &grid,
             model.as_ref().map(|m| m.pixel_size_m).or(pixel),
             &times,
