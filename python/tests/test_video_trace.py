@@ -135,3 +135,38 @@ def test_a_rendered_pad_is_traced_back_to_its_centre_lines(tmp_path, cli):
         vibrissa.trace(v, [])
     with pytest.raises(ValueError, match="polarity"):
         vibrissa.trace(v, [(14, 40)], polarity="grey")
+
+
+def test_track_recovers_a_rendered_shock_and_equals_the_program(tmp_path, cli):
+    # A shock at ε = 0.44 rendered as the paper's camera sees it (25 kfps, 60 µm/px), tracked as
+    # §2.2 does: the base curvature against the modal truth written beside the recording (the
+    # clamped cubic's own bias is ~22 %, docs/video.md), and the program's track value for value.
+    import json
+
+    r = json.loads(subprocess.run(
+        [cli, "render", "--whisker", "artificial", "--shock", "--contact", "0.44", "--velocity",
+         "0.689", "--duration", "4ms", "--before", "2", "--offset", "0.5", "--out", "shock.cih", "--truth",
+         "truth.csv", "--json"], cwd=tmp_path, check=True, capture_output=True, text=True).stdout)
+    bx, by = r["base"]
+    x1 = int(bx + 0.9 * 0.56 * 0.6e-3 / 8.1e-3 / 60e-6)
+    roi = (int(bx), 0, x1, r["height"])
+    t = vibrissa.track(tmp_path / "shock.cih", (bx, by), "+x", roi, half_window=27,
+                       whisker="artificial")
+    assert t.pixel_size_m == pytest.approx(60e-6) and t.fps == 25000.0
+    truth = np.genfromtxt(tmp_path / "truth.csv", delimiter=",", names=True)
+    after = truth["time_s"] > 0.2e-3
+    err = t.curvature_per_m[after] - truth["curvature_per_m"][after]
+    rel = np.sqrt(np.sum(err ** 2) / np.sum(truth["curvature_per_m"][after] ** 2))
+    assert rel < 0.35, rel
+    w = vibrissa.Whisker.preset("artificial")
+    np.testing.assert_allclose(t.torque_Nm, w.ei_base * t.curvature_per_m, rtol=1e-15)
+    subprocess.run([cli, "track", "shock.cih", "--base", f"{bx},{by}", "--direction", "+x",
+                    "--roi", ",".join(map(str, roi)), "--half-window", "27", "--whisker",
+                    "artificial", "--out", "p.npz"], cwd=tmp_path, check=True, capture_output=True)
+    c = np.load(tmp_path / "p.npz")
+    np.testing.assert_array_equal(t.curvature_per_m, c["curvature_per_m"])
+    np.testing.assert_array_equal(t.U_m, c["U_m"])
+    with pytest.raises(ValueError, match="direction"):
+        vibrissa.track(tmp_path / "shock.cih", (bx, by), "up", roi)
+    with pytest.raises(ValueError, match="reference"):
+        vibrissa.track(tmp_path / "shock.cih", (bx, by), "+x", roi, reference=(5, 3))

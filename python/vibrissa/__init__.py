@@ -22,13 +22,14 @@ from .detection import (Detection, DetectionMap, DetectionReport, detect, detect
 from .experiments import Event, Simulation, simulate
 from .mechanics import (ContactEvent, FreeWhisking, Modes, Shock, Statics, Wavefront,
                         WhiskingRun, modes, shock, shock_profiles, statics, wavefront, whisk)
-from .video import Traced, Video, open_video, torque, trace
+from .video import Traced, Tracked, Video, open_video, torque, trace, track
 
 __all__ = [
     "__version__", "Whisker", "signal", "statics", "Statics", "modes", "Modes", "shock", "Shock",
     "shock_profiles", "wavefront", "Wavefront", "whisk", "FreeWhisking", "WhiskingRun",
     "ContactEvent", "simulate", "Simulation", "Event", "detect", "Detection", "DetectionReport",
-    "detection_map", "DetectionMap", "sweep", "open_video", "Video", "trace", "Traced", "torque",
+    "detection_map", "DetectionMap", "sweep", "open_video", "Video", "track", "Tracked", "trace",
+    "Traced", "torque",
 ]
 
 

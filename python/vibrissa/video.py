@@ -19,7 +19,7 @@ from . import _core
 from ._results import _pandas
 from .mechanics import _whisker
 
-__all__ = ["Video", "open_video", "Traced", "trace", "torque"]
+__all__ = ["Video", "open_video", "Tracked", "track", "Traced", "trace", "torque"]
 
 
 class Video:
@@ -100,6 +100,73 @@ def open_video(path: Union[str, os.PathLike], fps: Optional[float] = None) -> Vi
     of files that store none, or replaces a container's.
     """
     return Video(path, fps)
+
+
+@dataclass(frozen=True)
+class Tracked:
+    """One whisker tracked as the paper does (§2.2, ``vibrissa track``): the sub-pixel position of
+    the whisker across each line (column for ``direction="+x"``) of each frame, shape (frames,
+    lines), and with a whisker the displacement ``U_m`` (frames, grid), the base curvature
+    ``curvature_per_m`` and torque ``torque_Nm`` (M = K·C, §3.1) of each frame."""
+
+    positions_px: np.ndarray = field(repr=False)
+    lines: Tuple[int, int]
+    frame: np.ndarray = field(repr=False)
+    time_s: np.ndarray = field(repr=False)
+    reference_px: np.ndarray = field(repr=False)
+    grid_px: np.ndarray = field(repr=False)
+    tracked_fraction: float
+    pixel_size_m: Optional[float] = None
+    fps: Optional[float] = None
+    arc_m: Optional[np.ndarray] = field(default=None, repr=False)
+    s: Optional[np.ndarray] = field(default=None, repr=False)
+    U_m: Optional[np.ndarray] = field(default=None, repr=False)
+    curvature_per_m: Optional[np.ndarray] = field(default=None, repr=False)
+    torque_Nm: Optional[np.ndarray] = field(default=None, repr=False)
+    stiffness_Nm2: Optional[float] = None
+    front_frame: Optional[np.ndarray] = field(default=None, repr=False)
+    front_arc: Optional[np.ndarray] = field(default=None, repr=False)
+
+    def to_pandas(self):
+        """One row per frame: frame, time_s and, with a whisker, curvature_per_m and torque_Nm."""
+        cols = {"frame": self.frame, "time_s": self.time_s}
+        if self.curvature_per_m is not None:
+            cols["curvature_per_m"] = self.curvature_per_m
+            cols["torque_Nm"] = self.torque_Nm
+        return _pandas().DataFrame(cols)
+
+
+def track(video, base: Tuple[float, float], direction: str, roi: Tuple[int, int, int, int], *,
+          polarity: str = "bright", half_window: int = 5, min_contrast: Optional[float] = None,
+          smooth: int = 10, whisker=None, pixel_size: Optional[float] = None,
+          calibration: Optional[float] = None, frames=None, reference=0,
+          background: Union[None, str, int] = None, shock: Optional[int] = None) -> Tracked:
+    """The paper's tracking (§2.2), as ``vibrissa track``: in each frame, across each line of
+    ``roi`` = (x0, y0, x1, y1) (x1, y1 excluded) from the ``base`` (x, y) toward ``direction``
+    (``"+x"``, ``"-x"``, ``"+y"``, ``"-y"``), the barycenter of the whisker's intensity within
+    ``half_window`` px of its extreme pixel (``polarity`` ``"bright"`` or ``"dark"``; lines whose
+    contrast is below ``min_contrast``, default 5 % of full scale, hold no whisker).
+
+    With ``whisker`` and a pixel size: U = (profile − reference)·pixel size, smoothed over
+    ``smooth`` px, a cubic clamped at the base fitted, C = U''(base) and M = K·C with K =
+    ``calibration`` (N·m², §3.1) or EI(base). ``reference`` is a frame or (start, stop) of the
+    unconstrained whisker; ``background`` ``"median"`` or a frame index without the whisker is
+    removed first; ``shock`` (a frame) adds the deflection wave front after it (§3.3.1).
+
+    The frames needed are read into memory first (frames × width × height samples).
+    """
+    v = video if isinstance(video, Video) else open_video(video)
+    n = len(v)
+    start, stop = _range(frames, n, "frames")
+    ref = _range(reference, n, "reference")
+    d = v._v.track((float(base[0]), float(base[1])), str(direction), tuple(int(r) for r in roi),
+                   polarity, int(half_window), None if min_contrast is None else float(min_contrast),
+                   int(smooth), None if whisker is None else _whisker(whisker),
+                   None if pixel_size is None else float(pixel_size),
+                   None if calibration is None else float(calibration), start, stop, ref,
+                   None if background is None else str(background),
+                   None if shock is None else int(shock))
+    return Tracked(fps=v.fps, **d)
 
 
 @dataclass(frozen=True)

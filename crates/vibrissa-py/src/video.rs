@@ -299,6 +299,158 @@ impl PyVideo {
         )?;
         Ok(d)
     }
+
+    /// Tracks the whisker as the paper does (§2.2, `vibrissa track`): column (or row) barycenters
+    /// from `base` toward `direction`, the reference profile, and with `whisker` U(s, t), the base
+    /// curvature C and the torque M = K·C. The frames needed are read into memory (holding the
+    /// GIL), then tracked without it.
+    #[pyo3(signature = (base, direction, roi, polarity, half_window, min_contrast, smooth, whisker, pixel_size, calibration, start, stop, reference, background, shock))]
+    #[allow(clippy::too_many_arguments)]
+    fn track<'py>(
+        &mut self,
+        py: Python<'py>,
+        base: (f64, f64),
+        direction: &str,
+        roi: (usize, usize, usize, usize),
+        polarity: &str,
+        half_window: usize,
+        min_contrast: Option<f64>,
+        smooth: usize,
+        whisker: Option<PyWhisker>,
+        pixel_size: Option<f64>,
+        calibration: Option<f64>,
+        start: usize,
+        stop: usize,
+        reference: (usize, usize),
+        background: Option<String>,
+        shock: Option<usize>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        use vibrissa::track::{
+            BackgroundChoice, BarycenterOptions, CurvatureModel, Direction, Geometry, InMemory,
+            TrackConfig, TrackRun,
+        };
+        let meta = self.src.metadata().clone();
+        let config = TrackConfig {
+            roi: Roi::new(roi.0, roi.1, roi.2, roi.3, meta.width, meta.height).map_err(lib_err)?,
+            geometry: Geometry {
+                base_x: base.0,
+                base_y: base.1,
+                direction: Direction::parse(direction).map_err(lib_err)?,
+            },
+            barycenter: BarycenterOptions {
+                polarity: match polarity {
+                    "bright" => Polarity::Bright,
+                    "dark" => Polarity::Dark,
+                    other => {
+                        return Err(invalid(
+                            "polarity",
+                            format!("'{other}'"),
+                            "'bright' or 'dark'",
+                        ));
+                    }
+                },
+                half_window,
+                min_contrast: min_contrast.unwrap_or(0.05 * meta.max_value() as f64),
+            },
+        };
+        let pixel = pixel_size.or(meta.pixel_size_m);
+        let model = match whisker {
+            None => None,
+            Some(w) => {
+                let px = pixel.ok_or_else(|| {
+                    invalid(
+                        "pixel_size",
+                        "None",
+                        "the pixel size (m) when a whisker is given (the header has none)",
+                    )
+                })?;
+                Some(CurvatureModel::new(&w.0, px, smooth, calibration).map_err(lib_err)?)
+            }
+        };
+        let background = match background.as_deref() {
+            None | Some("none") => BackgroundChoice::None,
+            Some("median") => BackgroundChoice::Median,
+            Some(other) => match other.parse::<usize>() {
+                Ok(i) => BackgroundChoice::Frame(i),
+                Err(_) => {
+                    return Err(invalid(
+                        "background",
+                        format!("'{other}'"),
+                        "None, 'median' or a frame index",
+                    ));
+                }
+            },
+        };
+        let run = TrackRun {
+            config,
+            frames: start..stop,
+            reference: reference.0..reference.1,
+            background,
+            model,
+            shock,
+            whisking: None,
+            fps: meta.fps,
+            pixel_size_m: pixel,
+            keep_profiles: Vec::new(),
+        };
+        run.check(meta.frames).map_err(lib_err)?;
+        // The frames any step reads: one block from the first to the last needed.
+        let mut lo = start.min(reference.0);
+        let mut hi = stop.max(reference.1);
+        if let BackgroundChoice::Frame(i) = background {
+            (lo, hi) = (lo.min(i), hi.max(i + 1));
+        }
+        let mut held = Vec::with_capacity(hi - lo);
+        for i in lo..hi {
+            self.read_into(i)?;
+            held.push(self.frame.clone());
+        }
+        let (width, height, frames) = (meta.width, meta.height, meta.frames);
+        let out = py
+            .detach(|| {
+                let mem = InMemory {
+                    frames: &held,
+                    first: lo,
+                    batch: 32,
+                };
+                run.run::<vibrissa::Error>(width, height, frames, &mut |r, sink| mem.read(r, sink))
+            })
+            .map_err(lib_err)?;
+        let (nf, nl, ng) = (stop - start, out.lines.len(), out.grid_px.len());
+        let d = py_dict(py)?;
+        let shaped = |v: Vec<f64>, shape: &[usize]| -> PyResult<Bound<'py, PyAny>> {
+            Ok(v.into_pyarray(py).reshape(shape)?.into_any())
+        };
+        d.set_item("positions_px", shaped(out.positions, &[nf, nl])?)?;
+        d.set_item("lines", (out.lines.start, out.lines.end))?;
+        d.set_item("frame", arr(py, (start..stop).map(|i| i as f64).collect()))?;
+        d.set_item(
+            "time_s",
+            arr(
+                py,
+                (start..stop)
+                    .map(|i| meta.time_s(i).unwrap_or(f64::NAN))
+                    .collect(),
+            ),
+        )?;
+        d.set_item("reference_px", arr(py, out.reference_px))?;
+        if let Some(m) = &model {
+            d.set_item("arc_m", arr(py, m.arc_m(&out.grid_px)))?;
+            d.set_item("s", arr(py, m.s(&out.grid_px)))?;
+            d.set_item("U_m", shaped(out.u_m, &[nf, ng])?)?;
+            d.set_item("curvature_per_m", arr(py, out.curvature_per_m))?;
+            d.set_item("torque_Nm", arr(py, out.torque_nm))?;
+            d.set_item("stiffness_Nm2", m.stiffness_nm2)?;
+        }
+        if shock.is_some() {
+            d.set_item("front_frame", arr(py, out.front_frame))?;
+            d.set_item("front_arc", arr(py, out.front_arc))?;
+        }
+        d.set_item("grid_px", arr(py, out.grid_px))?;
+        d.set_item("tracked_fraction", out.tracked_fraction)?;
+        d.set_item("pixel_size_m", pixel)?;
+        Ok(d)
+    }
 }
 
 impl PyVideo {

@@ -21,7 +21,7 @@ pub use background::{Background, Polarity};
 pub use barycenter::{Axis, BarycenterOptions, Direction, Roi, barycenters};
 pub use frame::{Frame, Pixels, Sample, Values};
 pub use profile::{ClampedCubic, Geometry, arc_profile, mean_profile, sliding_mean};
-pub use run::{BackgroundChoice, TrackOutput, TrackRun, WhiskingReference};
+pub use run::{BackgroundChoice, InMemory, TrackOutput, TrackRun, WhiskingReference};
 pub use tracked::{
     TrackedProfiles, WhiskingSettings, arc_grid_px, direction_of_vector, direction_vector, rows_in,
     whisking_displacements,

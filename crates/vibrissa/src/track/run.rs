@@ -91,12 +91,51 @@ pub struct TrackOutput {
     pub tracked_fraction: f64,
 }
 
+/// Takes a batch of consecutive frames: `sink(index of the first, frames)`.
+pub type Sink<'a, E> = dyn FnMut(usize, &[Frame]) -> std::result::Result<(), E> + 'a;
+
 /// Reads the frames of `range`: `sink(first_index, frames)` for consecutive batches.
-pub type Read<'a, E> = dyn FnMut(
-        Range<usize>,
-        &mut dyn FnMut(usize, &[Frame]) -> std::result::Result<(), E>,
-    ) -> std::result::Result<(), E>
-    + 'a;
+pub type Read<'a, E> = dyn FnMut(Range<usize>, &mut Sink<'_, E>) -> std::result::Result<(), E> + 'a;
+
+/// Frames held in memory: `frames[i − first]` is frame i of the recording.
+#[derive(Debug, Clone, Copy)]
+pub struct InMemory<'a> {
+    /// The frames.
+    pub frames: &'a [Frame],
+    /// Index in the recording of `frames[0]`.
+    pub first: usize,
+    /// Frames per batch handed to the sink (at least 1).
+    pub batch: usize,
+}
+
+impl InMemory<'_> {
+    /// Hands frames `range` to `sink` in batches: the `read` of [`TrackRun::run`].
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `frames` for a range outside the frames held; `sink`'s.
+    pub fn read<E: From<Error>>(
+        &self,
+        range: Range<usize>,
+        sink: &mut Sink<'_, E>,
+    ) -> std::result::Result<(), E> {
+        let held = self.first..self.first + self.frames.len();
+        if range.start < held.start || range.end > held.end {
+            return Err(Error::invalid(
+                "frames",
+                format!("{}..{}", range.start, range.end),
+                format!("within the frames held, {}..{}", held.start, held.end),
+            )
+            .into());
+        }
+        let mut i = range.start;
+        while i < range.end {
+            let j = (i + self.batch.max(1)).min(range.end);
+            sink(i, &self.frames[i - self.first..j - self.first])?;
+            i = j;
+        }
+        Ok(())
+    }
+}
 
 fn positions_of<E: From<Error>>(
     tracker: &Tracker,
@@ -348,19 +387,12 @@ mod tests {
         }
     }
 
-    fn read_from(
-        frames: &[Frame],
-    ) -> impl FnMut(Range<usize>, &mut dyn FnMut(usize, &[Frame]) -> Result<()>) -> Result<()> + '_
-    {
-        move |r, sink| {
-            // Batches of two, as a reader that buffers would hand them over.
-            let mut i = r.start;
-            while i < r.end {
-                let j = (i + 2).min(r.end);
-                sink(i, &frames[i..j])?;
-                i = j;
-            }
-            Ok(())
+    fn held(frames: &[Frame]) -> InMemory<'_> {
+        // Batches of two, as a reader that buffers would hand them over.
+        InMemory {
+            frames,
+            first: 0,
+            batch: 2,
         }
     }
 
@@ -373,7 +405,7 @@ mod tests {
         // (A median background of these frames would remove the whisker near the base, where it
         // does not move: the frames are taken as they are.)
         let out = request(Some(model))
-            .run::<Error>(W, H, 3, &mut read_from(&frames))
+            .run::<Error>(W, H, 3, &mut |r, sink| held(&frames).read(r, sink))
             .unwrap();
         assert_eq!(out.curvature_per_m.len(), 3);
         assert!(
@@ -417,7 +449,7 @@ mod tests {
             let err = r
                 .run::<Error>(W, H, 3, &mut |range, sink| {
                     reads += 1;
-                    read_from(&frames)(range, sink)
+                    held(&frames).read(range, sink)
                 })
                 .unwrap_err();
             assert!(
