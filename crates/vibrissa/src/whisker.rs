@@ -212,6 +212,11 @@ impl Whisker {
         self.young * PI * self.b.powi(4) / 4.0
     }
 
+    /// Bending stiffness of the cone at s, E·I(s) = E·I(1)·s⁴ (N·m²): the radius is b·s (Eq. 1).
+    pub fn bending_stiffness(&self, s: f64) -> f64 {
+        self.bending_stiffness_base() * s.powi(4)
+    }
+
     /// Factor turning ∂²U/∂s² at the base (U in m) into the base torque: EI(1)/L² (N) (Eq. 2).
     pub fn torque_per_d2u(&self) -> f64 {
         self.bending_stiffness_base() / self.length().powi(2)

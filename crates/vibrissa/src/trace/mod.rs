@@ -4,6 +4,10 @@
 //! guess of the next, then points at a fixed arc spacing, the traced length, the base angle and the
 //! curvature ([`measure`]). A whisker that cannot be found is NaN in that frame, never guessed.
 //!
+//! Centre lines that another tracker drew are measured the same way ([`measure_polyline`]); the
+//! unlabelled segments of a frame (Janelia whisk's) are told apart by their base or label
+//! ([`identity`]); the base torque of a curvature change is [`torque`].
+//!
 //! Conventions: pixel centres at integer coordinates, x right and y down; angles counter-clockwise
 //! from +x as the image is displayed; curvature κ = dθ/ds, positive for a whisker bending
 //! counter-clockwise on the screen.
@@ -31,11 +35,15 @@
 //! ```
 
 pub mod follow;
+pub mod identity;
 pub mod measure;
 pub mod ridge;
+pub mod torque;
 
 pub use follow::Curve;
-pub use measure::CurvatureAt;
+pub use identity::{Assignment, Candidate, Identity, assign};
+pub use measure::{CurvatureAt, Interpolation, MeasureOptions, measure_polyline};
+pub use torque::CurvatureTorque;
 
 use crate::error::{Error, Result};
 use crate::track::{Frame, Polarity, Roi};
@@ -137,9 +145,9 @@ impl TraceOptions {
                 Err(Error::invalid(name, v, format!("in (0, {hi}]")))
             }
         };
+        self.measure().check()?;
         pos("sigma", self.sigma_px, 20.0)?;
         pos("step", self.step_px, 10.0)?;
-        pos("spacing", self.spacing_px, 1000.0)?;
         pos("max offset", self.max_offset_px, 10.0)?;
         pos("base reach", self.base_reach_px, 50.0)?;
         pos("recover reach", self.recover_reach_px, 10.0)?;
@@ -148,7 +156,6 @@ impl TraceOptions {
         pos("max gap", self.max_gap_px, 1000.0)?;
         pos("max curvature", self.max_curvature_per_px, 10.0)?;
         pos("max length", self.max_length_px, 1e6)?;
-        pos("angle span", self.angle_span_px, 1e4)?;
         if !(self.min_strength.is_finite() && (0.0..1.0).contains(&self.min_strength)) {
             return Err(Error::invalid(
                 "min strength",
@@ -170,25 +177,18 @@ impl TraceOptions {
                 "≥ 1",
             ));
         }
-        match self.curvature_at {
-            CurvatureAt::Point { arc_px, window_px } => {
-                if !(arc_px.is_finite() && arc_px >= 0.0) {
-                    return Err(Error::invalid("at", arc_px, "an arc length ≥ 0 px"));
-                }
-                pos("curvature window", window_px, 1e4)?;
-            }
-            CurvatureAt::Interval { from_px, to_px } => {
-                if !(from_px.is_finite() && to_px.is_finite() && from_px >= 0.0 && to_px > from_px)
-                {
-                    return Err(Error::invalid(
-                        "at",
-                        format!("{from_px}:{to_px}"),
-                        "S0:S1 with 0 ≤ S0 < S1 (px)",
-                    ));
-                }
-            }
-        }
         Ok(())
+    }
+
+    /// What is measured on the traced curves: the spacing, angle span and curvature arc of these
+    /// options, between the followed points in straight pieces.
+    pub fn measure(&self) -> MeasureOptions {
+        MeasureOptions {
+            spacing_px: self.spacing_px,
+            angle_span_px: self.angle_span_px,
+            curvature_at: self.curvature_at,
+            interpolation: Interpolation::Linear,
+        }
     }
 }
 
@@ -421,22 +421,9 @@ fn measure_curve(curve: Option<&Curve>, opt: &TraceOptions) -> Traced {
     let Some(c) = curve else {
         return Traced::lost();
     };
-    let (x, y) = measure::resample(&c.x, &c.y, opt.spacing_px);
-    let length_px = measure::arc_lengths(&c.x, &c.y)
-        .last()
-        .copied()
-        .unwrap_or(0.0);
-    let angle_deg = measure::base_angle_deg(&x, &y, opt.spacing_px, opt.angle_span_px);
-    let curvature_per_px = measure::curvature(&x, &y, opt.spacing_px, opt.curvature_at);
-    Traced {
-        x,
-        y,
-        length_px,
-        angle_deg,
-        curvature_per_px,
-        bridged_px: c.bridged as f64 * opt.step_px,
-        lost: false,
-    }
+    let mut t = measure::measure_points(&c.x, &c.y, &opt.measure());
+    t.bridged_px = c.bridged as f64 * opt.step_px;
+    t
 }
 
 #[cfg(test)]

@@ -1,0 +1,103 @@
+//! The base torque of a traced whisker from the change of its curvature: M = EI(s)·(κ − κ_ref),
+//! the moment of the Euler–Bernoulli cone (Eq. 2 at the arc where κ is measured: EI(s) = Eπ(bs)⁴/4,
+//! s = 1 − a/L), or M = K·(κ − κ_ref) with a calibrated K (§3.1). κ is measured in 1/px and turned
+//! into 1/m by the pixel size. Sign: κ > 0 bends counter-clockwise as displayed (docs/video.md).
+
+use super::CurvatureAt;
+use crate::error::{Error, Result};
+use crate::whisker::Whisker;
+
+/// The factor turning a curvature change (1/px) into a base torque (N·m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurvatureTorque {
+    /// EI at the arc of the curvature, or the calibrated K (N·m²).
+    pub stiffness_nm2: f64,
+    /// The pixel size in the object plane (m).
+    pub pixel_m: f64,
+}
+
+fn check_pixel(pixel_m: f64) -> Result<()> {
+    if pixel_m.is_finite() && pixel_m > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid("pixel size", pixel_m, "> 0 m"))
+    }
+}
+
+impl CurvatureTorque {
+    /// EI(s) of `whisker` at the arc where `at` measures the curvature (its point, or the middle
+    /// of its interval), pixels of `pixel_m` metres.
+    ///
+    /// # Errors
+    /// A pixel size that is not > 0, or an arc at or beyond the whisker's tip (named `at`).
+    pub fn new(whisker: &Whisker, at: CurvatureAt, pixel_m: f64) -> Result<Self> {
+        check_pixel(pixel_m)?;
+        let arc_px = at.arc_px();
+        let s = 1.0 - arc_px * pixel_m / whisker.length();
+        if !(s.is_finite() && s > whisker.s_tip()) {
+            return Err(Error::invalid(
+                "at",
+                format!("{arc_px} px"),
+                format!(
+                    "an arc before the whisker's tip ({} px)",
+                    whisker.real_length() / pixel_m
+                ),
+            ));
+        }
+        Ok(CurvatureTorque {
+            stiffness_nm2: whisker.bending_stiffness(s),
+            pixel_m,
+        })
+    }
+
+    /// A calibrated K of M = K·C (N·m², §3.1), pixels of `pixel_m` metres.
+    ///
+    /// # Errors
+    /// A K or a pixel size that is not finite and > 0.
+    pub fn calibrated(k_nm2: f64, pixel_m: f64) -> Result<Self> {
+        check_pixel(pixel_m)?;
+        if !(k_nm2.is_finite() && k_nm2 > 0.0) {
+            return Err(Error::invalid("calibration", k_nm2, "> 0 N·m²"));
+        }
+        Ok(CurvatureTorque {
+            stiffness_nm2: k_nm2,
+            pixel_m,
+        })
+    }
+
+    /// The base torque (N·m) of curvature `kappa_per_px` against the reference `reference_per_px`.
+    pub fn torque_nm(&self, kappa_per_px: f64, reference_per_px: f64) -> f64 {
+        self.stiffness_nm2 * (kappa_per_px - reference_per_px) / self.pixel_m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_stiffness_is_the_cone_s_at_the_arc() {
+        // rat C1: L = b/α; at a = L/2 (s = 1/2) EI = EI(1)/16.
+        let w = Whisker::rat_c1();
+        let pixel = 1e-5;
+        let arc_px = 0.5 * w.length() / pixel;
+        let at = CurvatureAt::Interval {
+            from_px: arc_px - 10.0,
+            to_px: arc_px + 10.0,
+        };
+        let t = CurvatureTorque::new(&w, at, pixel).unwrap();
+        let ei = w.youngs_modulus() * std::f64::consts::PI * (0.5 * w.base_radius()).powi(4) / 4.0;
+        assert!((t.stiffness_nm2 - ei).abs() < 1e-12 * ei);
+        // Δκ of 1e-3 /px = 100 /m.
+        let m = t.torque_nm(2e-3, 1e-3);
+        assert!((m - ei * 100.0).abs() < 1e-9 * m.abs());
+        // Beyond the tip, or a bad pixel size: refused.
+        let far = CurvatureAt::Point {
+            arc_px: w.length() / pixel,
+            window_px: 10.0,
+        };
+        assert!(CurvatureTorque::new(&w, far, pixel).is_err());
+        assert!(CurvatureTorque::new(&w, at, 0.0).is_err());
+        assert!(CurvatureTorque::calibrated(-1.0, pixel).is_err());
+    }
+}
