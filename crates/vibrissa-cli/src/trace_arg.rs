@@ -21,6 +21,11 @@ pub struct TraceArgs {
     /// its steps must match --rate. Without it the first sample is at t = 0.
     #[arg(long, value_name = "NAME", default_value = "time_s")]
     pub time_column: String,
+    /// Bridge runs of at most N missing samples (NaN: frames where a tracker lost the whisker) by
+    /// the straight line between their neighbours; longer runs, or runs at either end, are refused.
+    /// Default 0: every sample must be a number.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub fill_gaps: usize,
 }
 
 /// A uniformly sampled signal: sample i at t0 + i/fs.
@@ -33,6 +38,8 @@ pub struct Trace {
     pub t0: f64,
     /// The column's unit, from its name (`torque_Nm` → `Nm`), or empty.
     pub unit: String,
+    /// Missing samples bridged (`--fill-gaps`).
+    pub filled: usize,
 }
 
 impl Trace {
@@ -63,9 +70,32 @@ impl TraceArgs {
             )
             .into());
         }
-        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-            return Err(Error::invalid(where_(&self.column, i), x[i], "a finite number").into());
-        }
+        let (x, filled) = vibrissa::signal::gaps::fill_gaps(&x, self.fill_gaps).map_err(|_| {
+            // The run refused: the first one at an end or longer than --fill-gaps.
+            let (mut i, mut run) = (0, 0);
+            let mut k = 0;
+            while k < x.len() {
+                let n = x[k..].iter().take_while(|v| !v.is_finite()).count();
+                if n > 0 && (k == 0 || k + n == x.len() || n > self.fill_gaps) {
+                    (i, run) = (k, n);
+                    break;
+                }
+                k += n.max(1);
+            }
+            Error::invalid(
+                where_(&self.column, i),
+                x[i],
+                format!(
+                    "a finite number (a run of {run} missing sample(s){}; --fill-gaps N bridges \
+                     runs of at most N between two numbers)",
+                    if self.fill_gaps > 0 {
+                        format!(", --fill-gaps {}", self.fill_gaps)
+                    } else {
+                        String::new()
+                    }
+                ),
+            )
+        })?;
         let t0 = match table.column(&self.time_column) {
             None => 0.0,
             Some(t) => {
@@ -101,6 +131,12 @@ impl TraceArgs {
             .rsplit_once('_')
             .map(|(_, u)| u.to_string())
             .unwrap_or_default();
-        Ok(Trace { x, fs, t0, unit })
+        Ok(Trace {
+            x,
+            fs,
+            t0,
+            unit,
+            filled,
+        })
     }
 }

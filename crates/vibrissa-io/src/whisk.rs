@@ -417,15 +417,15 @@ mod tests {
     fn written_segments_read_back_and_damage_is_named() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("a.whiskers");
-        let s0 = segment_bytes(0, 3, &[(1.0, 2.0), (2.0, 2.5)]);
-        // (Its id is not 1: a file cut 4 bytes into the second segment's header would then end in
-        // what reads as a valid final count of 1, which the format cannot tell apart.)
+        // Ids other than 0 and 1: a file cut 4 bytes into segment k's header, k = its id, ends in
+        // what reads as a valid final count, which the format cannot tell apart (module doc).
+        let s0 = segment_bytes(3, 3, &[(1.0, 2.0), (2.0, 2.5)]);
         let s1 = segment_bytes(7, 3, &[(7.5, 1.0)]);
         let good = whiskers_file(&[s0.clone(), s1.clone()], 2);
         std::fs::write(&p, &good).unwrap();
         let segs = read_whiskers(&p).unwrap();
         assert_eq!(segs.len(), 2);
-        assert_eq!((segs[0].id, segs[0].frame), (0, 3));
+        assert_eq!((segs[0].id, segs[0].frame), (3, 3));
         assert_eq!(segs[0].y, vec![2.0, 2.5]);
         assert_eq!(segs[1].x, vec![7.5]);
         assert_eq!(segs[1].score, vec![100.0]);

@@ -100,6 +100,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         "sigma_w_Nm": num(rep.sigma_w),
         "sigma_filtered_Nm": num(rep.sigma_filtered),
         "threshold_factor": num(a.threshold),
+        "filled_samples": tr.filled,
         "comparison": if a.abs { "abs" } else { "signed" },
         "noise_measure": if a.peak_amplitude { "peak_amplitude" } else { "std" },
         "free_window_s": [num(free.start_s), num(free.end_s)],

@@ -1,18 +1,26 @@
 //! `vibrissa trace`: every whisker of a pad followed as a curve in every frame of a recording, from
 //! its base point (ridge tracing, `vibrissa::trace`): points at a fixed arc spacing, the traced
-//! length, the base angle and the curvature, and with a whisker the base torque EI(s)·Δκ.
+//! length, the base angle and the curvature, and with a whisker the base torque EI(s)·Δκ. Or the
+//! same measurement of the curves another tracker drew (`--from-whisk`, `--from-dlc`: [`trackers`]),
+//! written to the same NPZ and table.
+
+mod trackers;
 
 use crate::args::{VideoArg, parse_frame_range};
 use crate::args::{numbers, numbers_sep};
 use crate::cli_error::usage;
 use crate::output::{emit, num};
 use crate::whisker_arg::WhiskerArgs;
-use serde_json::json;
+use serde_json::{Value, json};
 use std::path::PathBuf;
-use vibrissa::trace::{CurvatureAt, Seed, TraceOptions, Traced, Tracer};
+use vibrissa::trace::{
+    CurvatureAt, CurvatureTorque, Interpolation, MeasureOptions, Seed, TraceOptions, Traced,
+    Tracer,
+};
 use vibrissa::track::{Polarity, Roi};
+use vibrissa_io::traced::{TracedCurves, traced_arrays};
 use vibrissa_io::video::FrameSource;
-use vibrissa_io::{NamedArray, Table, write_npz, write_table};
+use vibrissa_io::{Table, write_npz, write_table};
 
 /// Polarity of the whiskers.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -25,14 +33,38 @@ pub enum PolarityArg {
     Bright,
 }
 
+/// How the points between a given polyline's vertices are drawn.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum InterpolateArg {
+    /// Straight pieces (dense points: whisk's segments).
+    Linear,
+    /// The cubic spline through the points (sparse nodes: a DeepLabCut chain).
+    Spline,
+}
+
 /// Flags of `vibrissa trace`.
 #[derive(clap::Args)]
 pub struct Args {
-    #[command(flatten)]
-    video: VideoArg,
+    /// A Photron header or frames (.cih, .cihx, .mraw), a multi-page TIFF, a Norpix StreamPix .seq,
+    /// a folder of PNG/TIFF images, a pattern such as 'shots/frame*.png', or any video FFmpeg
+    /// decodes (.mp4, .avi, .mov, .mkv, .mj2, …; needs ffmpeg and ffprobe on PATH, or
+    /// VIBRISSA_FFMPEG / VIBRISSA_FFPROBE). Not with --from-whisk or --from-dlc.
+    #[arg(
+        value_name = "VIDEO",
+        required_unless_present_any = ["from_whisk", "from_dlc"],
+        conflicts_with_all = ["from_whisk", "from_dlc"]
+    )]
+    video: Option<PathBuf>,
+    /// Frame rate (Hz, or with a unit: 25kHz): of a video, the rate of formats that store none and
+    /// the true rate of one whose stored rate is a playback rate (a Photron header's rate is the
+    /// camera's: a different --fps is refused); of whisk and DeepLabCut files, which store none, the
+    /// camera's rate, needed for time_s.
+    #[arg(long, value_parser = crate::units::frequency)]
+    fps: Option<f64>,
     /// Base (follicle end) of a whisker, X,Y in pixels (pixel centres at integers): a point on the
-    /// whisker near the face. Repeat for each whisker.
-    #[arg(long, value_name = "X,Y", required = true)]
+    /// whisker near the face. Repeat for each whisker. With --from-whisk: the segment whose end is
+    /// nearest this point (within --max-distance) is the whisker, traced from that end.
+    #[arg(long, value_name = "X,Y")]
     base: Vec<String>,
     /// Rough direction from the base toward the tip (degrees, counter-clockwise from +x as the
     /// image is displayed): once for all whiskers or once per --base. Default: found from the image.
@@ -59,24 +91,54 @@ pub struct Args {
     /// Region searched, X0,Y0,X1,Y1 (pixels, X1 and Y1 excluded). Default: the whole frame.
     #[arg(long, value_name = "X0,Y0,X1,Y1")]
     roi: Option<String>,
-    /// Frames to trace, A..B (B excluded). Default: all.
+    /// Frames to trace, A..B (B excluded): indices of a video; with --from-whisk or --from-dlc,
+    /// the files' frame numbers. Default: all.
     #[arg(long, value_name = "A..B")]
     frames: Option<String>,
     /// Size of a pixel in the object plane (m, or 60um): adds curvature_per_m. Default: the
-    /// header's calibration, if any.
+    /// header's calibration, if any (whisk and DeepLabCut files have none).
     #[arg(long, value_parser = crate::units::length)]
     pixel_size: Option<f64>,
     /// Whisker (preset or TOML): adds torque_Nm = EI(s)·(κ − κ_ref) at the arc of --at.
     #[arg(long, value_name = "PRESET|FILE")]
     whisker: Option<String>,
-    /// Reference (unloaded) frames of the torque: FRAME or A..B (mean curvature). Default: 0.
-    #[arg(
-        long,
-        value_name = "FRAME|A..B",
-        default_value = "0",
-        requires = "whisker"
-    )]
-    reference: String,
+    /// Reference (unloaded) frames of the torque: FRAME or A..B (mean curvature). Default: the first
+    /// frame (0 of a video; the first frame number of a whisk or DeepLabCut file).
+    #[arg(long, value_name = "FRAME|A..B", requires = "whisker")]
+    reference: Option<String>,
+    /// Instead of a video: the segments that Janelia whisk traced (a bwhiskbin1 .whiskers file),
+    /// each whisker named by --base or --label.
+    #[arg(long, value_name = "FILE.whiskers", conflicts_with_all = ["from_dlc", "direction", "polarity", "sigma", "min_contrast", "roi"])]
+    from_whisk: Option<PathBuf>,
+    /// whisk's measurements of the segments (measv3 .measurements file), for --label.
+    #[arg(long, value_name = "FILE.measurements", requires = "from_whisk")]
+    measurements: Option<PathBuf>,
+    /// With --from-whisk and --measurements: the whisker whisk's classify labelled N (≥ 0; the
+    /// measurements' state), instead of a --base. Repeat for each whisker.
+    #[arg(long, value_name = "N", requires = "measurements", conflicts_with = "base")]
+    label: Vec<i64>,
+    /// With --from-whisk and --base: the largest distance from a base to the nearest end of its
+    /// segment (pixels); farther, the whisker is missing (NaN) in that frame.
+    #[arg(long, value_name = "PX", default_value_t = 10.0, value_parser = crate::units::number)]
+    max_distance: f64,
+    /// Instead of a video: a DeepLabCut table (CSV, single- or multi-animal), each whisker a chain
+    /// of body parts given by --nodes.
+    #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["direction", "polarity", "sigma", "min_contrast", "roi", "base"])]
+    from_dlc: Option<PathBuf>,
+    /// With --from-dlc: one whisker's body parts, base first, as NAME,NAME,… or a common prefix
+    /// such as w1_ (its numbered nodes w1_0, w1_1, … in numeric order). Repeat for each whisker.
+    #[arg(long, value_name = "NAMES|PREFIX", requires = "from_dlc")]
+    nodes: Vec<String>,
+    /// With --from-dlc, a multi-animal table: the animal whose nodes to read.
+    #[arg(long, value_name = "NAME", requires = "from_dlc")]
+    individual: Option<String>,
+    /// With --from-dlc: nodes of a lower likelihood are dropped (DeepLabCut's pcutoff).
+    #[arg(long, value_name = "P", default_value_t = 0.6, value_parser = crate::units::number)]
+    min_likelihood: f64,
+    /// With --from-whisk or --from-dlc: the curve between the given points. Default: linear for
+    /// whisk (points about a pixel apart), spline for DeepLabCut (nodes far apart).
+    #[arg(long, value_enum)]
+    interpolate: Option<InterpolateArg>,
     /// Output .npz file.
     #[arg(short, long)]
     out: PathBuf,
@@ -124,6 +186,89 @@ fn curvature_at(text: &str, window: f64) -> anyhow::Result<CurvatureAt> {
     }
 }
 
+/// The bases of `--base`, in order.
+fn bases(a: &Args) -> anyhow::Result<Vec<[f64; 2]>> {
+    a.base.iter().map(|b| numbers::<2>("base", b)).collect()
+}
+
+/// What is measured on every curve: `--spacing`, `--at`, `--window` (and the interpolation).
+fn measure_options(a: &Args, interpolation: Interpolation) -> anyhow::Result<MeasureOptions> {
+    if !(a.spacing.is_finite() && a.spacing > 0.0) {
+        return Err(usage(format!(
+            "invalid --spacing {}: must be > 0 px",
+            a.spacing
+        )));
+    }
+    let m = MeasureOptions {
+        spacing_px: a.spacing,
+        curvature_at: curvature_at(&a.at, a.window)?,
+        interpolation,
+        ..MeasureOptions::default()
+    };
+    m.check()?;
+    Ok(m)
+}
+
+/// The whisker's torque factor EI(s)/pixel, with `--whisker` (which needs a pixel size).
+fn torque_factor(
+    a: &Args,
+    at: CurvatureAt,
+    pixel: Option<f64>,
+    none: &str,
+) -> anyhow::Result<Option<CurvatureTorque>> {
+    let Some(w) = &a.whisker else {
+        return Ok(None);
+    };
+    let whisker = WhiskerArgs {
+        whisker: w.clone(),
+        tip: None,
+        zeta: None,
+    }
+    .load()?;
+    let px = pixel.ok_or_else(|| usage(format!("--whisker needs --pixel-size ({none})")))?;
+    Ok(Some(CurvatureTorque::new(&whisker, at.arc_px(), px)?))
+}
+
+/// The mean finite curvature of each of `nw` whiskers over `rows` (NaN for a whisker with none).
+fn mean_curvature<'a>(rows: impl Iterator<Item = &'a [Traced]>, nw: usize) -> Vec<f64> {
+    let mut sums = vec![(0.0, 0usize); nw];
+    for row in rows {
+        for (s, t) in sums.iter_mut().zip(row) {
+            if t.curvature_per_px.is_finite() {
+                s.0 += t.curvature_per_px;
+                s.1 += 1;
+            }
+        }
+    }
+    sums.iter()
+        .map(|&(s, n)| if n > 0 { s / n as f64 } else { f64::NAN })
+        .collect()
+}
+
+/// The curves of every frame and what goes with them, from a video or another tracker's file.
+struct Measured {
+    /// Per frame, one curve per whisker.
+    rows: Vec<Vec<Traced>>,
+    /// The frame number of each row.
+    frame: Vec<f64>,
+    /// The time of each row (s; NaN without a rate).
+    time_s: Vec<f64>,
+    /// The base per whisker (NaN when none was given).
+    base_px: Vec<[f64; 2]>,
+    /// The pixel size, when known.
+    pixel: Option<f64>,
+    /// κ_ref per whisker, with a torque.
+    kappa_ref: Vec<f64>,
+    /// The torque's factor, with a whisker.
+    torque: Option<CurvatureTorque>,
+    /// Where the curvature is taken.
+    at: CurvatureAt,
+    /// Summary entries of the source.
+    summary: serde_json::Map<String, Value>,
+    /// The first line of the text summary.
+    headline: String,
+}
+
 /// Traces frames `range` of `src` in batches; `each(index, traces)`.
 fn trace_range(
     src: &mut dyn FrameSource,
@@ -139,8 +284,13 @@ fn trace_range(
     })
 }
 
-pub fn run(a: &Args) -> anyhow::Result<()> {
-    let mut src = a.video.open()?;
+/// The whiskers of a video, traced from their bases.
+fn from_video(a: &Args, video: &std::path::Path) -> anyhow::Result<Measured> {
+    let mut src = VideoArg {
+        video: video.to_path_buf(),
+        fps: a.fps,
+    }
+    .open()?;
     let meta = src.metadata().clone();
     let n_frames = meta.frames;
     let range = match &a.frames {
@@ -148,6 +298,11 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         None if n_frames > 0 => 0..n_frames,
         None => return Err(usage("the recording has no frames")),
     };
+    if a.base.is_empty() {
+        return Err(usage(
+            "give the base of each whisker: --base X,Y (repeat per whisker)",
+        ));
+    }
     let dirs: Vec<f64> = a
         .direction
         .iter()
@@ -160,25 +315,16 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             dirs.len()
         )));
     }
-    let seeds: Vec<Seed> = a
-        .base
+    let seeds: Vec<Seed> = bases(a)?
         .iter()
         .enumerate()
-        .map(|(k, b)| {
-            let [x, y] = numbers::<2>("base", b)?;
-            Ok(Seed {
-                base_x: x,
-                base_y: y,
-                direction_deg: dirs.get(k).or(dirs.first()).copied(),
-            })
+        .map(|(k, &[x, y])| Seed {
+            base_x: x,
+            base_y: y,
+            direction_deg: dirs.get(k).or(dirs.first()).copied(),
         })
-        .collect::<anyhow::Result<_>>()?;
-    if !(a.spacing.is_finite() && a.spacing > 0.0) {
-        return Err(usage(format!(
-            "invalid --spacing {}: must be > 0 px",
-            a.spacing
-        )));
-    }
+        .collect();
+    let m = measure_options(a, Interpolation::Linear)?;
     let options = TraceOptions {
         sigma_px: a.sigma,
         polarity: match a.polarity {
@@ -187,8 +333,8 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             PolarityArg::Bright => Some(Polarity::Bright),
         },
         min_contrast: a.min_contrast.unwrap_or(0.04 * meta.max_value() as f64),
-        spacing_px: a.spacing,
-        curvature_at: curvature_at(&a.at, a.window)?,
+        spacing_px: m.spacing_px,
+        curvature_at: m.curvature_at,
         roi: a
             .roi
             .as_deref()
@@ -198,33 +344,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     };
     let mut tracer = Tracer::new(&seeds, options, meta.width, meta.height)?;
     let pixel = a.pixel_size.or(meta.pixel_size_m);
-    // The arc of the curvature, for EI(s).
-    let arc_used_px = match options.curvature_at {
-        CurvatureAt::Point { arc_px, .. } => arc_px,
-        CurvatureAt::Interval { from_px, to_px } => 0.5 * (from_px + to_px),
-    };
-    let stiffness = match &a.whisker {
-        Some(w) => {
-            let whisker = WhiskerArgs {
-                whisker: w.clone(),
-                tip: None,
-                zeta: None,
-            }
-            .load()?;
-            let px =
-                pixel.ok_or_else(|| usage("--whisker needs --pixel-size (the header has none)"))?;
-            // EI(s) = E·π·(b·s)⁴/4 of the cone (Eq. 2), s = 1 − a/L.
-            let s = 1.0 - arc_used_px * px / whisker.length();
-            if s <= whisker.s_tip() {
-                return Err(usage(format!(
-                    "invalid --at: arc {arc_used_px} px is beyond the whisker's tip ({} px)",
-                    whisker.real_length() / px
-                )));
-            }
-            Some(whisker.bending_stiffness_base() * s.powi(4))
-        }
-        None => None,
-    };
+    let torque = torque_factor(a, options.curvature_at, pixel, "the header has none")?;
 
     let nw = seeds.len();
     let mut rows: Vec<Vec<Traced>> = Vec::with_capacity(range.len());
@@ -234,31 +354,67 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     let polarity = tracer.polarity();
 
     // Reference curvature per whisker: a fresh tracer over the reference frames.
-    let kappa_ref: Vec<f64> = if stiffness.is_some() {
-        let rr = parse_frame_range(&a.reference, n_frames).map_err(|_| {
+    let kappa_ref: Vec<f64> = if torque.is_some() {
+        let text = a.reference.as_deref().unwrap_or("0");
+        let rr = parse_frame_range(text, n_frames).map_err(|_| {
             usage(format!(
-                "invalid --reference '{}': FRAME or A..B within 0..{n_frames}",
-                a.reference
+                "invalid --reference '{text}': FRAME or A..B within 0..{n_frames}"
             ))
         })?;
         let mut t = Tracer::new(&seeds, options, meta.width, meta.height)?;
-        let mut sums = vec![(0.0, 0usize); nw];
-        trace_range(src.as_mut(), &mut t, rr, |_, row| {
-            for (s, tr) in sums.iter_mut().zip(&row) {
-                if tr.curvature_per_px.is_finite() {
-                    s.0 += tr.curvature_per_px;
-                    s.1 += 1;
-                }
-            }
-        })?;
-        sums.iter()
-            .map(|&(s, n)| if n > 0 { s / n as f64 } else { f64::NAN })
-            .collect()
+        let mut reference = Vec::new();
+        trace_range(src.as_mut(), &mut t, rr, |_, row| reference.push(row))?;
+        mean_curvature(reference.iter().map(Vec::as_slice), nw)
     } else {
         Vec::new()
     };
+    let pol = match polarity {
+        Some(Polarity::Dark) => "dark",
+        Some(Polarity::Bright) => "bright",
+        None => "unknown",
+    };
+    let mut summary = serde_json::Map::new();
+    summary.insert("polarity".into(), json!(pol));
+    let headline = format!(
+        "traced {nw} whisker(s) in {} frames ({pol} on {}) -> {}\n",
+        rows.len(),
+        if pol == "dark" { "bright" } else { "dark" },
+        a.out.display()
+    );
+    Ok(Measured {
+        rows,
+        frame: range.clone().map(|i| i as f64).collect(),
+        time_s: range.map(|i| meta.time_s(i).unwrap_or(f64::NAN)).collect(),
+        base_px: seeds.iter().map(|s| [s.base_x, s.base_y]).collect(),
+        pixel,
+        kappa_ref,
+        torque,
+        at: options.curvature_at,
+        summary,
+        headline,
+    })
+}
 
-    let nf = rows.len();
+pub fn run(a: &Args) -> anyhow::Result<()> {
+    let m = if let Some(path) = &a.from_whisk {
+        trackers::from_whisk(a, path)?
+    } else if let Some(path) = &a.from_dlc {
+        trackers::from_dlc(a, path)?
+    } else {
+        let video = a
+            .video
+            .as_deref()
+            .ok_or_else(|| usage("give a VIDEO, or --from-whisk FILE, or --from-dlc FILE"))?;
+        from_video(a, video)?
+    };
+    write(a, m)
+}
+
+/// The NPZ, the table and the summary of measured curves (the same for every source).
+fn write(a: &Args, m: Measured) -> anyhow::Result<()> {
+    let nw = m.base_px.len();
+    let nf = m.rows.len();
+    let rows = &m.rows;
     let points = rows.iter().flatten().map(|t| t.x.len()).max().unwrap_or(0);
     let mut x_px = vec![f64::NAN; nw * nf * points];
     let mut y_px = vec![f64::NAN; nw * nf * points];
@@ -283,57 +439,36 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     let curv = per(&|t| t.curvature_per_px);
     let lost = per(&|t| if t.lost { 1.0 } else { 0.0 });
     let bridged = per(&|t| t.bridged_px);
-    let frame: Vec<f64> = range.clone().map(|i| i as f64).collect();
-    let time_s: Vec<f64> = range
-        .clone()
-        .map(|i| meta.time_s(i).unwrap_or(f64::NAN))
-        .collect();
-    let arr = |name: &str, shape: Vec<usize>, data: Vec<f64>| NamedArray {
-        name: name.into(),
-        shape,
-        data,
+    let curv_m: Option<Vec<f64>> = m.pixel.map(|p| curv.iter().map(|c| c / p).collect());
+    let torque: Option<Vec<f64>> = m.torque.map(|t| {
+        (0..nw * nf)
+            .map(|i| t.torque_nm(curv[i], m.kappa_ref[i / nf.max(1)]))
+            .collect()
+    });
+    let curves = TracedCurves {
+        whiskers: nw,
+        frame: m.frame.clone(),
+        time_s: m.time_s.clone(),
+        points,
+        arc_px: (0..points).map(|i| i as f64 * a.spacing).collect(),
+        x_px,
+        y_px,
+        base_px: m.base_px.clone(),
+        length_px: length.clone(),
+        angle_deg: angle.clone(),
+        curvature_per_px: curv.clone(),
+        lost: lost.clone(),
+        bridged_px: bridged,
+        curvature_per_m: curv_m.clone(),
+        torque_nm: torque.clone(),
+        pixel_size_m: m.pixel,
+        curvature_arc_px: Some(m.at.arc_px()),
     };
-    let mut arrays = vec![
-        arr("x_px", vec![nw, nf, points], x_px),
-        arr("y_px", vec![nw, nf, points], y_px),
-        arr(
-            "arc_px",
-            vec![points],
-            (0..points).map(|i| i as f64 * a.spacing).collect(),
-        ),
-        arr(
-            "base_px",
-            vec![nw, 2],
-            seeds.iter().flat_map(|s| [s.base_x, s.base_y]).collect(),
-        ),
-        arr("length_px", vec![nw, nf], length.clone()),
-        arr("angle_deg", vec![nw, nf], angle.clone()),
-        arr("curvature_per_px", vec![nw, nf], curv.clone()),
-        arr("lost", vec![nw, nf], lost.clone()),
-        arr("bridged_px", vec![nw, nf], bridged),
-        arr("frame", vec![nf], frame.clone()),
-        arr("time_s", vec![nf], time_s.clone()),
-    ];
-    let curv_m: Option<Vec<f64>> = pixel.map(|p| curv.iter().map(|c| c / p).collect());
-    if let Some(c) = &curv_m {
-        arrays.push(arr("curvature_per_m", vec![nw, nf], c.clone()));
-    }
-    let torque: Option<Vec<f64>> = match (stiffness, pixel) {
-        (Some(ei), Some(p)) => Some(
-            (0..nw * nf)
-                .map(|i| ei * (curv[i] - kappa_ref[i / nf.max(1)]) / p)
-                .collect(),
-        ),
-        _ => None,
-    };
-    if let Some(t) = &torque {
-        arrays.push(arr("torque_Nm", vec![nw, nf], t.clone()));
-    }
-    write_npz(&a.out, &arrays)?;
+    write_npz(&a.out, &traced_arrays(&curves))?;
     if let Some(path) = &a.csv {
         let mut table = Table::new()
-            .with("frame", frame.clone())
-            .with("time_s", time_s.clone());
+            .with("frame", m.frame.clone())
+            .with("time_s", m.time_s.clone());
         for k in 0..nw {
             let col = |v: &[f64]| v[k * nf..(k + 1) * nf].to_vec();
             table = table
@@ -370,30 +505,23 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
         })
         .collect();
-    let pol = match polarity {
-        Some(Polarity::Dark) => "dark",
-        Some(Polarity::Bright) => "bright",
-        None => "unknown",
-    };
-    let v = json!({
-        "out": a.out.display().to_string(),
-        "frames": nf,
-        "whiskers": nw,
-        "polarity": pol,
-        "points": points,
-        "lost_frames": lost_frames,
-        "median_length_px": median_length.iter().map(|&l| num(l)).collect::<Vec<_>>(),
-    });
-    let mut text = format!(
-        "traced {nw} whisker(s) in {nf} frames ({pol} on {}) -> {}\n",
-        if pol == "dark" { "bright" } else { "dark" },
-        a.out.display()
+    let mut v = serde_json::Map::new();
+    v.insert("out".into(), json!(a.out.display().to_string()));
+    v.insert("frames".into(), json!(nf));
+    v.insert("whiskers".into(), json!(nw));
+    v.extend(m.summary);
+    v.insert("points".into(), json!(points));
+    v.insert("lost_frames".into(), json!(lost_frames));
+    v.insert(
+        "median_length_px".into(),
+        Value::Array(median_length.iter().map(|&l| num(l)).collect()),
     );
+    let mut text = m.headline;
     for k in 0..nw {
         text += &format!(
             "whisker {k}: median length {:.1} px, lost in {} frame(s)\n",
             median_length[k], lost_frames[k]
         );
     }
-    emit(a.json, &v, &text)
+    emit(a.json, &Value::Object(v), &text)
 }

@@ -212,7 +212,8 @@ pub struct Traced {
 }
 
 impl Traced {
-    fn lost() -> Self {
+    /// A whisker not found in a frame: no points, NaN measures, `lost`.
+    pub fn lost() -> Self {
         Traced {
             x: Vec::new(),
             y: Vec::new(),

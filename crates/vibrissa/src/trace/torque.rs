@@ -3,7 +3,6 @@
 //! s = 1 − a/L), or M = K·(κ − κ_ref) with a calibrated K (§3.1). κ is measured in 1/px and turned
 //! into 1/m by the pixel size. Sign: κ > 0 bends counter-clockwise as displayed (docs/video.md).
 
-use super::CurvatureAt;
 use crate::error::{Error, Result};
 use crate::whisker::Whisker;
 
@@ -25,14 +24,13 @@ fn check_pixel(pixel_m: f64) -> Result<()> {
 }
 
 impl CurvatureTorque {
-    /// EI(s) of `whisker` at the arc where `at` measures the curvature (its point, or the middle
-    /// of its interval), pixels of `pixel_m` metres.
+    /// EI(s) of `whisker` at `arc_px` from the base (where the curvature is measured:
+    /// [`super::CurvatureAt::arc_px`]), pixels of `pixel_m` metres.
     ///
     /// # Errors
     /// A pixel size that is not > 0, or an arc at or beyond the whisker's tip (named `at`).
-    pub fn new(whisker: &Whisker, at: CurvatureAt, pixel_m: f64) -> Result<Self> {
+    pub fn new(whisker: &Whisker, arc_px: f64, pixel_m: f64) -> Result<Self> {
         check_pixel(pixel_m)?;
-        let arc_px = at.arc_px();
         let s = 1.0 - arc_px * pixel_m / whisker.length();
         if !(s.is_finite() && s > whisker.s_tip()) {
             return Err(Error::invalid(
@@ -74,6 +72,7 @@ impl CurvatureTorque {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::trace::CurvatureAt;
 
     #[test]
     fn the_stiffness_is_the_cone_s_at_the_arc() {
@@ -85,19 +84,15 @@ mod tests {
             from_px: arc_px - 10.0,
             to_px: arc_px + 10.0,
         };
-        let t = CurvatureTorque::new(&w, at, pixel).unwrap();
+        let t = CurvatureTorque::new(&w, at.arc_px(), pixel).unwrap();
         let ei = w.youngs_modulus() * std::f64::consts::PI * (0.5 * w.base_radius()).powi(4) / 4.0;
         assert!((t.stiffness_nm2 - ei).abs() < 1e-12 * ei);
         // Δκ of 1e-3 /px = 100 /m.
         let m = t.torque_nm(2e-3, 1e-3);
         assert!((m - ei * 100.0).abs() < 1e-9 * m.abs());
         // Beyond the tip, or a bad pixel size: refused.
-        let far = CurvatureAt::Point {
-            arc_px: w.length() / pixel,
-            window_px: 10.0,
-        };
-        assert!(CurvatureTorque::new(&w, far, pixel).is_err());
-        assert!(CurvatureTorque::new(&w, at, 0.0).is_err());
+        assert!(CurvatureTorque::new(&w, w.length() / pixel, pixel).is_err());
+        assert!(CurvatureTorque::new(&w, arc_px, 0.0).is_err());
         assert!(CurvatureTorque::calibrated(-1.0, pixel).is_err());
     }
 }
