@@ -370,7 +370,12 @@ impl DlcTable {
 
     /// The points of a chain in row `row`, base first: the nodes whose likelihood is at least
     /// `min_likelihood` and whose position is known, the others dropped.
-    pub fn polyline(&self, chain: &[usize], row: usize, min_likelihood: f64) -> (Vec<f64>, Vec<f64>) {
+    pub fn polyline(
+        &self,
+        chain: &[usize],
+        row: usize,
+        min_likelihood: f64,
+    ) -> (Vec<f64>, Vec<f64>) {
         chain
             .iter()
             .map(|&k| &self.nodes[k])

@@ -155,9 +155,8 @@ pub fn traced_from_arrays(arrays: &[NamedArray], origin: &Path) -> Result<Traced
             false => Ok(None),
         }
     };
-    let one = |name: &str| -> Result<Option<f64>, IoError> {
-        Ok(optional(name, &[1])?.map(|v| v[0]))
-    };
+    let one =
+        |name: &str| -> Result<Option<f64>, IoError> { Ok(optional(name, &[1])?.map(|v| v[0])) };
     let wf = [w, f];
     let base = shaped("base_px", &[w, 2])?;
     Ok(TracedCurves {
@@ -211,7 +210,10 @@ mod tests {
         let back = traced_from_arrays(&arrays, Path::new("t.npz")).unwrap();
         assert_eq!(back.row(&back.curvature_per_px, 0), &[1e-3, 2e-3, 3e-3]);
         assert_eq!(back.torque_nm, t.torque_nm);
-        assert_eq!((back.pixel_size_m, back.curvature_arc_px), (Some(3e-5), Some(30.0)));
+        assert_eq!(
+            (back.pixel_size_m, back.curvature_arc_px),
+            (Some(3e-5), Some(30.0))
+        );
         assert_eq!(back.x_px, t.x_px);
         assert!(back.base_px[1][0].is_nan() && back.curvature_per_m.is_none());
         // A wrong shape is named.

@@ -223,6 +223,14 @@ impl<'p> Cursor<'p> {
         self.left -= n as u64;
         self.offset += n as u64;
         if n < head.len() || &head[..magic.len()] != magic {
+            // Up to 16 bytes for the message.
+            head.truncate(n);
+            let more = 16usize.saturating_sub(n).min(self.left as usize);
+            let mut extra = vec![0u8; more];
+            if self.inner.read_exact(&mut extra).is_ok() {
+                head.extend(extra);
+            }
+            let n = head.len();
             let want = String::from_utf8_lossy(&magic[..magic.len() - 1]).into_owned();
             return Err(self.format(format!(
                 "not a {kind} file of whisk's {want} format (magic found: {}); {hint}",
@@ -471,7 +479,10 @@ mod tests {
         let rows = read_measurements(&p).unwrap();
         assert_eq!(rows.len(), 1);
         let m = &rows[0];
-        assert_eq!((m.frame, m.segment_id, m.state, m.face_axis), (4, 2, 1, 'y'));
+        assert_eq!(
+            (m.frame, m.segment_id, m.state, m.face_axis),
+            (4, 2, 1, 'y')
+        );
         assert_eq!(m.face, [-150, 113]);
         assert_eq!((m.length_px(), m.curvature()), (90.5, -0.003));
         assert_eq!((m.follicle(), m.tip()), ([10.0, 20.0], [50.0, 60.0]));

@@ -9,11 +9,11 @@ use crate::output::{emit, num};
 use crate::whisker_arg::WhiskerArgs;
 use serde_json::json;
 use std::path::PathBuf;
+use vibrissa::trace::CurvatureTorque;
 use vibrissa::track::{
     CurvatureModel, Direction, Geometry, arc_grid_px, mean_profile, rows_in, whisking_displacements,
 };
 use vibrissa_io::plot::{LinePlot, Series, save_line_plot};
-use vibrissa::trace::CurvatureTorque;
 use vibrissa_io::traced::{TracedCurves, is_traced, traced_from_arrays};
 use vibrissa_io::tracked::tracked_from_arrays;
 use vibrissa_io::{Table, read_npz, write_table};

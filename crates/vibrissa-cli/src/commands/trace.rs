@@ -14,8 +14,7 @@ use crate::whisker_arg::WhiskerArgs;
 use serde_json::{Value, json};
 use std::path::PathBuf;
 use vibrissa::trace::{
-    CurvatureAt, CurvatureTorque, Interpolation, MeasureOptions, Seed, TraceOptions, Traced,
-    Tracer,
+    CurvatureAt, CurvatureTorque, Interpolation, MeasureOptions, Seed, TraceOptions, Traced, Tracer,
 };
 use vibrissa::track::{Polarity, Roi};
 use vibrissa_io::traced::{TracedCurves, traced_arrays};
@@ -115,7 +114,12 @@ pub struct Args {
     measurements: Option<PathBuf>,
     /// With --from-whisk and --measurements: the whisker whisk's classify labelled N (≥ 0; the
     /// measurements' state), instead of a --base. Repeat for each whisker.
-    #[arg(long, value_name = "N", requires = "measurements", conflicts_with = "base")]
+    #[arg(
+        long,
+        value_name = "N",
+        requires = "measurements",
+        conflicts_with = "base"
+    )]
     label: Vec<i64>,
     /// With --from-whisk and --base: the largest distance from a base to the nearest end of its
     /// segment (pixels); farther, the whisker is missing (NaN) in that frame.

@@ -526,7 +526,11 @@ mod tests {
     #[test]
     fn a_polyline_on_a_circle_gives_its_radius_and_angle() {
         let opt = MeasureOptions::default();
-        for (r, th0_deg, ccw) in [(150.0, 40.0, true), (150.0, 40.0, false), (400.0, -130.0, true)] {
+        for (r, th0_deg, ccw) in [
+            (150.0, 40.0, true),
+            (150.0, 40.0, false),
+            (400.0, -130.0, true),
+        ] {
             let th0 = f64::to_radians(th0_deg);
             let k = if ccw { 1.0 / r } else { -1.0 / r };
             // Dense points (1 px, whisk's spacing), straight pieces.
@@ -536,9 +540,18 @@ mod tests {
             // Chords of a 1-px arc: 2r·sin(1/2r) each.
             let chords = 120.0 * 2.0 * r * (0.5 / r).sin();
             assert!((m.length_px - chords).abs() < 1e-9, "{}", m.length_px);
-            assert!((m.angle_deg - th0_deg).abs() < 0.05, "{} vs {th0_deg}", m.angle_deg);
-            assert!((m.curvature_per_px - k).abs() < 0.01 * k.abs(), "{} vs {k}", m.curvature_per_px);
-            assert!(!m.lost && m.x.len() == 121);
+            assert!(
+                (m.angle_deg - th0_deg).abs() < 0.05,
+                "{} vs {th0_deg}",
+                m.angle_deg
+            );
+            assert!(
+                (m.curvature_per_px - k).abs() < 0.01 * k.abs(),
+                "{} vs {k}",
+                m.curvature_per_px
+            );
+            // Points at arcs 0, 1, … ≤ the chords' length (just under 120 px).
+            assert!(!m.lost && m.x.len() == 120, "{}", m.x.len());
             // One arc, a quadratic over 20 px.
             let at = MeasureOptions {
                 curvature_at: CurvatureAt::Point {
@@ -548,7 +561,11 @@ mod tests {
                 ..opt
             };
             let p = measure_polyline(&x, &y, &at).unwrap();
-            assert!((p.curvature_per_px - k).abs() < 0.01 * k.abs(), "{}", p.curvature_per_px);
+            assert!(
+                (p.curvature_per_px - k).abs() < 0.01 * k.abs(),
+                "{}",
+                p.curvature_per_px
+            );
             // Sparse nodes (DeepLabCut's body parts 15 px apart) through the spline.
             let (x, y) = circle(r, th0, ccw, 15.0, 120.0);
             let spline = MeasureOptions {
@@ -566,7 +583,11 @@ mod tests {
             );
             assert!((s.length_px - 120.0).abs() < 0.01, "{}", s.length_px);
             assert!((s.angle_deg - th0_deg).abs() < 0.05, "{}", s.angle_deg);
-            assert!((s.curvature_per_px - k).abs() < 0.01 * k.abs(), "{}", s.curvature_per_px);
+            assert!(
+                (s.curvature_per_px - k).abs() < 0.01 * k.abs(),
+                "{}",
+                s.curvature_per_px
+            );
         }
     }
 
@@ -576,7 +597,12 @@ mod tests {
         for th_deg in [0.0, 30.0, 90.0, 135.0, 179.0, -45.0, -100.0] {
             let th = f64::to_radians(th_deg);
             let (x, y): (Vec<f64>, Vec<f64>) = (0..=12)
-                .map(|i| (50.0 + 7.0 * i as f64 * th.cos(), 60.0 - 7.0 * i as f64 * th.sin()))
+                .map(|i| {
+                    (
+                        50.0 + 7.0 * i as f64 * th.cos(),
+                        60.0 - 7.0 * i as f64 * th.sin(),
+                    )
+                })
                 .unzip();
             for interpolation in [Interpolation::Linear, Interpolation::Spline] {
                 let opt = MeasureOptions {
@@ -584,7 +610,11 @@ mod tests {
                     ..MeasureOptions::default()
                 };
                 let m = measure_polyline(&x, &y, &opt).unwrap();
-                assert!((m.angle_deg - th_deg).abs() < 1e-6, "{} vs {th_deg}", m.angle_deg);
+                assert!(
+                    (m.angle_deg - th_deg).abs() < 1e-6,
+                    "{} vs {th_deg}",
+                    m.angle_deg
+                );
                 assert!((m.length_px - 84.0).abs() < 1e-6);
                 assert!(m.curvature_per_px.abs() < 1e-9);
             }

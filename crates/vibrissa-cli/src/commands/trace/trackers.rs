@@ -3,7 +3,9 @@
 //! frame by its base or label (whisk, `vibrissa::trace::identity`) or as a chain of nodes
 //! (DeepLabCut). A whisker missing in a frame is NaN in that frame's row (`lost` = 1).
 
-use super::{Args, InterpolateArg, Measured, bases, mean_curvature, measure_options, torque_factor};
+use super::{
+    Args, InterpolateArg, Measured, bases, mean_curvature, measure_options, torque_factor,
+};
 use crate::cli_error::usage;
 use serde_json::json;
 use std::collections::{BTreeMap, HashMap};
@@ -338,9 +340,8 @@ pub(super) fn from_dlc(a: &Args, path: &Path) -> anyhow::Result<Measured> {
                 row.push(Traced::lost());
                 continue;
             }
-            let t = measure_polyline(&x, &y, &opt).map_err(|e| {
-                usage(format!("{}: frame {f}, whisker {k}: {e}", path.display()))
-            })?;
+            let t = measure_polyline(&x, &y, &opt)
+                .map_err(|e| usage(format!("{}: frame {f}, whisker {k}: {e}", path.display())))?;
             row.push(t);
         }
         all.push(row);
@@ -358,6 +359,13 @@ pub(super) fn from_dlc(a: &Args, path: &Path) -> anyhow::Result<Measured> {
         path.display(),
         a.out.display()
     );
-    let m = source(vec![[f64::NAN; 2]; nw], &opt, torque, pixel, summary, headline);
+    let m = source(
+        vec![[f64::NAN; 2]; nw],
+        &opt,
+        torque,
+        pixel,
+        summary,
+        headline,
+    );
     assemble(a, all, &table.frames, m)
 }
