@@ -398,3 +398,150 @@ fn dlc_chains_on_circles_give_their_curvature() {
         assert!(e.contains(needle), "{all:?}: {e}");
     }
 }
+
+/// A `.whiskers` file (bwhiskbin1) of `segments` (id, frame, points), in the documented layout.
+fn whiskers_bytes(segments: &[(i32, i32, Vec<(f32, f32)>)]) -> Vec<u8> {
+    let mut b = b"bwhiskbin1\0\0".to_vec();
+    for (id, frame, pts) in segments {
+        for v in [*id, *frame, pts.len() as i32] {
+            b.extend(v.to_le_bytes());
+        }
+        let fields: [fn(&(f32, f32)) -> f32; 4] = [|p| p.0, |p| p.1, |_| 2.0, |_| 50.0];
+        for f in fields {
+            for p in pts {
+                b.extend(f(p).to_le_bytes());
+            }
+        }
+    }
+    b.extend((segments.len() as i32).to_le_bytes());
+    b
+}
+
+/// A `.measurements` file (measv3) with one row per (frame, id, state, follicle), 8 columns.
+fn measurements_bytes(rows: &[(i32, i32, i32, (f64, f64))]) -> Vec<u8> {
+    let mut b = b"measv3\0\0".to_vec();
+    b.extend((rows.len() as i32).to_le_bytes());
+    b.extend(8i32.to_le_bytes());
+    for (r, (frame, id, state, (fx, fy))) in rows.iter().enumerate() {
+        for v in [r as i32, *frame, *id, *state, -100, 100, 4, 5, 0, 8] {
+            b.extend(v.to_le_bytes());
+        }
+        b.push(b'x');
+        for v in [100.0, 300.0, 0.0, 0.0, *fx, *fy, 0.0, 0.0] {
+            b.extend(f64::to_le_bytes(v));
+        }
+        for _ in 0..8 {
+            b.extend(0f64.to_le_bytes());
+        }
+    }
+    b
+}
+
+#[test]
+fn whisk_labels_select_and_orient_the_segments() {
+    // Label 0: from (20, 100) along +x, stored tip first; label 1: from (20, 150) at 30° (y up
+    // on the screen). Frame 1 lists them the other way round; in frame 2 label 1 is missing and a
+    // segment that is not a whisker (state −1) lies where it was.
+    let line = |x0: f32, y0: f32, deg: f32, reversed: bool| {
+        let (c, s) = (deg.to_radians().cos(), deg.to_radians().sin());
+        let mut p: Vec<(f32, f32)> = (0..=80)
+            .map(|i| (x0 + i as f32 * c, y0 - i as f32 * s))
+            .collect();
+        if reversed {
+            p.reverse();
+        }
+        p
+    };
+    let segments = vec![
+        (0, 0, line(20.0, 100.0, 0.0, true)),
+        (1, 0, line(20.0, 150.0, 30.0, false)),
+        (0, 1, line(20.0, 150.0, 30.0, false)),
+        (1, 1, line(20.0, 100.0, 0.0, true)),
+        (0, 2, line(20.0, 100.0, 0.0, true)),
+        (1, 2, line(20.0, 150.0, 30.0, true)),
+    ];
+    let rows = vec![
+        (0, 0, 0, (20.0, 100.0)),
+        (0, 1, 1, (20.0, 150.0)),
+        (1, 0, 1, (20.0, 150.0)),
+        (1, 1, 0, (20.0, 100.0)),
+        (2, 0, 0, (20.0, 100.0)),
+        (2, 1, -1, (20.0, 150.0)),
+    ];
+    let dir = temp_dir();
+    std::fs::write(dir.path().join("s.whiskers"), whiskers_bytes(&segments)).unwrap();
+    std::fs::write(dir.path().join("s.measurements"), measurements_bytes(&rows)).unwrap();
+    let r = vibrissa_in(
+        dir.path(),
+        &[
+            "trace",
+            "--from-whisk",
+            "s.whiskers",
+            "--measurements",
+            "s.measurements",
+            "--label",
+            "0",
+            "--label",
+            "1",
+            "-o",
+            "s.npz",
+            "--csv",
+            "s.csv",
+            "--json",
+        ],
+    )
+    .json();
+    assert_eq!(r["identity"], "label");
+    let csv = dir.path().join("s.csv");
+    let a0 = csv_column(&csv, "w0_angle_deg");
+    let a1 = csv_column(&csv, "w1_angle_deg");
+    for f in 0..3 {
+        assert!(a0[f].abs() < 1e-3, "frame {f}: label 0 at {}°", a0[f]);
+    }
+    assert!(
+        (a1[0] - 30.0).abs() < 1e-3 && (a1[1] - 30.0).abs() < 1e-3,
+        "{a1:?}"
+    );
+    assert!(a1[2].is_nan());
+    assert_eq!(csv_column(&csv, "w1_lost"), vec![0.0, 0.0, 1.0]);
+    // By base instead: the state −1 segment of frame 2 is then taken, from its end at the base.
+    vibrissa_in(
+        dir.path(),
+        &[
+            "trace",
+            "--from-whisk",
+            "s.whiskers",
+            "--base",
+            "21,151",
+            "-o",
+            "b.npz",
+            "--csv",
+            "b.csv",
+        ],
+    )
+    .ok();
+    let b = csv_column(&dir.path().join("b.csv"), "w0_angle_deg");
+    assert!(b.iter().all(|a| (a - 30.0).abs() < 1e-3), "{b:?}");
+    // Measurements of other whiskers are refused.
+    std::fs::write(
+        dir.path().join("o.measurements"),
+        measurements_bytes(&[(7, 0, 0, (0.0, 0.0))]),
+    )
+    .unwrap();
+    let e = vibrissa_in(
+        dir.path(),
+        &[
+            "trace",
+            "--from-whisk",
+            "s.whiskers",
+            "--measurements",
+            "o.measurements",
+            "--label",
+            "0",
+            "-o",
+            "o.npz",
+        ],
+    )
+    .usage_error();
+    assert!(e.contains("not the measurements of these whiskers"), "{e}");
+}
