@@ -399,14 +399,21 @@ fn dlc_chains_on_circles_give_their_curvature() {
     }
 }
 
+/// A point of a segment (x, y).
+type Point = (f32, f32);
+/// One per-point field of a segment, from its point.
+type Field = fn(&Point) -> f32;
+/// A segment to write: id, frame, points.
+type SegmentSpec = (i32, i32, Vec<Point>);
+
 /// A `.whiskers` file (bwhiskbin1) of `segments` (id, frame, points), in the documented layout.
-fn whiskers_bytes(segments: &[(i32, i32, Vec<(f32, f32)>)]) -> Vec<u8> {
+fn whiskers_bytes(segments: &[SegmentSpec]) -> Vec<u8> {
     let mut b = b"bwhiskbin1\0\0".to_vec();
     for (id, frame, pts) in segments {
         for v in [*id, *frame, pts.len() as i32] {
             b.extend(v.to_le_bytes());
         }
-        let fields: [fn(&(f32, f32)) -> f32; 4] = [|p| p.0, |p| p.1, |_| 2.0, |_| 50.0];
+        let fields: [Field; 4] = [|p| p.0, |p| p.1, |_| 2.0, |_| 50.0];
         for f in fields {
             for p in pts {
                 b.extend(f(p).to_le_bytes());
@@ -495,9 +502,10 @@ fn whisk_labels_select_and_orient_the_segments() {
     let csv = dir.path().join("s.csv");
     let a0 = csv_column(&csv, "w0_angle_deg");
     let a1 = csv_column(&csv, "w1_angle_deg");
-    for f in 0..3 {
-        assert!(a0[f].abs() < 1e-3, "frame {f}: label 0 at {}°", a0[f]);
+    for (f, a) in a0.iter().enumerate() {
+        assert!(a.abs() < 1e-3, "frame {f}: label 0 at {a}°");
     }
+    assert_eq!(a0.len(), 3);
     assert!(
         (a1[0] - 30.0).abs() < 1e-3 && (a1[1] - 30.0).abs() < 1e-3,
         "{a1:?}"

@@ -402,7 +402,8 @@ mod tests {
         for v in [id, frame, pts.len() as i32] {
             b.extend(v.to_le_bytes());
         }
-        let fields: [fn(&(f32, f32)) -> f32; 4] = [|p| p.0, |p| p.1, |_| 2.0, |_| 100.0];
+        type Field = fn(&(f32, f32)) -> f32;
+        let fields: [Field; 4] = [|p| p.0, |p| p.1, |_| 2.0, |_| 100.0];
         for f in fields {
             for p in pts {
                 b.extend(f(p).to_le_bytes());
