@@ -7,7 +7,7 @@ use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
-use vibrissa::trace::{CurvatureAt, Seed, TorqueGauge, TraceOptions, Traced, Tracer};
+use vibrissa::trace::{CurvatureAt, CurvatureTorque, Seed, TraceOptions, Traced, Tracer};
 use vibrissa::track::{Frame, Pixels, Polarity, Roi};
 use vibrissa_io::video::{FrameSource, OpenOptions, open_video};
 
@@ -210,7 +210,7 @@ impl PyVideo {
                     CurvatureAt::Point { arc_px, .. } => arc_px,
                     CurvatureAt::Interval { from_px, to_px } => 0.5 * (from_px + to_px),
                 };
-                Some(TorqueGauge::new(&w.0, arc, px).map_err(lib_err)?)
+                Some(CurvatureTorque::new(&w.0, arc, px).map_err(lib_err)?)
             }
         };
         let mut tracer = Tracer::new(&seeds, options, meta.width, meta.height).map_err(lib_err)?;
@@ -281,10 +281,10 @@ impl PyVideo {
                 Tracer::new(&seeds, options, meta.width, meta.height).map_err(lib_err)?;
             let ref_rows = self.trace_range(py, &mut ref_tracer, reference.0..reference.1)?;
             let kappa_ref: Vec<f64> = (0..nw)
-                .map(|k| TorqueGauge::reference(ref_rows.iter().map(|r| r[k].curvature_per_px)))
+                .map(|k| CurvatureTorque::reference(ref_rows.iter().map(|r| r[k].curvature_per_px)))
                 .collect();
             let torque: Vec<f64> = (0..nw * nf)
-                .map(|i| g.torque(curvature[i], kappa_ref[i / nf.max(1)]))
+                .map(|i| g.torque_nm(curvature[i], kappa_ref[i / nf.max(1)]))
                 .collect();
             d.set_item("torque_Nm", shaped(torque, &[nw, nf])?)?;
             d.set_item("curvature_ref_per_px", arr(py, kappa_ref))?;
@@ -492,7 +492,7 @@ fn torque_from_curvature<'py>(
     pixel_size: f64,
     reference: (usize, usize),
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, numpy::PyArray1<f64>>)> {
-    let gauge = TorqueGauge::new(&whisker.0, arc_px, pixel_size).map_err(lib_err)?;
+    let gauge = CurvatureTorque::new(&whisker.0, arc_px, pixel_size).map_err(lib_err)?;
     let c = curvature_per_px.as_array();
     let (nw, nf) = (c.nrows(), c.ncols());
     if !(reference.0 < reference.1 && reference.1 <= nf) {
@@ -503,14 +503,14 @@ fn torque_from_curvature<'py>(
         ));
     }
     let kappa_ref: Vec<f64> = (0..nw)
-        .map(|k| TorqueGauge::reference((reference.0..reference.1).map(|j| c[[k, j]])))
+        .map(|k| CurvatureTorque::reference((reference.0..reference.1).map(|j| c[[k, j]])))
         .collect();
     let torque: Vec<f64> = (0..nw)
         .flat_map(|k| {
             let r = kappa_ref[k];
             c.row(k)
                 .iter()
-                .map(move |&v| gauge.torque(v, r))
+                .map(move |&v| gauge.torque_nm(v, r))
                 .collect::<Vec<_>>()
         })
         .collect();
