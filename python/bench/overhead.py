@@ -9,6 +9,7 @@ Run with the package installed in release (pip install ./python) and the release
 Each figure is the median and the minimum of repeated calls (time.perf_counter).
 """
 
+import os
 import pathlib
 import statistics
 import subprocess
@@ -63,7 +64,7 @@ half_width_px = [1.5, 0.8]
 
 
 def main():
-    cli = sys.argv[1] if len(sys.argv) > 1 else str(
+    cli = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else str(
         pathlib.Path(__file__).resolve().parents[2] / "target" / "release" / "vibrissa")
     rat = vibrissa.Whisker.preset("rat-c1")
     print("| call through Python | median | min |\n|---|---|---|")
@@ -86,6 +87,18 @@ def main():
             args += ["--base", f"{b[0]},{b[1]}"]
         row("trace 3 whiskers, 200 frames 320x240 (TIFF), `vibrissa trace` (incl. process start, NPZ)",
             lambda: subprocess.run(args, cwd=d, check=True, capture_output=True), 10)
+        # The paper's tracking (§2.2) of a rendered shock: 8 ms at 25 kfps, 201 frames of 712 x 60.
+        subprocess.run([cli, "render", "--whisker", "artificial", "--shock", "--contact", "0.44",
+                        "--velocity", "0.689", "--duration", "8ms", "--out", "shock.cih"], cwd=d,
+                       check=True, capture_output=True)
+        roi = (10, 0, 632, 60)
+        row("track 201 frames 712x60 (MRAW) with a whisker, Python",
+            lambda: vibrissa.track(d / "shock.cih", (10, 24), "+x", roi, half_window=27,
+                                   whisker="artificial"), 10)
+        targs = [cli, "track", "shock.cih", "--base", "10,24", "--direction", "+x", "--roi",
+                 "10,0,632,60", "--half-window", "27", "--whisker", "artificial", "--out", "p.npz"]
+        row("track 201 frames 712x60 (MRAW) with a whisker, `vibrissa track` (incl. process start, NPZ)",
+            lambda: subprocess.run(targs, cwd=d, check=True, capture_output=True), 10)
 
 
 if __name__ == "__main__":
