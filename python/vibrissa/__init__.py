@@ -23,13 +23,14 @@ from .experiments import Event, Simulation, simulate
 from .mechanics import (ContactEvent, FreeWhisking, Modes, Shock, Statics, Wavefront,
                         WhiskingRun, modes, shock, shock_profiles, statics, wavefront, whisk)
 from .video import Traced, Tracked, Video, open_video, torque, trace, track
+from .readers import read_dlc, read_whisk
 
 __all__ = [
     "__version__", "Whisker", "signal", "statics", "Statics", "modes", "Modes", "shock", "Shock",
     "shock_profiles", "wavefront", "Wavefront", "whisk", "FreeWhisking", "WhiskingRun",
     "ContactEvent", "simulate", "Simulation", "Event", "detect", "Detection", "DetectionReport",
     "detection_map", "DetectionMap", "sweep", "open_video", "Video", "track", "Tracked", "trace",
-    "Traced", "torque",
+    "Traced", "torque", "read_whisk", "read_dlc",
 ]
 
 

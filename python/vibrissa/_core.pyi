@@ -73,6 +73,11 @@ class _Video:
               min_contrast: Optional[float], roi: Optional[Tuple[int, int, int, int]],
               start: int, stop: int, whisker: Optional[Whisker], pixel_size: Optional[float],
               reference: Tuple[int, int]) -> Dict[str, Any]: ...
+    def track(self, base: Tuple[float, float], direction: str, roi: Tuple[int, int, int, int],
+              polarity: str, half_window: int, min_contrast: Optional[float], smooth: int,
+              whisker: Optional[Whisker], pixel_size: Optional[float],
+              calibration: Optional[float], start: int, stop: int, reference: Tuple[int, int],
+              background: Optional[str], shock: Optional[int]) -> Dict[str, Any]: ...
 
 def statics_rates(whisker: Whisker, experiment: str, contact: float) -> Dict[str, float]: ...
 def modes(whisker: Whisker, boundary: str, contact: Optional[float], count: int) -> _ModeSet: ...
@@ -113,3 +118,12 @@ def simulate_experiment(path: Optional[_Path] = ..., keys_json: Optional[str] = 
 def torque_from_curvature(whisker: Whisker, curvature_per_px: _F64, arc_px: float,
                           pixel_size: float,
                           reference: Tuple[int, int]) -> Tuple[_F64, _F64]: ...
+def read_whisk(path: _Path, measurements: Optional[_Path], bases: List[Tuple[float, float]],
+               max_distance: float, labels: List[int], spacing: float, at: List[float],
+               window: float, interpolation: str, fps: Optional[float],
+               pixel_size: Optional[float], whisker: Optional[Whisker],
+               reference: Optional[Tuple[int, int]]) -> Dict[str, Any]: ...
+def read_dlc(path: _Path, nodes: List[str], individual: Optional[str], min_likelihood: float,
+             spacing: float, at: List[float], window: float, interpolation: str,
+             fps: Optional[float], pixel_size: Optional[float], whisker: Optional[Whisker],
+             reference: Optional[Tuple[int, int]]) -> Dict[str, Any]: ...

@@ -262,7 +262,17 @@ def trace(video, bases: Sequence[Tuple[float, float]], *,
                    None if pixel_size is None else float(pixel_size), ref)
     settings = {"source": v.path, "sigma_px": sigma, "spacing_px": spacing, "at_px": at_list,
                 "window_px": window, "polarity": d.get("polarity"), "reference": list(ref)}
-    return Traced(fps=v.fps, settings=settings, **d)
+    return _from_arrays(d, v.fps, settings)
+
+
+def _from_arrays(d, fps, settings) -> "Traced":
+    """A Traced from the arrays of the trace schema (the NPZ keys of ``vibrissa trace``)."""
+    d = dict(d)
+    d.pop("segments", None)
+    d.pop("curvature_arc_px", None)
+    px = d.pop("pixel_size_m", None)
+    return Traced(fps=fps, pixel_size_m=None if px is None else float(np.asarray(px).ravel()[0]),
+                  settings=settings, **d)
 
 
 def torque(traced: Traced, whisker, *, at: Union[float, Tuple[float, float], None] = None,

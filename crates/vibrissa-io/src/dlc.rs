@@ -386,3 +386,40 @@ impl DlcTable {
             .unzip()
     }
 }
+
+/// Measures, in every frame of `table` (read from `path`), each whisker given as a chain of node
+/// indices ([`DlcTable::chain`]), nodes under `min_likelihood` dropped: one row per frame, one
+/// [`vibrissa::trace::Traced`] per chain (lost where fewer than two nodes remain), and the count of
+/// dropped nodes per chain.
+///
+/// # Errors
+/// [`IoError::Format`] naming the frame and whisker of a curve that cannot be measured.
+pub fn measure_chains(
+    path: &Path,
+    table: &DlcTable,
+    chains: &[Vec<usize>],
+    min_likelihood: f64,
+    options: &vibrissa::trace::MeasureOptions,
+) -> Result<(Vec<Vec<vibrissa::trace::Traced>>, Vec<usize>), IoError> {
+    use vibrissa::trace::{Traced, measure_polyline};
+    let mut dropped = vec![0usize; chains.len()];
+    let mut rows = Vec::with_capacity(table.frames.len());
+    for (r, &f) in table.frames.iter().enumerate() {
+        let mut row = Vec::with_capacity(chains.len());
+        for (k, chain) in chains.iter().enumerate() {
+            let (x, y) = table.polyline(chain, r, min_likelihood);
+            dropped[k] += chain.len() - x.len();
+            if x.len() < 2 {
+                row.push(Traced::lost());
+                continue;
+            }
+            let t = measure_polyline(&x, &y, options).map_err(|e| IoError::Format {
+                path: path.to_path_buf(),
+                detail: format!("frame {f}, whisker {k}: {e}"),
+            })?;
+            row.push(t);
+        }
+        rows.push(row);
+    }
+    Ok((rows, dropped))
+}

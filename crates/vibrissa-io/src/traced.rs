@@ -17,6 +17,26 @@
 use crate::error::IoError;
 use crate::table::{NamedArray, npz_array, read_npz};
 use std::path::Path;
+use vibrissa::trace::{CurvatureTorque, Traced};
+
+/// What goes with measured curves into [`TracedCurves::from_rows`] besides the measurements.
+#[derive(Debug, Clone)]
+pub struct Packing<'a> {
+    /// The frame numbers (F).
+    pub frame: Vec<f64>,
+    /// Their times (s; NaN without a rate).
+    pub time_s: Vec<f64>,
+    /// The base given per whisker (NaN when none was).
+    pub base_px: Vec<[f64; 2]>,
+    /// Arc spacing of the points (pixels).
+    pub spacing_px: f64,
+    /// The pixel size (m): adds `curvature_per_m`.
+    pub pixel_size_m: Option<f64>,
+    /// The torque factor and each whisker's reference curvature (1/px): adds `torque_Nm`.
+    pub torque: Option<(CurvatureTorque, &'a [f64])>,
+    /// The arc the curvature stands for (pixels from the base).
+    pub curvature_arc_px: Option<f64>,
+}
 
 /// Traced curves of W whiskers over F frames (arrays whisker-major: index k·F + j).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -58,6 +78,61 @@ pub struct TracedCurves {
 }
 
 impl TracedCurves {
+    /// The schema's arrays of `rows` (one per frame, each one [`Traced`] per whisker, in the order
+    /// of `packing.base_px`): points padded with NaN to the longest curve, per-whisker values
+    /// whisker-major, κ in 1/m with a pixel size, and the torque EI(s)·(κ − κ_ref) with a factor.
+    pub fn from_rows(rows: &[Vec<Traced>], packing: Packing<'_>) -> TracedCurves {
+        let nw = packing.base_px.len();
+        let nf = rows.len();
+        let points = rows.iter().flatten().map(|t| t.x.len()).max().unwrap_or(0);
+        let mut x_px = vec![f64::NAN; nw * nf * points];
+        let mut y_px = vec![f64::NAN; nw * nf * points];
+        for (j, row) in rows.iter().enumerate() {
+            for (k, t) in row.iter().enumerate().take(nw) {
+                let o = (k * nf + j) * points;
+                x_px[o..o + t.x.len()].copy_from_slice(&t.x);
+                y_px[o..o + t.y.len()].copy_from_slice(&t.y);
+            }
+        }
+        let per = |f: &dyn Fn(&Traced) -> f64| -> Vec<f64> {
+            let mut v = vec![f64::NAN; nw * nf];
+            for (j, row) in rows.iter().enumerate() {
+                for (k, t) in row.iter().enumerate().take(nw) {
+                    v[k * nf + j] = f(t);
+                }
+            }
+            v
+        };
+        let curv = per(&|t| t.curvature_per_px);
+        let curvature_per_m = packing
+            .pixel_size_m
+            .map(|p| curv.iter().map(|c| c / p).collect());
+        let torque_nm = packing.torque.map(|(t, kappa_ref)| {
+            (0..nw * nf)
+                .map(|i| t.torque_nm(curv[i], kappa_ref[i / nf.max(1)]))
+                .collect()
+        });
+        TracedCurves {
+            whiskers: nw,
+            frame: packing.frame,
+            time_s: packing.time_s,
+            points,
+            arc_px: (0..points).map(|i| i as f64 * packing.spacing_px).collect(),
+            x_px,
+            y_px,
+            base_px: packing.base_px,
+            length_px: per(&|t| t.length_px),
+            angle_deg: per(&|t| t.angle_deg),
+            curvature_per_px: curv,
+            lost: per(&|t| if t.lost { 1.0 } else { 0.0 }),
+            bridged_px: per(&|t| t.bridged_px),
+            curvature_per_m,
+            torque_nm,
+            pixel_size_m: packing.pixel_size_m,
+            curvature_arc_px: packing.curvature_arc_px,
+        }
+    }
+
     /// F.
     pub fn frames(&self) -> usize {
         self.frame.len()

@@ -507,3 +507,136 @@ mod tests {
         assert!(read_measurements(&p).is_err());
     }
 }
+
+/// Whiskers of a `.whiskers` file, measured frame by frame ([`measure_whiskers`]).
+#[derive(Debug, Clone, Default)]
+pub struct MeasuredWhiskers {
+    /// Every frame number from the file's first to its last.
+    pub frames: Vec<u64>,
+    /// One row per frame: one measurement per identity (lost where none was assigned).
+    pub rows: Vec<Vec<vibrissa::trace::Traced>>,
+    /// Per identity, the distance (px) from its base to the assigned segment's end, frame by frame
+    /// where one was assigned.
+    pub distances_px: Vec<Vec<f64>>,
+}
+
+/// True when whisk's classify has labelled the rows (measure alone leaves every state 0).
+pub fn has_labels(measurements: &[Measurement]) -> bool {
+    measurements.iter().any(|m| m.state != 0)
+}
+
+/// whisk's label and follicle of each segment, from its measurements (None without them).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SegmentLabels {
+    /// The row's `state` (whisk's identity after classify; 0 before), per segment.
+    pub label: Vec<Option<i64>>,
+    /// The follicle point of the row, per segment.
+    pub follicle: Vec<Option<[f64; 2]>>,
+}
+
+/// Joins the rows of a `.measurements` file to the segments of the `.whiskers` file at `path` by
+/// (frame, segment id).
+///
+/// # Errors
+/// [`IoError::Format`] when a row names a segment the file does not hold: not the measurements of
+/// these whiskers.
+pub fn join_measurements(
+    path: &Path,
+    segments: &[Segment],
+    measurements: Option<(&Path, &[Measurement])>,
+) -> Result<SegmentLabels, IoError> {
+    use std::collections::HashMap;
+    let key: HashMap<(i32, i32), usize> = segments
+        .iter()
+        .enumerate()
+        .map(|(i, s)| ((s.frame, s.id), i))
+        .collect();
+    let mut label: Vec<Option<i64>> = vec![None; segments.len()];
+    let mut follicle: Vec<Option<[f64; 2]>> = vec![None; segments.len()];
+    if let Some((mpath, rows)) = measurements {
+        for m in rows {
+            let Some(&i) = key.get(&(m.frame, m.segment_id)) else {
+                return Err(IoError::Format {
+                    path: mpath.to_path_buf(),
+                    detail: format!(
+                        "row {} measures segment {} of frame {}, which {} does not hold: not the \
+                         measurements of these whiskers",
+                        m.row,
+                        m.segment_id,
+                        m.frame,
+                        path.display()
+                    ),
+                });
+            };
+            label[i] = Some(i64::from(m.state));
+            follicle[i] = Some(m.follicle());
+        }
+    }
+    Ok(SegmentLabels { label, follicle })
+}
+
+/// Names and measures the whiskers of `segments` (read from `path`) in every frame: per frame, the
+/// segments are the candidates of [`vibrissa::trace::assign`] for `identities` (with their labels
+/// and follicles, [`join_measurements`]), and each assigned segment, oriented from its base end, is
+/// measured by [`vibrissa::trace::measure_polyline`].
+///
+/// # Errors
+/// [`IoError::Format`] naming the frame and segment of a curve that cannot be measured.
+pub fn measure_whiskers(
+    path: &Path,
+    segments: &[Segment],
+    labels: &SegmentLabels,
+    identities: &[vibrissa::trace::Identity],
+    options: &vibrissa::trace::MeasureOptions,
+) -> Result<MeasuredWhiskers, IoError> {
+    use std::collections::BTreeMap;
+    use vibrissa::trace::{Candidate, Traced, assign, measure_polyline};
+    let (label, follicle) = (&labels.label, &labels.follicle);
+    let mut by_frame: BTreeMap<i32, Vec<usize>> = BTreeMap::new();
+    for (i, s) in segments.iter().enumerate() {
+        by_frame.entry(s.frame).or_default().push(i);
+    }
+    let first = *by_frame.keys().next().unwrap_or(&0);
+    let last = *by_frame.keys().next_back().unwrap_or(&0);
+    let points: Vec<(Vec<f64>, Vec<f64>)> = segments.iter().map(|s| s.points()).collect();
+    let nw = identities.len();
+    let mut out = MeasuredWhiskers {
+        distances_px: vec![Vec::new(); nw],
+        ..MeasuredWhiskers::default()
+    };
+    if segments.is_empty() {
+        return Ok(out);
+    }
+    for f in first..=last {
+        let members = by_frame.get(&f).map(Vec::as_slice).unwrap_or_default();
+        let candidates: Vec<Candidate<'_>> = members
+            .iter()
+            .map(|&i| Candidate {
+                x: &points[i].0,
+                y: &points[i].1,
+                label: label[i],
+                follicle: follicle[i],
+            })
+            .collect();
+        let mut row = Vec::with_capacity(nw);
+        for (k, m) in assign(&candidates, identities).iter().enumerate() {
+            let Some(m) = m else {
+                row.push(Traced::lost());
+                continue;
+            };
+            let (x, y) = m.points(&candidates[m.candidate]);
+            let t = measure_polyline(&x, &y, options).map_err(|e| IoError::Format {
+                path: path.to_path_buf(),
+                detail: format!(
+                    "frame {f}, segment {}: {e}",
+                    segments[members[m.candidate]].id
+                ),
+            })?;
+            out.distances_px[k].push(m.distance_px);
+            row.push(t);
+        }
+        out.rows.push(row);
+        out.frames.push(f as u64);
+    }
+    Ok(out)
+}

@@ -13,6 +13,7 @@ mod dynamics;
 mod map;
 mod signal;
 mod simulate;
+mod trackers;
 mod video;
 mod whisker;
 
@@ -25,6 +26,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     signal::register(m)?;
     map::register(m)?;
     simulate::register(m)?;
+    trackers::register(m)?;
     video::register(m)?;
     Ok(())
 }

@@ -9,6 +9,7 @@ use pyo3::types::PyDict;
 use std::path::PathBuf;
 use vibrissa::trace::{CurvatureAt, CurvatureTorque, Seed, TraceOptions, Traced, Tracer};
 use vibrissa::track::{Frame, Pixels, Polarity, Roi};
+use vibrissa_io::traced::{Packing, TracedCurves};
 use vibrissa_io::video::{FrameSource, OpenOptions, open_video};
 
 /// An open recording. Its reader holds a file (or an FFmpeg process), so it stays on the thread
@@ -217,79 +218,37 @@ impl PyVideo {
         let rows = self.trace_range(py, &mut tracer, start..stop)?;
         let polarity_used = tracer.polarity();
         let nw = seeds.len();
-        let nf = rows.len();
-        let points = rows.iter().flatten().map(|t| t.x.len()).max().unwrap_or(0);
-        let mut x_px = vec![f64::NAN; nw * nf * points];
-        let mut y_px = vec![f64::NAN; nw * nf * points];
-        for (j, row) in rows.iter().enumerate() {
-            for (k, t) in row.iter().enumerate() {
-                let o = (k * nf + j) * points;
-                x_px[o..o + t.x.len()].copy_from_slice(&t.x);
-                y_px[o..o + t.y.len()].copy_from_slice(&t.y);
+        let kappa_ref: Vec<f64> = match gauge {
+            Some(_) => {
+                let mut ref_tracer =
+                    Tracer::new(&seeds, options, meta.width, meta.height).map_err(lib_err)?;
+                let ref_rows = self.trace_range(py, &mut ref_tracer, reference.0..reference.1)?;
+                (0..nw)
+                    .map(|k| {
+                        CurvatureTorque::reference(ref_rows.iter().map(|r| r[k].curvature_per_px))
+                    })
+                    .collect()
             }
-        }
-        let per = |f: &dyn Fn(&Traced) -> f64| -> Vec<f64> {
-            let mut v = vec![f64::NAN; nw * nf];
-            for (j, row) in rows.iter().enumerate() {
-                for (k, t) in row.iter().enumerate() {
-                    v[k * nf + j] = f(t);
-                }
-            }
-            v
+            None => Vec::new(),
         };
-        let curvature = per(&|t| t.curvature_per_px);
-        let d = py_dict(py)?;
-        let shaped = |v: Vec<f64>, shape: &[usize]| -> PyResult<Bound<'py, PyAny>> {
-            Ok(v.into_pyarray(py).reshape(shape)?.into_any())
-        };
-        d.set_item("x_px", shaped(x_px, &[nw, nf, points])?)?;
-        d.set_item("y_px", shaped(y_px, &[nw, nf, points])?)?;
-        d.set_item(
-            "arc_px",
-            arr(py, (0..points).map(|i| i as f64 * spacing).collect()),
-        )?;
-        d.set_item(
-            "base_px",
-            shaped(bases.iter().flat_map(|&(x, y)| [x, y]).collect(), &[nw, 2])?,
-        )?;
-        d.set_item("length_px", shaped(per(&|t| t.length_px), &[nw, nf])?)?;
-        d.set_item("angle_deg", shaped(per(&|t| t.angle_deg), &[nw, nf])?)?;
-        d.set_item(
-            "lost",
-            shaped(per(&|t| f64::from(u8::from(t.lost))), &[nw, nf])?,
-        )?;
-        d.set_item("bridged_px", shaped(per(&|t| t.bridged_px), &[nw, nf])?)?;
-        d.set_item("frame", arr(py, (start..stop).map(|i| i as f64).collect()))?;
-        d.set_item(
-            "time_s",
-            arr(
-                py,
-                (start..stop)
+        let curves = TracedCurves::from_rows(
+            &rows,
+            Packing {
+                frame: (start..stop).map(|i| i as f64).collect(),
+                time_s: (start..stop)
                     .map(|i| meta.time_s(i).unwrap_or(f64::NAN))
                     .collect(),
-            ),
-        )?;
-        if let Some(px) = pixel {
-            d.set_item(
-                "curvature_per_m",
-                shaped(curvature.iter().map(|c| c / px).collect(), &[nw, nf])?,
-            )?;
-            d.set_item("pixel_size_m", px)?;
-        }
-        if let Some(g) = gauge {
-            let mut ref_tracer =
-                Tracer::new(&seeds, options, meta.width, meta.height).map_err(lib_err)?;
-            let ref_rows = self.trace_range(py, &mut ref_tracer, reference.0..reference.1)?;
-            let kappa_ref: Vec<f64> = (0..nw)
-                .map(|k| CurvatureTorque::reference(ref_rows.iter().map(|r| r[k].curvature_per_px)))
-                .collect();
-            let torque: Vec<f64> = (0..nw * nf)
-                .map(|i| g.torque_nm(curvature[i], kappa_ref[i / nf.max(1)]))
-                .collect();
-            d.set_item("torque_Nm", shaped(torque, &[nw, nf])?)?;
+                base_px: bases.iter().map(|&(x, y)| [x, y]).collect(),
+                spacing_px: spacing,
+                pixel_size_m: pixel,
+                torque: gauge.map(|g| (g, kappa_ref.as_slice())),
+                curvature_arc_px: Some(curvature_at.arc_px()),
+            },
+        );
+        let d = crate::trackers::arrays_dict(py, &curves)?;
+        if gauge.is_some() {
             d.set_item("curvature_ref_per_px", arr(py, kappa_ref))?;
         }
-        d.set_item("curvature_per_px", shaped(curvature, &[nw, nf])?)?;
         d.set_item(
             "polarity",
             polarity_used.map(|p| match p {

@@ -17,7 +17,7 @@ use vibrissa::trace::{
     CurvatureAt, CurvatureTorque, Interpolation, MeasureOptions, Seed, TraceOptions, Traced, Tracer,
 };
 use vibrissa::track::{Polarity, Roi};
-use vibrissa_io::traced::{TracedCurves, traced_arrays};
+use vibrissa_io::traced::{Packing, TracedCurves, traced_arrays};
 use vibrissa_io::video::FrameSource;
 use vibrissa_io::{Table, write_npz, write_table};
 
@@ -414,58 +414,19 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
 
 /// The NPZ, the table and the summary of measured curves (the same for every source).
 fn write(a: &Args, m: Measured) -> anyhow::Result<()> {
-    let nw = m.base_px.len();
-    let nf = m.rows.len();
-    let rows = &m.rows;
-    let points = rows.iter().flatten().map(|t| t.x.len()).max().unwrap_or(0);
-    let mut x_px = vec![f64::NAN; nw * nf * points];
-    let mut y_px = vec![f64::NAN; nw * nf * points];
-    let per = |f: &dyn Fn(&Traced) -> f64| -> Vec<f64> {
-        let mut v = vec![f64::NAN; nw * nf];
-        for (j, row) in rows.iter().enumerate() {
-            for (k, t) in row.iter().enumerate() {
-                v[k * nf + j] = f(t);
-            }
-        }
-        v
-    };
-    for (j, row) in rows.iter().enumerate() {
-        for (k, t) in row.iter().enumerate() {
-            let o = (k * nf + j) * points;
-            x_px[o..o + t.x.len()].copy_from_slice(&t.x);
-            y_px[o..o + t.y.len()].copy_from_slice(&t.y);
-        }
-    }
-    let length = per(&|t| t.length_px);
-    let angle = per(&|t| t.angle_deg);
-    let curv = per(&|t| t.curvature_per_px);
-    let lost = per(&|t| if t.lost { 1.0 } else { 0.0 });
-    let bridged = per(&|t| t.bridged_px);
-    let curv_m: Option<Vec<f64>> = m.pixel.map(|p| curv.iter().map(|c| c / p).collect());
-    let torque: Option<Vec<f64>> = m.torque.map(|t| {
-        (0..nw * nf)
-            .map(|i| t.torque_nm(curv[i], m.kappa_ref[i / nf.max(1)]))
-            .collect()
-    });
-    let curves = TracedCurves {
-        whiskers: nw,
-        frame: m.frame.clone(),
-        time_s: m.time_s.clone(),
-        points,
-        arc_px: (0..points).map(|i| i as f64 * a.spacing).collect(),
-        x_px,
-        y_px,
-        base_px: m.base_px.clone(),
-        length_px: length.clone(),
-        angle_deg: angle.clone(),
-        curvature_per_px: curv.clone(),
-        lost: lost.clone(),
-        bridged_px: bridged,
-        curvature_per_m: curv_m.clone(),
-        torque_nm: torque.clone(),
-        pixel_size_m: m.pixel,
-        curvature_arc_px: Some(m.at.arc_px()),
-    };
+    let curves = TracedCurves::from_rows(
+        &m.rows,
+        Packing {
+            frame: m.frame.clone(),
+            time_s: m.time_s.clone(),
+            base_px: m.base_px.clone(),
+            spacing_px: a.spacing,
+            pixel_size_m: m.pixel,
+            torque: m.torque.map(|t| (t, m.kappa_ref.as_slice())),
+            curvature_arc_px: Some(m.at.arc_px()),
+        },
+    );
+    let (nw, nf, points) = (curves.whiskers, curves.frames(), curves.points);
     write_npz(&a.out, &traced_arrays(&curves))?;
     if let Some(path) = &a.csv {
         let mut table = Table::new()
@@ -474,14 +435,17 @@ fn write(a: &Args, m: Measured) -> anyhow::Result<()> {
         for k in 0..nw {
             let col = |v: &[f64]| v[k * nf..(k + 1) * nf].to_vec();
             table = table
-                .with(&format!("w{k}_length_px"), col(&length))
-                .with(&format!("w{k}_angle_deg"), col(&angle))
-                .with(&format!("w{k}_curvature_per_px"), col(&curv))
-                .with(&format!("w{k}_lost"), col(&lost));
-            if let Some(c) = &curv_m {
+                .with(&format!("w{k}_length_px"), col(&curves.length_px))
+                .with(&format!("w{k}_angle_deg"), col(&curves.angle_deg))
+                .with(
+                    &format!("w{k}_curvature_per_px"),
+                    col(&curves.curvature_per_px),
+                )
+                .with(&format!("w{k}_lost"), col(&curves.lost));
+            if let Some(c) = &curves.curvature_per_m {
                 table = table.with(&format!("w{k}_curvature_per_m"), col(c));
             }
-            if let Some(t) = &torque {
+            if let Some(t) = &curves.torque_nm {
                 table = table.with(&format!("w{k}_torque_Nm"), col(t));
             }
         }
@@ -490,7 +454,7 @@ fn write(a: &Args, m: Measured) -> anyhow::Result<()> {
 
     let lost_frames: Vec<usize> = (0..nw)
         .map(|k| {
-            lost[k * nf..(k + 1) * nf]
+            curves.lost[k * nf..(k + 1) * nf]
                 .iter()
                 .filter(|&&l| l > 0.5)
                 .count()
@@ -498,7 +462,7 @@ fn write(a: &Args, m: Measured) -> anyhow::Result<()> {
         .collect();
     let median_length: Vec<f64> = (0..nw)
         .map(|k| {
-            let mut v: Vec<f64> = length[k * nf..(k + 1) * nf]
+            let mut v: Vec<f64> = curves.length_px[k * nf..(k + 1) * nf]
                 .iter()
                 .copied()
                 .filter(|l| l.is_finite())

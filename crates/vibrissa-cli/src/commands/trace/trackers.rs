@@ -8,15 +8,13 @@ use super::{
 };
 use crate::cli_error::usage;
 use serde_json::json;
-use std::collections::{BTreeMap, HashMap};
 use std::ops::Range;
 use std::path::Path;
-use vibrissa::trace::{
-    Candidate, CurvatureTorque, Identity, Interpolation, MeasureOptions, Traced, assign,
-    measure_polyline,
+use vibrissa::trace::{CurvatureTorque, Identity, Interpolation, MeasureOptions, Traced};
+use vibrissa_io::dlc::{NodeChain, measure_chains, read_dlc_csv};
+use vibrissa_io::whisk::{
+    has_labels, join_measurements, measure_whiskers, read_measurements, read_whiskers,
 };
-use vibrissa_io::dlc::{NodeChain, read_dlc_csv};
-use vibrissa_io::whisk::{read_measurements, read_whiskers};
 
 fn interpolation(a: &Args, default: Interpolation) -> Interpolation {
     match a.interpolate {
@@ -160,31 +158,11 @@ pub(super) fn from_whisk(a: &Args, path: &Path) -> anyhow::Result<Measured> {
         .as_deref()
         .map(read_measurements)
         .transpose()?;
-    let key: HashMap<(i32, i32), usize> = segments
-        .iter()
-        .enumerate()
-        .map(|(i, s)| ((s.frame, s.id), i))
-        .collect();
-    // Label and follicle of each segment, from the measurements.
-    let mut label: Vec<Option<i64>> = vec![None; segments.len()];
-    let mut follicle: Vec<Option<[f64; 2]>> = vec![None; segments.len()];
-    if let (Some(rows), Some(mpath)) = (&measurements, &a.measurements) {
-        for m in rows {
-            let Some(&i) = key.get(&(m.frame, m.segment_id)) else {
-                return Err(usage(format!(
-                    "{}: row {} measures segment {} of frame {}, which {} does not hold: not the \
-                     measurements of these whiskers",
-                    mpath.display(),
-                    m.row,
-                    m.segment_id,
-                    m.frame,
-                    path.display()
-                )));
-            };
-            label[i] = Some(i64::from(m.state));
-            follicle[i] = Some(m.follicle());
-        }
-    }
+    let labels = join_measurements(
+        path,
+        &segments,
+        a.measurements.as_deref().zip(measurements.as_deref()),
+    )?;
     let identities: Vec<Identity> = if !a.label.is_empty() {
         if let Some(l) = a.label.iter().find(|&&l| l < 0) {
             return Err(usage(format!(
@@ -192,7 +170,7 @@ pub(super) fn from_whisk(a: &Args, path: &Path) -> anyhow::Result<Measured> {
             )));
         }
         let rows = measurements.as_deref().unwrap_or_default();
-        if rows.iter().all(|m| m.state == 0) {
+        if !has_labels(rows) {
             return Err(usage(format!(
                 "--label: {} carries no whisk labels (every state is 0, as whisk's measure \
                  leaves it): run whisk's classify first, or name the whiskers by --base X,Y",
@@ -228,49 +206,13 @@ pub(super) fn from_whisk(a: &Args, path: &Path) -> anyhow::Result<Measured> {
             Identity::Label(_) => [f64::NAN; 2],
         })
         .collect();
-    let mut by_frame: BTreeMap<i32, Vec<usize>> = BTreeMap::new();
-    for (i, s) in segments.iter().enumerate() {
-        by_frame.entry(s.frame).or_default().push(i);
-    }
-    let first = *by_frame.keys().next().unwrap_or(&0);
-    let last = *by_frame.keys().next_back().unwrap_or(&0);
-    let points: Vec<(Vec<f64>, Vec<f64>)> = segments.iter().map(|s| s.points()).collect();
     let nw = identities.len();
-    let (mut all, mut frames) = (Vec::new(), Vec::new());
-    let mut distances: Vec<Vec<f64>> = vec![Vec::new(); nw];
-    for f in first..=last {
-        let members = by_frame.get(&f).map(Vec::as_slice).unwrap_or_default();
-        let candidates: Vec<Candidate<'_>> = members
-            .iter()
-            .map(|&i| Candidate {
-                x: &points[i].0,
-                y: &points[i].1,
-                label: label[i],
-                follicle: follicle[i],
-            })
-            .collect();
-        let found = assign(&candidates, &identities);
-        let mut row = Vec::with_capacity(nw);
-        for (k, m) in found.iter().enumerate() {
-            let Some(m) = m else {
-                row.push(Traced::lost());
-                continue;
-            };
-            let (x, y) = m.points(&candidates[m.candidate]);
-            let seg = &segments[members[m.candidate]];
-            let t = measure_polyline(&x, &y, &opt).map_err(|e| {
-                usage(format!(
-                    "{}: frame {f}, segment {}: {e}",
-                    path.display(),
-                    seg.id
-                ))
-            })?;
-            distances[k].push(m.distance_px);
-            row.push(t);
-        }
-        all.push(row);
-        frames.push(f as u64);
-    }
+    let measured = measure_whiskers(path, &segments, &labels, &identities, &opt)?;
+    let (first, last) = (
+        measured.frames.first().copied().unwrap_or(0),
+        measured.frames.last().copied().unwrap_or(0),
+    );
+    let (all, frames, mut distances) = (measured.rows, measured.frames, measured.distances_px);
     let median = |v: &mut Vec<f64>| {
         v.retain(|d| d.is_finite());
         v.sort_by(f64::total_cmp);
@@ -329,23 +271,7 @@ pub(super) fn from_dlc(a: &Args, path: &Path) -> anyhow::Result<Measured> {
         .map(|n| table.chain(&NodeChain::parse(n), a.individual.as_deref(), path))
         .collect::<Result<_, _>>()?;
     let nw = chains.len();
-    let mut dropped = vec![0usize; nw];
-    let mut all = Vec::with_capacity(table.frames.len());
-    for (r, &f) in table.frames.iter().enumerate() {
-        let mut row = Vec::with_capacity(nw);
-        for (k, chain) in chains.iter().enumerate() {
-            let (x, y) = table.polyline(chain, r, a.min_likelihood);
-            dropped[k] += chain.len() - x.len();
-            if x.len() < 2 {
-                row.push(Traced::lost());
-                continue;
-            }
-            let t = measure_polyline(&x, &y, &opt)
-                .map_err(|e| usage(format!("{}: frame {f}, whisker {k}: {e}", path.display())))?;
-            row.push(t);
-        }
-        all.push(row);
-    }
+    let (all, dropped) = measure_chains(path, &table, &chains, a.min_likelihood, &opt)?;
     let mut summary = serde_json::Map::new();
     summary.insert("source".into(), json!("deeplabcut"));
     summary.insert(

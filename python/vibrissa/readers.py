@@ -1,0 +1,91 @@
+"""Readers of the field's trackers' outputs, so that their users get curvature, torque and contact
+detection from vibrissa without re-tracking (docs/trackers.md). Each returns a
+:class:`vibrissa.Traced`, the arrays ``vibrissa trace`` gives for a video, so that
+:func:`vibrissa.torque`, :func:`vibrissa.detect` and :func:`vibrissa.nwb.write` follow as usual.
+
+- :func:`read_whisk`: Janelia whisk's binary ``.whiskers`` (``bwhiskbin1``) and, optionally, its
+  ``.measurements`` (``measv3``). whisk's segments carry no identity until its ``classify`` step:
+  name each whisker by a base point (the segment whose end is nearest, within ``max_distance``),
+  or by whisk's label with a classified measurements file.
+- :func:`read_dlc`: DeepLabCut's per-node CSV table (the 3-row header, or the 4-row multi-animal
+  one); each whisker is a chain of nodes, base first (names, or a prefix such as ``"w1_"`` whose
+  numbered nodes are taken in order). Nodes under ``min_likelihood`` are dropped. DeepLabCut's HDF5
+  files are not read: ``pandas.read_hdf(path).to_csv(...)`` writes the CSV form.
+
+Frames are the files' own frame numbers; times need ``fps`` (the files record none), metres need
+``pixel_size``.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _core
+from .mechanics import _whisker
+from .video import Traced, _from_arrays
+
+__all__ = ["read_whisk", "read_dlc"]
+
+
+def _at(at) -> list:
+    return [float(a) for a in np.atleast_1d(np.asarray(at, dtype=np.float64))]
+
+
+def _reference(reference) -> Optional[Tuple[int, int]]:
+    if reference is None:
+        return None
+    if isinstance(reference, (int, np.integer)):
+        return (int(reference), int(reference) + 1)
+    a, b = reference
+    return (int(a), int(b))
+
+
+def read_whisk(whiskers: Union[str, os.PathLike], measurements: Union[str, os.PathLike, None] = None,
+               *, bases: Optional[Sequence[Tuple[float, float]]] = None,
+               labels: Optional[Sequence[int]] = None, max_distance: float = 10.0,
+               spacing: float = 1.0, at=(5.0, 55.0), window: float = 20.0,
+               interpolation: str = "linear", fps: Optional[float] = None,
+               pixel_size: Optional[float] = None, whisker=None, reference=None) -> Traced:
+    """Whiskers of a whisk ``.whiskers`` file measured in every frame, as ``vibrissa trace
+    --from-whisk``: named by ``bases`` [(x, y), …] or by whisk ``labels`` (with a classified
+    ``measurements`` file), each assigned segment oriented from its base end and measured (points
+    every ``spacing`` px, base angle, curvature at or over ``at``; ``interpolation`` ``"linear"``
+    between whisk's points or ``"spline"``). A whisker without a segment in a frame is NaN there.
+    With ``whisker`` and ``pixel_size`` the torque EI(s)·(κ − κ_ref), κ_ref over the file frames
+    ``reference`` (a frame or (start, stop); default the first frame)."""
+    d = _core.read_whisk(os.fspath(whiskers),
+                         None if measurements is None else os.fspath(measurements),
+                         [(float(x), float(y)) for x, y in (bases or [])], float(max_distance),
+                         [int(l) for l in (labels or [])], float(spacing), _at(at), float(window),
+                         interpolation, None if fps is None else float(fps),
+                         None if pixel_size is None else float(pixel_size),
+                         None if whisker is None else _whisker(whisker), _reference(reference))
+    settings = {"source": os.fspath(whiskers), "tracker": "whisk", "spacing_px": spacing,
+                "at_px": _at(at), "window_px": window, "interpolation": interpolation,
+                "segments": int(d["segments"])}
+    return _from_arrays(d, fps, settings)
+
+
+def read_dlc(table: Union[str, os.PathLike], nodes: Sequence[str], *,
+             individual: Optional[str] = None, min_likelihood: float = 0.6,
+             spacing: float = 1.0, at=(5.0, 55.0), window: float = 20.0,
+             interpolation: str = "spline", fps: Optional[float] = None,
+             pixel_size: Optional[float] = None, whisker=None, reference=None) -> Traced:
+    """Whiskers of a DeepLabCut CSV table, one chain of ``nodes`` per whisker (a string of names
+    ``"a,b,c"`` base first, or a prefix ``"w1_"``), as ``vibrissa trace --from-dlc``: nodes under
+    ``min_likelihood`` dropped, the rest joined by a cubic spline (``interpolation="spline"``,
+    the default: DeepLabCut's nodes are sparse) and measured as a traced curve."""
+    if isinstance(nodes, str):
+        nodes = [nodes]
+    d = _core.read_dlc(os.fspath(table), [str(n) for n in nodes], individual,
+                       float(min_likelihood), float(spacing), _at(at), float(window), interpolation,
+                       None if fps is None else float(fps),
+                       None if pixel_size is None else float(pixel_size),
+                       None if whisker is None else _whisker(whisker), _reference(reference))
+    settings = {"source": os.fspath(table), "tracker": "deeplabcut", "nodes": list(nodes),
+                "min_likelihood": min_likelihood, "spacing_px": spacing, "at_px": _at(at),
+                "window_px": window, "interpolation": interpolation}
+    return _from_arrays(d, fps, settings)
