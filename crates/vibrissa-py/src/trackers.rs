@@ -13,24 +13,27 @@ use vibrissa::trace::{
 };
 use vibrissa_io::traced::{Packing, TracedCurves, traced_arrays};
 
-fn options(spacing: f64, at: &[f64], window: f64, interpolation: &str) -> PyResult<MeasureOptions> {
-    let curvature_at = match at {
-        [s] => CurvatureAt::Point {
+/// Where the curvature is measured: an arc `[S]` (a fit over `window` px) or an interval `[S0, S1]`.
+pub fn curvature_at(at: &[f64], window: f64) -> PyResult<CurvatureAt> {
+    match at {
+        [s] => Ok(CurvatureAt::Point {
             arc_px: *s,
             window_px: window,
-        },
-        [a, b] => CurvatureAt::Interval {
+        }),
+        [a, b] => Ok(CurvatureAt::Interval {
             from_px: *a,
             to_px: *b,
-        },
-        _ => {
-            return Err(invalid(
-                "at",
-                format!("{} values", at.len()),
-                "an arc S or an interval (S0, S1) in px from the base",
-            ));
-        }
-    };
+        }),
+        _ => Err(invalid(
+            "at",
+            format!("{} values", at.len()),
+            "an arc S or an interval (S0, S1) in px from the base",
+        )),
+    }
+}
+
+fn options(spacing: f64, at: &[f64], window: f64, interpolation: &str) -> PyResult<MeasureOptions> {
+    let curvature_at = curvature_at(at, window)?;
     if !(spacing.is_finite() && spacing > 0.0) {
         return Err(invalid("spacing", spacing, "finite and > 0 px"));
     }

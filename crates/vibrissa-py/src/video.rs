@@ -7,7 +7,7 @@ use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
-use vibrissa::trace::{CurvatureAt, CurvatureTorque, Seed, TraceOptions, Traced, Tracer};
+use vibrissa::trace::{CurvatureTorque, Seed, TraceOptions, Traced, Tracer};
 use vibrissa::track::{Frame, Pixels, Polarity, Roi};
 use vibrissa_io::traced::{Packing, TracedCurves};
 use vibrissa_io::video::{FrameSource, OpenOptions, open_video};
@@ -26,6 +26,17 @@ fn frame_array<'py>(py: Python<'py>, f: &Frame) -> PyResult<Bound<'py, PyAny>> {
     Ok(match f.pixels() {
         Pixels::U8(p) => p.to_vec().into_pyarray(py).reshape(shape)?.into_any(),
         Pixels::U16(p) => p.to_vec().into_pyarray(py).reshape(shape)?.into_any(),
+    })
+}
+
+/// The pixel size a whisker's curvature and torque need: given, or the header's.
+fn pixel_needed(pixel: Option<f64>) -> PyResult<f64> {
+    pixel.ok_or_else(|| {
+        invalid(
+            "pixel_size",
+            "None",
+            "the pixel size (m) when a whisker is given (the header has none)",
+        )
     })
 }
 
@@ -156,23 +167,7 @@ impl PyVideo {
                     .map(|d| if d.len() == 1 { d[0] } else { d[k] }),
             })
             .collect();
-        let curvature_at = match at.as_slice() {
-            [s] => CurvatureAt::Point {
-                arc_px: *s,
-                window_px: window,
-            },
-            [a, b] => CurvatureAt::Interval {
-                from_px: *a,
-                to_px: *b,
-            },
-            _ => {
-                return Err(invalid(
-                    "at",
-                    format!("{} values", at.len()),
-                    "an arc S or an interval (S0, S1) in px from the base",
-                ));
-            }
-        };
+        let curvature_at = crate::trackers::curvature_at(&at, window)?;
         let options = TraceOptions {
             sigma_px: sigma,
             polarity: match polarity {
@@ -200,18 +195,8 @@ impl PyVideo {
         let gauge = match whisker {
             None => None,
             Some(w) => {
-                let px = pixel.ok_or_else(|| {
-                    invalid(
-                        "pixel_size",
-                        "None",
-                        "the pixel size (m) when a whisker is given (the header has none)",
-                    )
-                })?;
-                let arc = match curvature_at {
-                    CurvatureAt::Point { arc_px, .. } => arc_px,
-                    CurvatureAt::Interval { from_px, to_px } => 0.5 * (from_px + to_px),
-                };
-                Some(CurvatureTorque::new(&w.0, arc, px).map_err(lib_err)?)
+                let px = pixel_needed(pixel)?;
+                Some(CurvatureTorque::new(&w.0, curvature_at.arc_px(), px).map_err(lib_err)?)
             }
         };
         let mut tracer = Tracer::new(&seeds, options, meta.width, meta.height).map_err(lib_err)?;
@@ -316,13 +301,7 @@ impl PyVideo {
         let model = match whisker {
             None => None,
             Some(w) => {
-                let px = pixel.ok_or_else(|| {
-                    invalid(
-                        "pixel_size",
-                        "None",
-                        "the pixel size (m) when a whisker is given (the header has none)",
-                    )
-                })?;
+                let px = pixel_needed(pixel)?;
                 Some(CurvatureModel::new(&w.0, px, smooth, calibration).map_err(lib_err)?)
             }
         };
