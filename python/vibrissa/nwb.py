@@ -208,7 +208,8 @@ def write(path: Union[str, os.PathLike], result, *, subject_id: str, species: st
                        whisker=r["whisker"], **extra)
         nwbfile.add_time_intervals(ti)
     folder = os.path.dirname(os.path.abspath(path))
-    tmp = os.path.join(folder, f".{os.path.basename(path)}.{uuid.uuid4().hex}.partial")
+    # A hidden temporary name that still ends in .nwb (pynwb warns otherwise), renamed when done.
+    tmp = os.path.join(folder, f".{os.path.basename(path)}.{uuid.uuid4().hex}.partial.nwb")
     try:
         with NWBHDF5IO(tmp, "w") as io:
             io.write(nwbfile)
