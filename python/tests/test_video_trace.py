@@ -170,3 +170,18 @@ def test_track_recovers_a_rendered_shock_and_equals_the_program(tmp_path, cli):
         vibrissa.track(tmp_path / "shock.cih", (bx, by), "up", roi)
     with pytest.raises(ValueError, match="reference"):
         vibrissa.track(tmp_path / "shock.cih", (bx, by), "+x", roi, reference=(5, 3))
+
+
+def test_render_pad_is_the_programs_render(tmp_path, cli):
+    (tmp_path / "pad.toml").write_text(SCENE)
+    subprocess.run([cli, "render", "--pad", "pad.toml", "--polarity", "dark", "--seed", "3",
+                    "--out", "cli.tif"], cwd=tmp_path, check=True, capture_output=True)
+    truth = vibrissa.render_pad(tmp_path / "pad.toml", tmp_path / "py.tif", polarity="dark", seed=3)
+    assert (tmp_path / "py.tif").read_bytes() == (tmp_path / "cli.tif").read_bytes()
+    c = np.load(tmp_path / "cli-truth.npz")
+    for name in ("x_px", "angle_deg", "curvature_per_px", "length_px"):
+        np.testing.assert_array_equal(getattr(truth, name), c[name], err_msg=name)
+    with pytest.raises(ValueError, match="frames"):
+        vibrissa.render_pad({"width": 10, "height": 10, "frames": 0, "whisker": []}, tmp_path / "x.tif")
+    with pytest.raises(ValueError, match="polarity"):
+        vibrissa.render_pad(tmp_path / "pad.toml", tmp_path / "y.tif", polarity="grey")

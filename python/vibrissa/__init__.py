@@ -24,13 +24,14 @@ from .mechanics import (ContactEvent, FreeWhisking, Modes, Shock, Statics, Wavef
                         WhiskingRun, modes, shock, shock_profiles, statics, wavefront, whisk)
 from .video import Traced, Tracked, Video, open_video, torque, trace, track
 from .readers import read_dlc, read_whisk
+from .render import render_pad
 
 __all__ = [
     "__version__", "Whisker", "signal", "statics", "Statics", "modes", "Modes", "shock", "Shock",
     "shock_profiles", "wavefront", "Wavefront", "whisk", "FreeWhisking", "WhiskingRun",
     "ContactEvent", "simulate", "Simulation", "Event", "detect", "Detection", "DetectionReport",
     "detection_map", "DetectionMap", "sweep", "open_video", "Video", "track", "Tracked", "trace",
-    "Traced", "torque", "read_whisk", "read_dlc",
+    "Traced", "torque", "read_whisk", "read_dlc", "render_pad",
 ]
 
 

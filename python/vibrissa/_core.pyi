@@ -127,3 +127,7 @@ def read_dlc(path: _Path, nodes: List[str], individual: Optional[str], min_likel
              spacing: float, at: List[float], window: float, interpolation: str,
              fps: Optional[float], pixel_size: Optional[float], whisker: Optional[Whisker],
              reference: Optional[Tuple[int, int]]) -> Dict[str, Any]: ...
+def render_pad(out: _Path, path: Optional[_Path], keys_json: Optional[str], polarity: str,
+               fps: float, pixel_size: float, bit_depth: int, blur: float, full_well: float,
+               read_noise: float, seed: int, oversample: int, background_level: Optional[float],
+               whisker_level: Optional[float]) -> Dict[str, Any]: ...

@@ -64,6 +64,13 @@ def detect(torque, fs: float, onsets: Sequence[float], *, t0: float = 0.0,
     τ_M is the delay until M > k·σ_w and τ_M̃ until M̃ > k·σ_M̃, k = ``threshold``; the search
     stops at the contact's end (``ends``), after ``window`` s, or at the end of the record.
     ``absolute`` compares |M|; ``peak_amplitude`` measures σ as half the peak-to-peak swing.
+
+    >>> import numpy as np, vibrissa
+    >>> t = np.arange(25000) / 50e3
+    >>> m = 1e-7 * np.sin(2 * np.pi * 15 * t) + 5e-5 * np.clip(t - 0.4, 0, None)   # a ramp at 0.4 s
+    >>> r = vibrissa.detect(m, 50e3, [0.4], free_window=(0.0, 0.4))
+    >>> r.detections[0].tau_total_s is not None and r.detections[0].tau_total_s < 0.01
+    True
     """
     x = np.ascontiguousarray(np.asarray(torque, dtype=np.float64))
     if x.ndim != 1:
@@ -196,6 +203,14 @@ def sweep(whisker, *, contact=(0.1, 0.9, 41), phase=(-0.95, 0.95, 39), client=No
     four per worker thread. ``whisker`` may be a list of whiskers (a parameter sweep): the result is
     then a list of maps, one per whisker, all shards of all whiskers running at once. The other
     keyword arguments are those of :func:`detection_map`.
+
+    >>> import vibrissa
+    >>> from dask.distributed import Client
+    >>> with Client(processes=False, n_workers=1, threads_per_worker=2, dashboard_address=None) as c:
+    ...     m = vibrissa.sweep("rat-c1", contact=(0.3, 0.7, 2), phase=(-0.5, 0.5, 3), modes=8,
+    ...                        client=c, shards=3)
+    >>> len(m), m.grid()[2].shape
+    (6, (2, 3))
     """
     try:
         from dask.distributed import default_client

@@ -85,7 +85,14 @@ def simulate(experiment: Union[str, os.PathLike, Dict[str, Any]], *,
     (``{"duration_s": 0.6, "rate_hz": 50000, "whisker": {"preset": "rat-c1"}, "base": {…},
     "object": [{…}]}``; relative file names are taken from ``origin``'s folder, default the current
     one). The same parser checks both, so an unknown key or an out-of-range value raises a
-    ``ValueError`` naming it."""
+    ``ValueError`` naming it.
+
+    >>> import vibrissa
+    >>> run = vibrissa.simulate({"duration_s": 0.005, "rate_hz": 50000,
+    ...     "whisker": {"preset": "artificial"}, "base": {"motion": "fixed"},
+    ...     "object": [{"distance_m": 0.04, "position_m": -1e-4, "velocity_m_s": 0.86}]})
+    >>> [e.kind for e in run.events][:1], len(run.time_s)
+    (['contact'], 251)"""
     if isinstance(experiment, dict):
         keys = json.dumps(_plain(experiment))
         where = os.path.join(os.fspath(origin) if origin is not None else os.getcwd(),

@@ -196,7 +196,13 @@ def shock_profiles(whisker, s, times, *, contact: float, experiment: str = "fixe
                    velocity: Optional[float] = None, angular_velocity: Optional[float] = None,
                    rotation_start: str = "moving", modes: int = 50) -> np.ndarray:
     """Deflection profiles U(s, t) (m) of a shock on the grid ``s`` (in [ε, 1]) at ``times`` (s
-    after the shock): shape (len(times), len(s)). The wave of Fig. 5 travels in them."""
+    after the shock): shape (len(times), len(s)). The wave of Fig. 5 travels in them.
+
+    >>> import numpy as np, vibrissa
+    >>> U = vibrissa.shock_profiles("artificial", np.linspace(0.44, 1, 5), [0.0, 1e-3],
+    ...                             contact=0.44, velocity=0.689)
+    >>> U.shape, float(abs(U[0]).max())        # straight at the shock
+    ((2, 5), 0.0)"""
     w = _whisker(whisker)
     e, v, g, rs = _shock_args(experiment, velocity, angular_velocity, rotation_start)
     s = np.ascontiguousarray(s, dtype=np.float64).ravel()
@@ -223,7 +229,12 @@ def wavefront(whisker, *, contact: float, velocity: float, modes: int = 150, poi
               window: Optional[Tuple[float, float]] = None) -> Wavefront:
     """The deflection wave front of a fixed-whisker shock as a camera at ``rate`` follows it, and
     the speed of a line fitted over ``window`` = (from, to) s (default: the whole track), as
-    ``vibrissa wavefront``. The paper compares it with α√(E/ρ) (``wave_speed_scale``)."""
+    ``vibrissa wavefront``. The paper compares it with α√(E/ρ) (``wave_speed_scale``).
+
+    >>> import vibrissa
+    >>> f = vibrissa.wavefront("rat-c1", contact=0.2, velocity=0.99, modes=40, points=300)
+    >>> 0.3 < f.speed / f.wave_speed_scale < 3
+    True"""
     w = _whisker(whisker)
     win = None if window is None else (float(window[0]), float(window[1]))
     d = _core.wavefront(w, float(contact), float(velocity), int(modes), int(points), float(rate),

@@ -86,6 +86,20 @@ def write(path: Union[str, os.PathLike], result, *, subject_id: str, species: st
     the same onsets) adds τ_M and τ_M̃ to them. The file is written to a temporary name and renamed,
     so an interrupted write never leaves a partial file; an existing file is refused unless
     ``overwrite``.
+
+    >>> import os, tempfile, vibrissa
+    >>> from datetime import datetime, timezone
+    >>> d = tempfile.mkdtemp()
+    >>> _ = vibrissa.render_pad({"width": 140, "height": 60, "frames": 3, "whisker": [
+    ...     {"base": [10.0, 30.0], "angle_deg": 5.0, "length_px": 110.0}]}, os.path.join(d, "p.tif"))
+    >>> t = vibrissa.trace(vibrissa.open_video(os.path.join(d, "p.tif"), fps=500), [(10, 30)],
+    ...                    pixel_size=60e-6, whisker="rat-c1")
+    >>> vibrissa.nwb.write(os.path.join(d, "s.nwb"), t, subject_id="rat-1",
+    ...     species="Rattus norvegicus", session_start_time=datetime(2017, 1, 9, tzinfo=timezone.utc),
+    ...     session_description="A rendered whisker, traced at 500 fps.", whisker="rat-c1")
+    >>> back = vibrissa.nwb.read(os.path.join(d, "s.nwb"))
+    >>> back.torque_Nm.shape, back.fps
+    ((1, 3), 500.0)
     """
     pynwb = _pynwb()
     from hdmf.common import DynamicTable, VectorData

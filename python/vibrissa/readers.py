@@ -55,7 +55,20 @@ def read_whisk(whiskers: Union[str, os.PathLike], measurements: Union[str, os.Pa
     every ``spacing`` px, base angle, curvature at or over ``at``; ``interpolation`` ``"linear"``
     between whisk's points or ``"spline"``). A whisker without a segment in a frame is NaN there.
     With ``whisker`` and ``pixel_size`` the torque EI(s)·(κ − κ_ref), κ_ref over the file frames
-    ``reference`` (a frame or (start, stop); default the first frame)."""
+    ``reference`` (a frame or (start, stop); default the first frame).
+
+    A whisk file of one frame and one straight segment, written here byte by byte:
+
+    >>> import os, struct, tempfile, vibrissa
+    >>> path = os.path.join(tempfile.mkdtemp(), "one.whiskers")
+    >>> xs = [float(i) for i in range(40)]
+    >>> body = struct.pack("<3i", 0, 0, 40) + struct.pack("<40f", *xs) + struct.pack("<40f", *[20.0] * 40)
+    >>> body += struct.pack("<40f", *[1.0] * 40) + struct.pack("<40f", *[100.0] * 40)
+    >>> with open(path, "wb") as f:
+    ...     _ = f.write(b"bwhiskbin1\\0\\0" + body + struct.pack("<i", 1))
+    >>> t = vibrissa.read_whisk(path, bases=[(0, 20)])
+    >>> float(t.length_px[0, 0]), round(float(t.angle_deg[0, 0]), 9)
+    (39.0, 0.0)"""
     d = _core.read_whisk(os.fspath(whiskers),
                          None if measurements is None else os.fspath(measurements),
                          [(float(x), float(y)) for x, y in (bases or [])], float(max_distance),
@@ -77,7 +90,16 @@ def read_dlc(table: Union[str, os.PathLike], nodes: Sequence[str], *,
     """Whiskers of a DeepLabCut CSV table, one chain of ``nodes`` per whisker (a string of names
     ``"a,b,c"`` base first, or a prefix ``"w1_"``), as ``vibrissa trace --from-dlc``: nodes under
     ``min_likelihood`` dropped, the rest joined by a cubic spline (``interpolation="spline"``,
-    the default: DeepLabCut's nodes are sparse) and measured as a traced curve."""
+    the default: DeepLabCut's nodes are sparse) and measured as a traced curve.
+
+    >>> import os, tempfile, vibrissa
+    >>> path = os.path.join(tempfile.mkdtemp(), "dlc.csv")
+    >>> rows = ["scorer" + ",net" * 9, "bodyparts" + "".join(f",w{i},w{i},w{i}" for i in range(3)),
+    ...         "coords" + ",x,y,likelihood" * 3, "0,10,50,0.99,30,50,0.99,50,50,0.99"]
+    >>> _ = open(path, "w").write("\\n".join(rows) + "\\n")
+    >>> t = vibrissa.read_dlc(path, "w0,w1,w2", at=10.0, window=10.0)
+    >>> float(t.length_px[0, 0]), float(t.angle_deg[0, 0])
+    (40.0, 0.0)"""
     if isinstance(nodes, str):
         nodes = [nodes]
     d = _core.read_dlc(os.fspath(table), [str(n) for n in nodes], individual,

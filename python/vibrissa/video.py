@@ -98,6 +98,14 @@ def open_video(path: Union[str, os.PathLike], fps: Optional[float] = None) -> Vi
     """Opens a recording by its path (``.mp4``/``.avi``/``.mov``/… through FFmpeg, ``.seq``,
     ``.cih``/``.cihx``/``.mraw``, ``.tif``, a folder or a pattern of images). ``fps`` gives the rate
     of files that store none, or replaces a container's.
+
+    >>> import os, tempfile, vibrissa
+    >>> path = os.path.join(tempfile.mkdtemp(), "pad.tif")
+    >>> _ = vibrissa.render_pad({"width": 64, "height": 32, "frames": 3, "whisker": [
+    ...     {"base": [4.0, 16.0], "angle_deg": 0.0, "length_px": 50.0}]}, path)
+    >>> v = vibrissa.open_video(path, fps=500)
+    >>> len(v), v.shape, v[0].dtype.name, v[0:2].shape
+    (3, (32, 64), 'uint8', (2, 32, 64))
     """
     return Video(path, fps)
 
@@ -154,6 +162,16 @@ def track(video, base: Tuple[float, float], direction: str, roi: Tuple[int, int,
     removed first; ``shock`` (a frame) adds the deflection wave front after it (§3.3.1).
 
     The frames needed are read into memory first (frames × width × height samples).
+
+    >>> import os, tempfile, vibrissa
+    >>> path = os.path.join(tempfile.mkdtemp(), "line.tif")
+    >>> _ = vibrissa.render_pad({"width": 200, "height": 60, "frames": 3, "whisker": [
+    ...     {"base": [10.0, 30.0], "angle_deg": 0.0, "length_px": 180.0,
+    ...      "curvature_per_px": 0.001}]}, path)
+    >>> t = vibrissa.track(path, (10, 30), "+x", (10, 0, 180, 60), whisker="artificial",
+    ...                    pixel_size=60e-6)
+    >>> t.positions_px.shape[0], t.tracked_fraction > 0.9
+    (3, True)
     """
     v = video if isinstance(video, Video) else open_video(video)
     n = len(v)
@@ -245,6 +263,15 @@ def trace(video, bases: Sequence[Tuple[float, float]], *,
     image); ``polarity`` ``"dark"``, ``"bright"`` or ``"auto"``; ``frames`` (start, stop) or a
     range. With ``whisker`` (and a pixel size, from ``pixel_size`` or the header) the base torque
     EI(s)·(κ − κ_ref) at the measuring arc (Eq. 2), κ_ref the mean over the ``reference`` frames.
+
+    >>> import os, tempfile, vibrissa
+    >>> path = os.path.join(tempfile.mkdtemp(), "pad.tif")
+    >>> truth = vibrissa.render_pad({"width": 140, "height": 60, "frames": 2, "whisker": [
+    ...     {"base": [10.0, 30.0], "angle_deg": 8.0, "length_px": 110.0,
+    ...      "curvature_per_px": 0.002}]}, path)
+    >>> t = vibrissa.trace(path, [(10, 30)], pixel_size=60e-6, whisker="rat-c1")
+    >>> bool(abs(t.angle_deg[0, 0] - 8.0) < 1.0), t.torque_Nm.shape
+    (True, (1, 2))
     """
     v = video if isinstance(video, Video) else open_video(video)
     n = len(v)
@@ -280,7 +307,15 @@ def torque(traced: Traced, whisker, *, at: Union[float, Tuple[float, float], Non
     """The base torque EI(s)·(κ − κ_ref) (N·m, Eq. 2) of traced whiskers, at the arc where their
     curvature was measured (``at``: default the trace's), κ_ref the mean curvature over the
     ``reference`` frames (an index or (start, stop) into the traced frames). Returns a copy of
-    ``traced`` with ``torque_Nm`` set."""
+    ``traced`` with ``torque_Nm`` set.
+
+    >>> import os, tempfile, vibrissa
+    >>> path = os.path.join(tempfile.mkdtemp(), "pad.tif")
+    >>> _ = vibrissa.render_pad({"width": 140, "height": 60, "frames": 2, "whisker": [
+    ...     {"base": [10.0, 30.0], "angle_deg": 0.0, "length_px": 110.0}]}, path)
+    >>> t = vibrissa.torque(vibrissa.trace(path, [(10, 30)]), "rat-c1", pixel_size=60e-6)
+    >>> float(t.torque_Nm[0, 0])                  # the reference frame itself
+    0.0"""
     import dataclasses
 
     px = pixel_size if pixel_size is not None else traced.pixel_size_m

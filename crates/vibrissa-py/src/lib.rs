@@ -11,6 +11,7 @@ use pyo3::prelude::*;
 mod convert;
 mod dynamics;
 mod map;
+mod render;
 mod signal;
 mod simulate;
 mod trackers;
@@ -25,6 +26,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     dynamics::register(m)?;
     signal::register(m)?;
     map::register(m)?;
+    render::register(m)?;
     simulate::register(m)?;
     trackers::register(m)?;
     video::register(m)?;

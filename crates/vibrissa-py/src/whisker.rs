@@ -9,6 +9,15 @@ use vibrissa::statics::{self, Setup};
 use vibrissa::{Tip, Whisker};
 
 /// An elastic truncated cone (§2.3, Table 1): Python's `vibrissa.Whisker`.
+///
+/// Built from its parameters (SI; at most one of `tip_radius`, `length`, `s_tip`, default
+/// s_tip = 0.05; ζ default 0.041) or as a preset; derived quantities are properties, named as the
+/// keys of `vibrissa whisker --json` without their unit suffix.
+///
+/// >>> import vibrissa
+/// >>> w = vibrissa.Whisker(b=88e-6, alpha=1.8e-3, E=3.3e9, rho=1100.0)
+/// >>> w == vibrissa.Whisker.preset("rat-c1"), round(w.length, 5)
+/// (True, 0.04889)
 #[pyclass(name = "Whisker", module = "vibrissa", frozen, eq, from_py_object)]
 #[derive(Clone, Copy, PartialEq)]
 pub struct PyWhisker(pub Whisker);

@@ -496,77 +496,14 @@ fn write_frames(
     Ok((w.frames, w.files[0].clone()))
 }
 
-/// A pad scene file (TOML), as documented in docs/video.md.
-#[derive(serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SceneFile {
-    width: usize,
-    height: usize,
-    #[serde(default = "one")]
-    frames: usize,
-    #[serde(default)]
-    gradient: [f64; 2],
-    #[serde(default)]
-    vignette: f64,
-    face: Option<FaceFile>,
-    whisker: Vec<WhiskerFile>,
-}
-
-fn one() -> usize {
-    1
-}
-
-#[derive(serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct FaceFile {
-    center: [f64; 2],
-    radius: [f64; 2],
-}
-
-#[derive(serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct WhiskerFile {
-    base: [f64; 2],
-    angle_deg: f64,
-    length_px: f64,
-    #[serde(default)]
-    curvature_per_px: f64,
-    #[serde(default)]
-    curvature_slope_per_px2: f64,
-    /// Half-widths at the base and at the tip (pixels).
-    #[serde(default = "half_widths")]
-    half_width_px: [f64; 2],
-    #[serde(default)]
-    amplitude_deg: f64,
-    #[serde(default)]
-    frequency_hz: f64,
-    #[serde(default)]
-    phase_deg: f64,
-    #[serde(default)]
-    curvature_amplitude_per_px: f64,
-}
-
-fn half_widths() -> [f64; 2] {
-    [1.5, 0.75]
-}
-
-/// Arc spacing of the true centre lines (pixels), the default of `vibrissa trace`.
-const TRUTH_SPACING_PX: f64 = 1.0;
-
 /// `vibrissa render --pad SCENE.toml`: the pad's frames and, beside them, the true centre lines.
 fn run_pad(a: &Args, scene_path: &Path) -> anyhow::Result<()> {
-    use vibrissa::render::{CurvatureLaw, Face, PadRenderer, PadScene, PadWhisker, WhiskerShape};
-    let text = std::fs::read_to_string(scene_path)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", scene_path.display()))?;
-    let file: SceneFile =
-        toml::from_str(&text).map_err(|e| usage(format!("{}: {e}", scene_path.display())))?;
-    if file.frames == 0 || file.frames > 1_000_000 {
-        return Err(usage(format!(
-            "{}: invalid frames {}: must be in 1..=1000000",
-            scene_path.display(),
-            file.frames
-        )));
-    }
+    use vibrissa::render::PadRenderer;
+    use vibrissa_io::pad_scene::{pad_truth, read_pad_scene};
+    let file = read_pad_scene(scene_path).map_err(|e| match e {
+        vibrissa_io::IoError::Format { .. } => usage(e.to_string()),
+        other => other.into(),
+    })?;
     let (bg_default, wh_default) = match a.polarity {
         PolarityArg::Bright => (0.05, 0.85),
         PolarityArg::Dark => (0.80, 0.10),
@@ -585,40 +522,7 @@ fn run_pad(a: &Args, scene_path: &Path) -> anyhow::Result<()> {
         oversample: a.oversample,
     };
     let fps = a.fps.unwrap_or(500.0);
-    let scene = PadScene {
-        camera,
-        fps,
-        gradient: file.gradient,
-        vignette: file.vignette,
-        whiskers: file
-            .whisker
-            .iter()
-            .map(|w| PadWhisker {
-                shape: WhiskerShape {
-                    base_x: w.base[0],
-                    base_y: w.base[1],
-                    angle_deg: w.angle_deg,
-                    length_px: w.length_px,
-                    curvature: CurvatureLaw {
-                        base_per_px: w.curvature_per_px,
-                        slope_per_px2: w.curvature_slope_per_px2,
-                    },
-                    base_half_width_px: w.half_width_px[0],
-                    tip_half_width_px: w.half_width_px[1],
-                },
-                amplitude_deg: w.amplitude_deg,
-                frequency_hz: w.frequency_hz,
-                phase_deg: w.phase_deg,
-                curvature_amplitude_per_px: w.curvature_amplitude_per_px,
-            })
-            .collect(),
-        face: file.face.map(|f| Face {
-            center_x: f.center[0],
-            center_y: f.center[1],
-            radius_x: f.radius[0],
-            radius_y: f.radius[1],
-        }),
-    };
+    let scene = file.scene(camera, fps);
     let renderer = PadRenderer::new(scene)?;
     let truth_path = match &a.truth {
         Some(p) => p.clone(),
@@ -634,66 +538,8 @@ fn run_pad(a: &Args, scene_path: &Path) -> anyhow::Result<()> {
         )));
     }
     // The truth first (cheap, and it checks every frame's shapes).
-    let nw = file.whisker.len();
-    let nf = file.frames;
-    let mut lines = Vec::with_capacity(nf);
-    for j in 0..nf {
-        lines.push(renderer.truth(j as u64)?);
-    }
-    let points = lines
-        .iter()
-        .flat_map(|t| t.centerlines.iter())
-        .map(|c| c.resample(TRUTH_SPACING_PX).len())
-        .max()
-        .unwrap_or(0);
-    let mut x_px = vec![f64::NAN; nw * nf * points];
-    let mut y_px = vec![f64::NAN; nw * nf * points];
-    let (mut length, mut angle, mut curv) =
-        (vec![0.0; nw * nf], vec![0.0; nw * nf], vec![0.0; nw * nf]);
-    for (j, t) in lines.iter().enumerate() {
-        let shapes = renderer.shapes(j as u64);
-        for (k, c) in t.centerlines.iter().enumerate() {
-            let o = (k * nf + j) * points;
-            for (i, (x, y)) in c.resample(TRUTH_SPACING_PX).into_iter().enumerate() {
-                x_px[o + i] = x;
-                y_px[o + i] = y;
-            }
-            length[k * nf + j] = c.length_px();
-            angle[k * nf + j] = shapes[k].angle_deg;
-            // The mean curvature over the default interval of `vibrissa trace --at 5:55`.
-            curv[k * nf + j] = c.mean_curvature(5.0, 55.0);
-        }
-    }
-    let arr = |name: &str, shape: Vec<usize>, data: Vec<f64>| NamedArray {
-        name: name.into(),
-        shape,
-        data,
-    };
-    let frame: Vec<f64> = (0..nf).map(|j| j as f64).collect();
-    let arrays = vec![
-        arr("x_px", vec![nw, nf, points], x_px),
-        arr("y_px", vec![nw, nf, points], y_px),
-        arr(
-            "arc_px",
-            vec![points],
-            (0..points).map(|i| i as f64 * TRUTH_SPACING_PX).collect(),
-        ),
-        arr(
-            "base_px",
-            vec![nw, 2],
-            file.whisker.iter().flat_map(|w| w.base).collect(),
-        ),
-        arr("length_px", vec![nw, nf], length),
-        arr("angle_deg", vec![nw, nf], angle),
-        arr("curvature_per_px", vec![nw, nf], curv.clone()),
-        arr(
-            "curvature_per_m",
-            vec![nw, nf],
-            curv.iter().map(|c| c / a.pixel_size).collect(),
-        ),
-        arr("frame", vec![nf], frame.clone()),
-        arr("time_s", vec![nf], frame.iter().map(|j| j / fps).collect()),
-    ];
+    let (nw, nf) = (file.whiskers.len(), file.frames);
+    let truth = pad_truth(&renderer, nf, fps, a.pixel_size)?;
 
     let frames = (0..nf).map(|k| {
         let mut f = Frame::default();
@@ -710,7 +556,7 @@ fn run_pad(a: &Args, scene_path: &Path) -> anyhow::Result<()> {
     meta.camera = Some("vibrissa render --pad (synthetic)".into());
     meta.comment = Some(format!("whisker pad of {nw} whiskers"));
     let (written, header) = write_frames(&a.out, &meta, frames)?;
-    vibrissa_io::write_npz(&truth_path, &arrays)?;
+    vibrissa_io::write_npz(&truth_path, &vibrissa_io::traced::traced_arrays(&truth))?;
     let v = json!({
         "out": a.out.display().to_string(),
         "header": header.display().to_string(),
