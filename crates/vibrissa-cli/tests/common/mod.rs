@@ -153,3 +153,13 @@ pub fn butterworth_gain(f: f64, lo: f64, hi: f64, n: i32, fs: f64) -> f64 {
     let r = (x * x - a * b) / ((b - a) * x);
     1.0 / (1.0 + r.powi(2 * n)).sqrt()
 }
+
+/// Runs `vibrissa ARGS` in `dir` with extra environment variables.
+pub fn vibrissa_in_env(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Run {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_vibrissa"));
+    cmd.current_dir(dir).args(args);
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    run(&mut cmd)
+}

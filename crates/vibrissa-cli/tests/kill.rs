@@ -1,0 +1,121 @@
+//! Outputs that survive a kill (issue 14, part 3): long commands killed with SIGKILL at seeded
+//! random moments leave under each output's final name either nothing or the complete file (the
+//! bytes of an uninterrupted run), never a partial one; a killed map resumes to the same file.
+
+mod common;
+
+use common::{temp_dir, vibrissa_in};
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::Instant;
+
+/// A command and the files it writes (relative to its folder).
+struct Case {
+    args: &'static [&'static str],
+    outputs: &'static [&'static str],
+}
+
+const CASES: &[Case] = &[
+    Case {
+        args: &[
+            "map",
+            "--whisker",
+            "rat-c1",
+            "--contact",
+            "0.2:0.8:6",
+            "--phase",
+            "-0.8:0.8:8",
+            "--modes",
+            "10",
+            "--rate",
+            "25kHz",
+            "--out",
+            "map.csv",
+        ],
+        outputs: &["map.csv"],
+    },
+    Case {
+        args: &["simulate", "approach.toml", "--out", "sim"],
+        outputs: &["sim/simulation.csv", "sim/events.json", "sim/plot.png"],
+    },
+    Case {
+        args: &["render", "--pad", "pad.toml", "--out", "pad.tif"],
+        outputs: &["pad.tif", "pad-truth.npz"],
+    },
+];
+
+const SCENE: &str = "width = 240\nheight = 120\nframes = 80\n[[whisker]]\nbase = [10.0, 60.0]\n\
+                     angle_deg = 3.0\nlength_px = 200.0\ncurvature_per_px = 0.001\n\
+                     amplitude_deg = 5.0\nfrequency_hz = 20.0\n";
+
+fn prepare(dir: &Path) {
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    std::fs::copy(examples.join("approach-H2.toml"), dir.join("approach.toml")).unwrap();
+    std::fs::write(dir.join("pad.toml"), SCENE).unwrap();
+}
+
+/// A small deterministic generator of delays (no dependency needed for a test's seeds).
+struct Lcg(u64);
+impl Lcg {
+    fn next_fraction(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+#[test]
+fn a_kill_at_any_moment_leaves_nothing_or_the_whole_file() {
+    let mut rng = Lcg(2026);
+    for case in CASES {
+        let reference = temp_dir();
+        prepare(reference.path());
+        let start = Instant::now();
+        vibrissa_in(reference.path(), case.args).ok();
+        let full = start.elapsed();
+        let mut interrupted = 0;
+        for kill in 0..4 {
+            let dir = temp_dir();
+            prepare(dir.path());
+            let delay = full.mul_f64(rng.next_fraction() * 0.9);
+            let mut child = Command::new(env!("CARGO_BIN_EXE_vibrissa"))
+                .current_dir(dir.path())
+                .args(case.args)
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+                .unwrap();
+            std::thread::sleep(delay);
+            if child.try_wait().unwrap().is_none() {
+                interrupted += 1;
+            }
+            let _ = child.kill(); // SIGKILL; it may have finished already
+            child.wait().unwrap();
+            for out in case.outputs {
+                let p = dir.path().join(out);
+                if p.exists() {
+                    let want = std::fs::read(reference.path().join(out)).unwrap();
+                    assert!(
+                        std::fs::read(&p).unwrap() == want,
+                        "{:?} killed after {delay:?} (kill {kill}): {out} is partial",
+                        case.args[0]
+                    );
+                }
+            }
+            if case.args[0] == "map" {
+                // Resumed from what the killed run saved: the uninterrupted file.
+                vibrissa_in(dir.path(), case.args).ok();
+                let want = std::fs::read(reference.path().join("map.csv")).unwrap();
+                assert!(std::fs::read(dir.path().join("map.csv")).unwrap() == want);
+            }
+        }
+        // The kills fell inside the runs (delays are drawn within 90 % of a full run's time).
+        assert!(
+            interrupted >= 3,
+            "{:?}: only {interrupted} kills interrupted it",
+            case.args[0]
+        );
+    }
+}
