@@ -11,7 +11,7 @@ mod trace_arg;
 mod units;
 mod whisker_arg;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
 /// Whisker mechanics and contact detection after Claverie et al. 2017 (Front. Behav. Neurosci. 10:251).
@@ -63,8 +63,26 @@ enum Command {
     Reproduce(commands::reproduce::Args),
 }
 
+/// Every subcommand, at every depth, reads a negative value (`--contact -0.2`, `--amplitude
+/// -10deg`, `--noise -1e-9`) as the value of its flag, to be checked (and refused with its valid
+/// range where negative is meaningless) by the command, instead of clap's "unexpected argument
+/// '-0'": negative numbers anywhere, and any value of a number flag (they carry units, `-10deg`).
+fn numbers_may_be_negative(cmd: clap::Command) -> clap::Command {
+    let number = std::any::TypeId::of::<f64>();
+    cmd.allow_negative_numbers(true)
+        .mut_args(move |a| {
+            if a.get_value_parser().type_id() == number {
+                a.allow_hyphen_values(true)
+            } else {
+                a
+            }
+        })
+        .mut_subcommands(numbers_may_be_negative)
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let matches = numbers_may_be_negative(Cli::command()).get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
     let result = match &cli.command {
         Command::Whisker(a) => commands::whisker::run(a),
         Command::Statics(a) => commands::statics::run(a),
