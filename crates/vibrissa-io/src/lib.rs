@@ -7,7 +7,8 @@
 //! and `.measurements`; [`dlc`]: DeepLabCut's CSV tables), the NPZ of traced curves ([`traced`]),
 //! every output written atomically (a temporary file in the same folder, then a
 //! rename), so that an interrupted run never leaves a half-written file.
-//! The reproduction report (HTML with embedded figures, markdown) is [`report`].
+//! The reproduction report (HTML with embedded figures, markdown) is [`report`]; the report of
+//! `vibrissa reproduce` (figures, data, pages, summary) is written by [`reproduction`].
 #![deny(missing_docs)]
 
 pub mod atomic;
@@ -18,6 +19,7 @@ pub mod map_table;
 pub mod pad_scene;
 pub mod plot;
 pub mod report;
+pub mod reproduction;
 pub mod table;
 pub mod traced;
 pub mod tracked;
