@@ -1075,10 +1075,11 @@ mod tests {
             "{:?}",
             written.files
         );
-        let on_disk: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
-                .unwrap();
-        assert_eq!(on_disk, written.summary);
+        // The returned summary is the file's content (compared as text: parsing the file back
+        // would round some floats differently).
+        let on_disk = std::fs::read_to_string(out.join("summary.json")).unwrap();
+        let returned = serde_json::to_string_pretty(&written.summary).unwrap();
+        assert_eq!(on_disk, format!("{returned}\n"));
         assert_eq!(written.summary["figures"], json!(["fig4d"]));
     }
 }
