@@ -25,13 +25,14 @@ from .mechanics import (ContactEvent, FreeWhisking, Modes, Shock, Statics, Wavef
 from .video import Traced, Tracked, Video, open_video, torque, trace, track
 from .readers import read_dlc, read_whisk
 from .render import render_pad
+from .reproduction import Report, reproduce
 
 __all__ = [
     "__version__", "Whisker", "signal", "statics", "Statics", "modes", "Modes", "shock", "Shock",
     "shock_profiles", "wavefront", "Wavefront", "whisk", "FreeWhisking", "WhiskingRun",
     "ContactEvent", "simulate", "Simulation", "Event", "detect", "Detection", "DetectionReport",
     "detection_map", "DetectionMap", "sweep", "open_video", "Video", "track", "Tracked", "trace",
-    "Traced", "torque", "read_whisk", "read_dlc", "render_pad",
+    "Traced", "torque", "read_whisk", "read_dlc", "render_pad", "reproduce", "Report",
 ]
 
 

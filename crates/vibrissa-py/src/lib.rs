@@ -12,6 +12,7 @@ mod convert;
 mod dynamics;
 mod map;
 mod render;
+mod reproduce;
 mod signal;
 mod simulate;
 mod trackers;
@@ -27,6 +28,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     signal::register(m)?;
     map::register(m)?;
     render::register(m)?;
+    reproduce::register(m)?;
     simulate::register(m)?;
     trackers::register(m)?;
     video::register(m)?;
