@@ -81,3 +81,32 @@ def test_dlc_nodes_on_a_circle_give_its_curvature(tmp_path):
         vibrissa.read_dlc(p, "w1_", min_likelihood=2)
     with pytest.raises(ValueError):
         vibrissa.read_dlc(p, "w9_")
+
+
+def test_dlc_hdf5_tables_read_as_their_csv(tmp_path):
+    pandas = pytest.importorskip("pandas")
+    pytest.importorskip("tables")
+    # A DeepLabCut table as DeepLabCut keeps it: MultiIndex columns scorer/bodyparts/coords, the
+    # HDF5 key df_with_missing; the same table as CSV (DeepLabCut's own to_csv) gives the same curves.
+    radius, step, nodes, frames = 250.0, 12.0, 9, 3
+    cols = pandas.MultiIndex.from_product(
+        [["DLC_resnet50"], [f"w1_{n}" for n in range(nodes)], ["x", "y", "likelihood"]],
+        names=["scorer", "bodyparts", "coords"])
+    rows = []
+    for f in range(frames):
+        vals = []
+        for n in range(nodes):
+            th = n * step / radius
+            vals += [100 + radius * math.sin(th), 300 - radius * (1 - math.cos(th)), 0.95]
+        rows.append(vals)
+    df = pandas.DataFrame(rows, columns=cols)
+    df.to_hdf(tmp_path / "t.h5", key="df_with_missing", mode="w")
+    df.to_csv(tmp_path / "t.csv")
+    a = vibrissa.read_dlc(tmp_path / "t.h5", "w1_", at=(5.0, 80.0))
+    b = vibrissa.read_dlc(tmp_path / "t.csv", "w1_", at=(5.0, 80.0))
+    np.testing.assert_array_equal(a.curvature_per_px, b.curvature_per_px)
+    np.testing.assert_allclose(np.abs(a.curvature_per_px[0]), 1 / radius, rtol=2e-3)
+    bad = pandas.DataFrame([[1.0]], columns=pandas.MultiIndex.from_tuples([("a", "b")]))
+    bad.to_hdf(tmp_path / "bad.h5", key="x", mode="w")
+    with pytest.raises(ValueError, match="not a DeepLabCut table"):
+        vibrissa.read_dlc(tmp_path / "bad.h5", "w1_")

@@ -10,7 +10,8 @@ detection from vibrissa without re-tracking (docs/trackers.md). Each returns a
 - :func:`read_dlc`: DeepLabCut's per-node CSV table (the 3-row header, or the 4-row multi-animal
   one); each whisker is a chain of nodes, base first (names, or a prefix such as ``"w1_"`` whose
   numbered nodes are taken in order). Nodes under ``min_likelihood`` are dropped. DeepLabCut's HDF5
-  files are not read: ``pandas.read_hdf(path).to_csv(...)`` writes the CSV form.
+  tables (``.h5``, pandas' HDFStore as DeepLabCut writes them) are read with pandas and PyTables
+  (``pip install pandas tables``) and handed over in the CSV layout DeepLabCut itself writes.
 
 Frames are the files' own frame numbers; times need ``fps`` (the files record none), metres need
 ``pixel_size``.
@@ -28,6 +29,40 @@ from .mechanics import _whisker
 from .video import Traced, _from_arrays
 
 __all__ = ["read_whisk", "read_dlc"]
+
+
+class _hdf_as_csv:
+    """A DeepLabCut HDF5 table written, for the reader, as the CSV DeepLabCut writes of it."""
+
+    def __init__(self, path):
+        self.path = os.fspath(path)
+        self.tmp = None
+
+    def __enter__(self):
+        import tempfile
+
+        try:
+            import pandas
+        except ImportError as e:  # pragma: no cover - optional dependency
+            raise ImportError("reading DeepLabCut .h5 tables needs pandas and PyTables: "
+                              "pip install pandas tables") from e
+        df = pandas.read_hdf(self.path)
+        names = list(df.columns.names)
+        if names not in (["scorer", "bodyparts", "coords"],
+                         ["scorer", "individuals", "bodyparts", "coords"]):
+            raise ValueError(f"{self.path}: not a DeepLabCut table (column levels {names}, "
+                             "expected scorer[, individuals], bodyparts, coords)")
+        df = df.copy()
+        df.index.name = None
+        fd, self.tmp = tempfile.mkstemp(suffix=".csv")
+        os.close(fd)
+        df.to_csv(self.tmp)
+        return self.tmp
+
+    def __exit__(self, *exc):
+        if self.tmp and os.path.exists(self.tmp):
+            os.remove(self.tmp)
+        return False
 
 
 def _at(at) -> list:
@@ -102,6 +137,11 @@ def read_dlc(table: Union[str, os.PathLike], nodes: Sequence[str], *,
     (40.0, 0.0)"""
     if isinstance(nodes, str):
         nodes = [nodes]
+    if os.fspath(table).lower().endswith((".h5", ".hdf5")):
+        with _hdf_as_csv(table) as csv_path:
+            return read_dlc(csv_path, nodes, individual=individual, min_likelihood=min_likelihood,
+                            spacing=spacing, at=at, window=window, interpolation=interpolation,
+                            fps=fps, pixel_size=pixel_size, whisker=whisker, reference=reference)
     d = _core.read_dlc(os.fspath(table), [str(n) for n in nodes], individual,
                        float(min_likelihood), float(spacing), _at(at), float(window), interpolation,
                        None if fps is None else float(fps),
