@@ -64,3 +64,13 @@ def test_a_dask_sweep_is_the_single_process_map():
     assert len(many) == 2
     damped = vibrissa.detection_map(whiskers[1], **SMALL)
     np.testing.assert_array_equal(many[1].tau_filtered_s, damped.tau_filtered_s)
+
+
+def test_sweep_and_detection_map_share_their_defaults():
+    import inspect
+
+    from vibrissa import detection
+
+    params = inspect.signature(vibrissa.detection_map).parameters
+    for name, default in detection._MAP_DEFAULTS.items():
+        assert params[name].default == default, name
