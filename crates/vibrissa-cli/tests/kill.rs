@@ -1,6 +1,7 @@
-//! Outputs that survive a kill (issue 14, part 3): long commands killed with SIGKILL at seeded
-//! random moments leave under each output's final name either nothing or the complete file (the
-//! bytes of an uninterrupted run), never a partial one; a killed map resumes to the same file.
+//! Outputs that survive a kill (issue 14, part 3): long commands (map, simulate, render, trace,
+//! track) killed with SIGKILL at seeded random moments leave under each output's final name either
+//! nothing or the complete file (the bytes of an uninterrupted run), never a partial one; a killed
+//! map resumes to the same file.
 
 mod common;
 
@@ -42,16 +43,62 @@ const CASES: &[Case] = &[
         args: &["render", "--pad", "pad.toml", "--out", "pad.tif"],
         outputs: &["pad.tif", "pad-truth.npz"],
     },
+    Case {
+        args: &[
+            "trace",
+            "in.tif",
+            "--fps",
+            "500",
+            "--base",
+            "10,60",
+            "--pixel-size",
+            "30um",
+            "--whisker",
+            "rat-c1",
+            "-o",
+            "t.npz",
+            "--csv",
+            "t.csv",
+        ],
+        outputs: &["t.npz", "t.csv"],
+    },
+    Case {
+        args: &[
+            "track",
+            "in.tif",
+            "--fps",
+            "500",
+            "--base",
+            "10,60",
+            "--direction",
+            "+x",
+            "--roi",
+            "10,0,220,120",
+            "--polarity",
+            "bright",
+            "--whisker",
+            "rat-c1",
+            "--pixel-size",
+            "30um",
+            "--out",
+            "p.npz",
+        ],
+        outputs: &["p.npz"],
+    },
 ];
 
 const SCENE: &str = "width = 240\nheight = 120\nframes = 80\n[[whisker]]\nbase = [10.0, 60.0]\n\
                      angle_deg = 3.0\nlength_px = 200.0\ncurvature_per_px = 0.001\n\
                      amplitude_deg = 5.0\nfrequency_hz = 20.0\n";
 
-fn prepare(dir: &Path) {
+fn prepare(dir: &Path, case: &Case) {
     let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
     std::fs::copy(examples.join("approach-H2.toml"), dir.join("approach.toml")).unwrap();
     std::fs::write(dir.join("pad.toml"), SCENE).unwrap();
+    // The recording that trace and track read (the same scene, under another name).
+    if case.args.contains(&"in.tif") {
+        vibrissa_in(dir, &["render", "--pad", "pad.toml", "--out", "in.tif"]).ok();
+    }
 }
 
 /// A small deterministic generator of delays (no dependency needed for a test's seeds).
@@ -71,15 +118,22 @@ fn a_kill_at_any_moment_leaves_nothing_or_the_whole_file() {
     let mut rng = Lcg(2026);
     for case in CASES {
         let reference = temp_dir();
-        prepare(reference.path());
+        prepare(reference.path(), case);
         let start = Instant::now();
         vibrissa_in(reference.path(), case.args).ok();
         let full = start.elapsed();
         let mut interrupted = 0;
-        for kill in 0..4 {
+        // Kills until three have interrupted a run (a kill after the end checks the finished
+        // files too); each miss halves the range of the delays, so a slower reference run on a
+        // loaded machine does not make the test miss the runs.
+        let mut scale = 0.9;
+        for kill in 0..12 {
+            if interrupted >= 3 {
+                break;
+            }
             let dir = temp_dir();
-            prepare(dir.path());
-            let delay = full.mul_f64(rng.next_fraction() * 0.9);
+            prepare(dir.path(), case);
+            let delay = full.mul_f64(rng.next_fraction() * scale);
             let mut child = Command::new(env!("CARGO_BIN_EXE_vibrissa"))
                 .current_dir(dir.path())
                 .args(case.args)
@@ -90,6 +144,8 @@ fn a_kill_at_any_moment_leaves_nothing_or_the_whole_file() {
             std::thread::sleep(delay);
             if child.try_wait().unwrap().is_none() {
                 interrupted += 1;
+            } else {
+                scale *= 0.5;
             }
             let _ = child.kill(); // SIGKILL; it may have finished already
             child.wait().unwrap();
@@ -111,7 +167,6 @@ fn a_kill_at_any_moment_leaves_nothing_or_the_whole_file() {
                 assert!(std::fs::read(dir.path().join("map.csv")).unwrap() == want);
             }
         }
-        // The kills fell inside the runs (delays are drawn within 90 % of a full run's time).
         assert!(
             interrupted >= 3,
             "{:?}: only {interrupted} kills interrupted it",
