@@ -9,8 +9,7 @@ use vibrissa::dynamics::contact::{EventKind, InitialState, ObjectPlacement, Whis
 use vibrissa::dynamics::shock::{RotationStart, Shock, ShockKind};
 use vibrissa::dynamics::wavefront::camera_front_track;
 use vibrissa::dynamics::whisking::{FreeWhisking, Whisking};
-use vibrissa::numeric::sampling::{Sampling, series_length};
-use vibrissa::signal::shock_metrics::{ShockWindow, shock_metrics, shock_metrics_from_derivative};
+use vibrissa::numeric::sampling::series_length;
 
 fn shock_kind(
     experiment: &str,
@@ -87,35 +86,11 @@ fn shock<'py>(
         .detach(|| -> vibrissa::Result<_> {
             let shock = Shock::new(&w, contact, kind, modes)?;
             let series = shock.sample(rate, duration, offset)?;
-            let sampling = Sampling {
-                fs: rate,
-                start_s: series.time[0],
-            };
-            // The window: every sample after the shock that has a central difference (as the CLI).
-            let window = ShockWindow {
-                onset_s: 0.0,
-                duration_s: series.time[series.time.len() - 2],
-            };
-            let (metrics, mdot) = if exact {
-                (
-                    shock_metrics_from_derivative(&series.torque_rate_exact, sampling, window)?,
-                    series.torque_rate_exact.clone(),
-                )
-            } else {
-                (
-                    shock_metrics(&series.torque, sampling, window)?,
-                    vibrissa::signal::central_difference(&series.torque, rate),
-                )
-            };
+            let (metrics, mdot) = series.signature(rate, exact)?;
             Ok((shock, series, metrics, mdot))
         })
         .map_err(lib_err)?;
-    let speed = match kind {
-        ShockKind::Fixed { velocity } => velocity,
-        ShockKind::Rotating {
-            angular_velocity, ..
-        } => angular_velocity * w.length(),
-    };
+    let speed = kind.contact_speed(&w);
     let d = py_dict(py)?;
     d.set_item("contact", shock.contact())?;
     d.set_item("torque_rate", shock.torque_rate_qs())?;

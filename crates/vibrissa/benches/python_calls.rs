@@ -10,8 +10,6 @@ use vibrissa::dynamics::shock::{Shock, ShockKind};
 use vibrissa::map::{DetectionMap, Grid, MapConfig};
 use vibrissa::modes::{Boundary, ModeSet};
 use vibrissa::numeric::grid::linspace;
-use vibrissa::numeric::sampling::Sampling;
-use vibrissa::signal::shock_metrics::{ShockWindow, shock_metrics};
 
 fn bench(c: &mut Criterion) {
     let rat = Whisker::rat_c1();
@@ -37,16 +35,7 @@ fn bench(c: &mut Criterion) {
             )
             .unwrap();
             let series = s.sample(25e3, 0.01, 0.0).unwrap();
-            let sampling = Sampling {
-                fs: 25e3,
-                start_s: series.time[0],
-            };
-            let window = ShockWindow {
-                onset_s: 0.0,
-                duration_s: series.time[series.time.len() - 2],
-            };
-            let m = shock_metrics(&series.torque, sampling, window).unwrap();
-            let d = vibrissa::signal::central_difference(&series.torque, 25e3);
+            let (m, d) = series.signature(25e3, false).unwrap();
             black_box((series, m, d))
         })
     });

@@ -6,8 +6,6 @@ use crate::whisker_arg::WhiskerArgs;
 use serde_json::json;
 use std::path::PathBuf;
 use vibrissa::dynamics::shock::{RotationStart, Shock, ShockKind};
-use vibrissa::numeric::sampling::Sampling;
-use vibrissa::signal::shock_metrics::{ShockWindow, shock_metrics, shock_metrics_from_derivative};
 use vibrissa_io::{Table, write_table};
 
 /// Which shock experiment.
@@ -123,25 +121,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     };
     let shock = Shock::new(&w, a.contact, kind, a.modes)?;
     let series = shock.sample(a.rate, a.duration, a.offset)?;
-    let sampling = Sampling {
-        fs: a.rate,
-        start_s: series.time[0],
-    };
-    // The window: every sample after the shock that has a central difference.
-    let window = ShockWindow {
-        onset_s: 0.0,
-        duration_s: series.time[series.time.len() - 2],
-    };
-    let (metrics, mdot) = match a.derivative {
-        DerivativeArg::Central => (
-            shock_metrics(&series.torque, sampling, window)?,
-            vibrissa::signal::central_difference(&series.torque, a.rate),
-        ),
-        DerivativeArg::Exact => (
-            shock_metrics_from_derivative(&series.torque_rate_exact, sampling, window)?,
-            series.torque_rate_exact.clone(),
-        ),
-    };
+    let (metrics, mdot) = series.signature(a.rate, matches!(a.derivative, DerivativeArg::Exact))?;
     if let Some(path) = &a.plot {
         use vibrissa_io::plot::{LinePlot, Series, save_line_plot};
         let ms: Vec<f64> = series.time.iter().map(|t| t * 1e3).collect();
@@ -189,12 +169,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             .with("curvature_per_m", series.curvature.clone());
         write_table(path, &t)?;
     }
-    let speed = match kind {
-        ShockKind::Fixed { velocity } => velocity,
-        ShockKind::Rotating {
-            angular_velocity, ..
-        } => angular_velocity * w.length(),
-    };
+    let speed = kind.contact_speed(&w);
     let v = json!({
         "delta_mdot_Nm_per_s": num(metrics.delta_mdot),
         "mdot_plus_Nm_per_s": num(metrics.mdot_plus),

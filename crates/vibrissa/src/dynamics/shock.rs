@@ -75,6 +75,63 @@ pub struct ShockSeries {
     pub torque_rate_exact: Vec<f64>,
 }
 
+impl ShockKind {
+    /// The speed that ΔṀ is divided by to compare shocks (Fig. 7: ΔṀ/V): the object's velocity V
+    /// for the fixed whisker, γ·L for the rotating one (m/s).
+    pub fn contact_speed(&self, whisker: &Whisker) -> f64 {
+        match *self {
+            ShockKind::Fixed { velocity } => velocity,
+            ShockKind::Rotating {
+                angular_velocity, ..
+            } => angular_velocity * whisker.length(),
+        }
+    }
+}
+
+impl ShockSeries {
+    /// The dynamic signature Ṁ+, Ṁ−, ΔṀ (Fig. 6–7) of the series, sampled at `rate` (Hz), over
+    /// every sample after the shock that has a central difference, and dM/dt itself: by central
+    /// differences of the torque as from a video, or the modal sum's exact derivative (`exact`).
+    ///
+    /// # Errors
+    /// As [`crate::signal::shock_metrics::shock_metrics`] (a series too short for the window).
+    pub fn signature(
+        &self,
+        rate: f64,
+        exact: bool,
+    ) -> Result<(crate::signal::shock_metrics::ShockMetrics, Vec<f64>)> {
+        use crate::signal::shock_metrics::{
+            ShockWindow, shock_metrics, shock_metrics_from_derivative,
+        };
+        if self.time.len() < 3 {
+            return Err(Error::invalid(
+                "duration",
+                format!("{} samples", self.time.len()),
+                "at least 3 samples (a central difference after the shock)",
+            ));
+        }
+        let sampling = crate::numeric::sampling::Sampling {
+            fs: rate,
+            start_s: self.time[0],
+        };
+        let window = ShockWindow {
+            onset_s: 0.0,
+            duration_s: self.time[self.time.len() - 2],
+        };
+        if exact {
+            Ok((
+                shock_metrics_from_derivative(&self.torque_rate_exact, sampling, window)?,
+                self.torque_rate_exact.clone(),
+            ))
+        } else {
+            Ok((
+                shock_metrics(&self.torque, sampling, window)?,
+                crate::signal::central_difference(&self.torque, rate),
+            ))
+        }
+    }
+}
+
 impl Shock {
     /// The response of `whisker` (its ζ is the modal damping) to a shock at ε with `count` modes.
     pub fn new(whisker: &Whisker, contact: f64, kind: ShockKind, count: usize) -> Result<Self> {
