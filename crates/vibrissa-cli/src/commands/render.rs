@@ -9,10 +9,10 @@ use crate::whisker_arg::WhiskerArgs;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use vibrissa::Whisker;
-use vibrissa::dynamics::shock::{Shock, ShockKind};
-use vibrissa::render::{Camera, Placement, Renderer};
-use vibrissa::statics::QuasiStaticShape;
-use vibrissa::track::{Axis, Direction, Frame};
+use vibrissa::render::{
+    Camera, Layout, Motion, Profiles, Renderer, Timing, Truth, default_levels, fixed_experiment,
+};
+use vibrissa::track::{Direction, Frame, Polarity};
 use vibrissa_io::video::{VideoFormat, VideoMetadata, write};
 use vibrissa_io::{NamedArray, Table, npz_array, read_npz, write_table};
 
@@ -23,6 +23,15 @@ pub enum PolarityArg {
     Bright,
     /// Dark whisker (10 %) on a bright background (80 %), as in back-lit videos.
     Dark,
+}
+
+impl From<PolarityArg> for Polarity {
+    fn from(p: PolarityArg) -> Self {
+        match p {
+            PolarityArg::Bright => Polarity::Bright,
+            PolarityArg::Dark => Polarity::Dark,
+        }
+    }
 }
 
 /// Flags of `vibrissa render`.
@@ -127,82 +136,27 @@ pub struct Args {
     json: bool,
 }
 
-/// What to draw: s, and one profile per frame with its time.
-struct Profiles {
-    s: Vec<f64>,
-    time_s: Vec<f64>,
-    u_m: Vec<Vec<f64>>,
-    fps: f64,
-}
-
+/// The profiles of an NPZ file (`time_s`, `s`, `U_m`; the simulator's `--profiles` output).
 fn from_npz(path: &Path, fps: Option<f64>) -> anyhow::Result<Profiles> {
     let arrays = read_npz(path)?;
-    let bad = |detail: String| usage(format!("{}: {detail}", path.display()));
     let get = |name: &str| -> anyhow::Result<&NamedArray> { Ok(npz_array(&arrays, name, path)?) };
     let (t, s, u) = (get("time_s")?, get("s")?, get("U_m")?);
-    if t.shape.len() != 1 || s.shape.len() != 1 {
-        return Err(bad("time_s and s must be 1-d arrays".into()));
-    }
-    let (nt, ns) = (t.data.len(), s.data.len());
-    if u.shape != [nt, ns] {
-        return Err(bad(format!(
-            "U_m has shape {:?}, expected [{nt}, {ns}] (time_s x s)",
+    if t.shape.len() != 1 || s.shape.len() != 1 || u.shape != [t.data.len(), s.data.len()] {
+        return Err(usage(format!(
+            "{}: expected 1-d time_s (T) and s (N) and U_m of T x N, got shapes {:?}, {:?}, {:?}",
+            path.display(),
+            t.shape,
+            s.shape,
             u.shape
         )));
     }
-    if nt == 0 {
-        return Err(bad("time_s is empty".into()));
-    }
-    if t.data.iter().any(|v| !v.is_finite()) || t.data.windows(2).any(|w| w[1] <= w[0]) {
-        return Err(bad("time_s must be finite and increasing".into()));
-    }
-    let fps = match fps {
-        Some(f) => f,
-        None if nt >= 2 => {
-            let dt = (t.data[nt - 1] - t.data[0]) / (nt - 1) as f64;
-            let uniform = t
-                .data
-                .windows(2)
-                .all(|w| ((w[1] - w[0]) / dt - 1.0).abs() < 1e-6);
-            if !uniform {
-                return Err(usage(format!(
-                    "{}: time_s is not uniformly spaced; give --fps",
-                    path.display()
-                )));
-            }
-            1.0 / dt
-        }
-        None => return Err(usage("a single profile has no frame rate: give --fps")),
-    };
-    Ok(Profiles {
-        s: s.data.clone(),
-        time_s: t.data.clone(),
-        u_m: u.data.chunks(ns.max(1)).map(<[f64]>::to_vec).collect(),
-        fps,
+    Profiles::new(s.data.clone(), t.data.clone(), &u.data, fps).map_err(|e| {
+        usage(format!(
+            "{}: {e}{}",
+            path.display(),
+            if fps.is_none() { " (give --fps)" } else { "" }
+        ))
     })
-}
-
-/// The truth of a synthetic experiment: base curvature (1/m) and torque (N·m) at a time.
-enum Truth {
-    /// The modal shock response (Eq. 6–7).
-    Shock(Box<Shock>),
-    /// The quasi-static push: C = V t Φ''(1)/L² (Table 2), M = EI·C.
-    QuasiStatic { curvature_rate: f64, ei: f64 },
-}
-
-impl Truth {
-    fn curvature(&self, t: f64) -> f64 {
-        match self {
-            Truth::Shock(s) => s.curvature(t),
-            Truth::QuasiStatic { curvature_rate, .. } => curvature_rate * t.max(0.0),
-        }
-    }
-    fn torque(&self, t: f64) -> f64 {
-        match self {
-            Truth::Shock(s) => s.torque(t),
-            Truth::QuasiStatic { ei, .. } => ei * self.curvature(t),
-        }
-    }
 }
 
 /// Profiles of the fixed-whisker experiment at --contact and --velocity: the modal shock response or
@@ -213,87 +167,18 @@ fn from_experiment(a: &Args, w: &Whisker) -> anyhow::Result<(Profiles, Truth)> {
             "--shock and --quasi-static need --contact and --velocity",
         ));
     };
-    let shock = if a.shock {
-        Some(Shock::new(
-            w,
-            eps,
-            ShockKind::Fixed { velocity: v },
-            a.modes,
-        )?)
+    let motion = if a.shock {
+        Motion::Shock { modes: a.modes }
     } else {
-        None
+        Motion::QuasiStatic
     };
-    let eps = w.check_contact(eps)?;
-    if !(v.is_finite() && v > 0.0) {
-        return Err(usage(format!(
-            "invalid --velocity {v}: must be finite and > 0 m/s"
-        )));
-    }
-    let fps = a.fps.unwrap_or(25_000.0);
-    if !(a.offset.is_finite() && (0.0..1.0).contains(&a.offset)) {
-        return Err(usage(format!(
-            "invalid --offset {}: must be in [0, 1) frame",
-            a.offset
-        )));
-    }
-    let after = (a.duration * fps).round();
-    if !(a.duration.is_finite() && a.duration > 0.0 && after + a.before as f64 <= 1e6) {
-        return Err(usage(format!(
-            "invalid --duration {}: must be > 0 s and give at most 1e6 frames",
-            a.duration
-        )));
-    }
-    // s on a grid of about half a pixel of arc from the base to the contact.
-    let arc = w.length() * (1.0 - eps);
-    let n = ((2.0 * arc / a.pixel_size).ceil() as usize).clamp(2, 200_000) + 1;
-    let s: Vec<f64> = (0..n)
-        .map(|k| (1.0 - (1.0 - eps) * k as f64 / (n - 1) as f64).max(eps))
-        .collect();
-    let frames = a.before + after as usize + 1;
-    // The profiles are held in memory (8 bytes per sample), the frames are streamed.
-    let cap = vibrissa::numeric::sampling::MAX_SERIES_SAMPLES;
-    if (frames as f64) * (n as f64) > cap {
-        return Err(usage(format!(
-            "--duration {} s at {fps} fps gives {frames} frames x {n} samples of s, more than {cap:e}: \
-             shorten it, lower --fps or enlarge --pixel-size",
-            a.duration
-        )));
-    }
-    let time_s: Vec<f64> = (0..frames)
-        .map(|j| (j as f64 - a.before as f64 - a.offset) / fps)
-        .collect();
-    let (u_m, truth) = match shock {
-        Some(sh) => {
-            let grid = sh.profile_grid(&s)?;
-            let u = time_s.iter().map(|&t| grid.at(t)).collect();
-            (u, Truth::Shock(Box::new(sh)))
-        }
-        None => {
-            let shape = QuasiStaticShape::fixed(eps);
-            let phi: Vec<f64> = s.iter().map(|&x| shape.value(x)).collect();
-            let u = time_s
-                .iter()
-                .map(|&t| phi.iter().map(|p| v * t.max(0.0) * p).collect())
-                .collect();
-            let l = w.length();
-            (
-                u,
-                Truth::QuasiStatic {
-                    curvature_rate: v * shape.d2(1.0) / (l * l),
-                    ei: w.bending_stiffness_base(),
-                },
-            )
-        }
+    let timing = Timing {
+        fps: a.fps.unwrap_or(Timing::default_shock().fps),
+        before: a.before,
+        duration_s: a.duration,
+        offset: a.offset,
     };
-    Ok((
-        Profiles {
-            s,
-            time_s,
-            u_m,
-            fps,
-        },
-        truth,
-    ))
+    Ok(fixed_experiment(w, eps, v, motion, timing, a.pixel_size)?)
 }
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
@@ -310,6 +195,10 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         return Err(usage(
             "--bit-depth 12 is MRAW and FFV1 only: write .mraw, .cih, .cihx, .avi, .mkv or .mov",
         ));
+    }
+    let px = a.pixel_size;
+    if !(px.is_finite() && px > 0.0) {
+        return Err(usage(format!("invalid --pixel-size {px}: must be > 0 m")));
     }
     if let Some(scene) = &a.pad {
         return run_pad(a, scene);
@@ -339,31 +228,9 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         return Err(usage("--truth needs --shock or --quasi-static"));
     }
     let direction = Direction::parse(&a.direction)?;
-    let (bg_default, wh_default) = match a.polarity {
-        PolarityArg::Bright => (0.05, 0.85),
-        PolarityArg::Dark => (0.80, 0.10),
-    };
+    let (bg_default, wh_default) = default_levels(a.polarity.into());
     let px = a.pixel_size;
-    if !(px.is_finite() && px > 0.0) {
-        return Err(usage(format!("invalid --pixel-size {px}: must be > 0 m")));
-    }
-    // Default frame: the arc drawn and the deflection range, plus the whisker's half-width, the blur
-    // and a margin of 10 pixels.
-    let margin = 10.0;
-    let arc_px = profiles
-        .s
-        .iter()
-        .fold(0.0f64, |m, &s| m.max(w.length() * (1.0 - s) / px));
-    let (umin, umax) = profiles
-        .u_m
-        .iter()
-        .flatten()
-        .filter(|u| u.is_finite())
-        .fold((0.0f64, 0.0f64), |(lo, hi), &u| {
-            (lo.min(u / px), hi.max(u / px))
-        });
-    let pad = w.base_radius() / px + 4.0 * a.blur.max(0.0) + margin;
-    let (width, height, base) = match (&a.size, &a.base) {
+    let layout = match (&a.size, &a.base) {
         (Some(t), b) => {
             let [sw, sh] = crate::args::numbers_sep::<2>("size", &t.to_ascii_lowercase(), 'x')?;
             if sw < 1.0 || sh < 1.0 || sw.fract() != 0.0 || sh.fract() != 0.0 {
@@ -372,42 +239,16 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
                 )));
             }
             let base = match b {
-                Some(b) => crate::args::numbers_sep::<2>("base", b, ',')?,
-                None => {
-                    // 10 pixels in from the edge the whisker leaves from, centred across.
-                    match (direction.axis, direction.increasing) {
-                        (Axis::X, true) => [margin, sh / 2.0],
-                        (Axis::X, false) => [sw - 1.0 - margin, sh / 2.0],
-                        (Axis::Y, true) => [sw / 2.0, margin],
-                        (Axis::Y, false) => [sw / 2.0, sh - 1.0 - margin],
-                    }
-                }
+                Some(b) => Some(crate::args::numbers_sep::<2>("base", b, ',')?),
+                None => None,
             };
-            (sw as usize, sh as usize, base)
+            Layout::sized(sw as usize, sh as usize, base, direction)
         }
-        (None, _) => {
-            let long = (arc_px + 2.0 * margin).ceil();
-            let across = (umax - umin + 2.0 * pad).ceil();
-            let b_across = (pad - umin).round();
-            match (direction.axis, direction.increasing) {
-                (Axis::X, true) => (long as usize, across as usize, [margin, b_across]),
-                (Axis::X, false) => (
-                    long as usize,
-                    across as usize,
-                    [long - 1.0 - margin, b_across],
-                ),
-                (Axis::Y, true) => (across as usize, long as usize, [b_across, margin]),
-                (Axis::Y, false) => (
-                    across as usize,
-                    long as usize,
-                    [b_across, long - 1.0 - margin],
-                ),
-            }
-        }
+        (None, _) => Layout::fit(&w, &profiles, px, a.blur, direction)?,
     };
-    let camera = Camera {
-        width,
-        height,
+    let (width, height) = (layout.width, layout.height);
+    let base = [layout.placement.base_x, layout.placement.base_y];
+    let camera = layout.camera(Camera {
         pixel_size_m: px,
         bit_depth: a.bit_depth,
         blur_px: a.blur,
@@ -417,18 +258,12 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         read_noise_dn: a.read_noise,
         seed: a.seed,
         oversample: a.oversample,
-    };
-    let placement = Placement {
-        base_x: base[0],
-        base_y: base[1],
-        direction,
-    };
-    let renderer = Renderer::new(&w, camera, placement, &profiles.s)?;
-    for (k, u) in profiles.u_m.iter().enumerate() {
-        renderer
-            .check_profile(u)
-            .map_err(|e| usage(format!("profile {k} (time {} s): {e}", profiles.time_s[k])))?;
-    }
+        ..Camera::paper(1, 1)
+    });
+    let renderer = Renderer::new(&w, camera, layout.placement, &profiles.s)?;
+    profiles
+        .check(&renderer)
+        .map_err(|e| usage(e.to_string()))?;
 
     let frames = (0..profiles.u_m.len()).map(|k| {
         let mut f = Frame::default();
@@ -504,10 +339,7 @@ fn run_pad(a: &Args, scene_path: &Path) -> anyhow::Result<()> {
         vibrissa_io::IoError::Format { .. } => usage(e.to_string()),
         other => other.into(),
     })?;
-    let (bg_default, wh_default) = match a.polarity {
-        PolarityArg::Bright => (0.05, 0.85),
-        PolarityArg::Dark => (0.80, 0.10),
-    };
+    let (bg_default, wh_default) = default_levels(a.polarity.into());
     let camera = Camera {
         width: file.width,
         height: file.height,

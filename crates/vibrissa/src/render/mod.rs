@@ -22,11 +22,13 @@
 //! - the quantization: rounded and clamped to 0..=2^bits − 1 with 8, 12 or 16 bits.
 
 pub mod curve;
+pub mod experiment;
 mod noise;
 pub mod pad;
 mod section;
 
 pub use curve::{Centerline, CurvatureLaw};
+pub use experiment::{Layout, Motion, Profiles, Timing, Truth, default_levels, fixed_experiment};
 pub use pad::{Face, PadFrame, PadRenderer, PadScene, PadWhisker, WhiskerShape};
 
 use crate::error::{Error, Result};
