@@ -185,3 +185,100 @@ def test_render_pad_is_the_programs_render(tmp_path, cli):
         vibrissa.render_pad({"width": 10, "height": 10, "frames": 0, "whisker": []}, tmp_path / "x.tif")
     with pytest.raises(ValueError, match="polarity"):
         vibrissa.render_pad(tmp_path / "pad.toml", tmp_path / "y.tif", polarity="grey")
+
+
+def test_render_is_the_programs_render_and_tracks_back_to_its_truth(tmp_path, cli):
+    import csv
+
+    w = vibrissa.Whisker.preset("artificial")
+    args = ["--contact", "0.44", "--velocity", "0.689", "--duration", "2ms", "--before", "2",
+            "--offset", "0.5", "--direction", "-y"]
+    subprocess.run([cli, "render", "--whisker", "artificial", "--shock", *args, "--out", "cli.tif",
+                    "--truth", "cli.csv"], cwd=tmp_path, check=True, capture_output=True)
+    r = vibrissa.render(w, tmp_path / "py.tif", contact=0.44, velocity=0.689, duration=2e-3,
+                        before=2, offset=0.5, direction="-y")
+    assert (tmp_path / "py.tif").read_bytes() == (tmp_path / "cli.tif").read_bytes()
+    with open(tmp_path / "cli.csv") as f:
+        rows = list(csv.DictReader(f))
+    for name in ("time_s", "curvature_per_m", "torque_Nm"):
+        np.testing.assert_array_equal(r.columns()[name], [float(x[name]) for x in rows], name)
+    assert r.to_pandas().shape == (r.frames, 3)
+
+    # The quasi-static push, tracked as §2.2 does: the base curvature grows as Table 2's rate
+    # times V t (the tracker's clamped cubic reads it within its ~22 % bias, docs/video.md).
+    q = vibrissa.render(w, tmp_path / "push.cih", contact=0.44, velocity=0.689,
+                        motion="quasi-static", duration=2e-3, before=2)
+    rate = vibrissa.statics(w, contact=0.44).curvature_rate * 0.689
+    np.testing.assert_allclose(q.curvature_per_m, rate * np.maximum(q.time_s, 0.0), rtol=1e-12)
+    bx, by = q.base
+    x1 = int(bx + 0.9 * 0.56 * w.length / 60e-6)
+    t = vibrissa.track(tmp_path / "push.cih", (bx, by), "+x", (int(bx), 0, x1, q.height),
+                       half_window=27, whisker=w)
+    late = q.time_s > 1e-3
+    ratio = t.curvature_per_m[late] / q.curvature_per_m[late]
+    assert np.all((ratio > 0.6) & (ratio < 1.4)), ratio
+
+    # Profiles drawn as given: a mapping, an NPZ path, and the program's --profiles, byte for byte.
+    s = np.linspace(1.0, 0.44, 200)
+    time = np.arange(4) / 5000.0
+    u = np.outer(time, 0.3e-3 * (1.0 - s) ** 2)
+    np.savez(tmp_path / "p.npz", s=s, time_s=time, U_m=u)
+    subprocess.run([cli, "render", "--whisker", "artificial", "--profiles", "p.npz", "--out",
+                    "pc.tif"], cwd=tmp_path, check=True, capture_output=True)
+    p = vibrissa.render(w, tmp_path / "pp.tif", profiles=tmp_path / "p.npz")
+    assert (tmp_path / "pp.tif").read_bytes() == (tmp_path / "pc.tif").read_bytes()
+    assert p.fps == pytest.approx(5000.0) and p.curvature_per_m is None
+    vibrissa.render(w, tmp_path / "pm.tif", profiles={"s": s, "time_s": time, "U_m": u})
+    assert (tmp_path / "pm.tif").read_bytes() == (tmp_path / "pc.tif").read_bytes()
+
+    with pytest.raises(ValueError, match="motion"):
+        vibrissa.render(w, tmp_path / "x.tif", contact=0.4, velocity=0.5, motion="wobble")
+    with pytest.raises(ValueError, match="duration"):
+        vibrissa.render(w, tmp_path / "x.tif", contact=0.4, velocity=0.5, duration=0.0)
+    with pytest.raises(ValueError, match="contact"):
+        vibrissa.render(w, tmp_path / "x.tif", contact=1.5, velocity=0.5)
+    with pytest.raises(ValueError, match="U_m"):
+        vibrissa.render(w, tmp_path / "x.tif", profiles={"s": s, "time_s": time})
+    with pytest.raises(ValueError, match="fps"):
+        vibrissa.render(w, tmp_path / "x.tif", profiles={"s": s, "time_s": time[[0, 1, 3]],
+                                                         "U_m": u[:3]})
+    assert not (tmp_path / "x.tif").exists()
+
+
+def test_track_with_the_whisking_correction_recovers_a_contact_bend(tmp_path, cli):
+    # As the CLI's test of --whisking-reference: a slow twin (0.5 Hz) and a fast recording (15 Hz,
+    # a contact bend U = q a² from 0.1 s on) of a rigidly whisking whisker, drawn without noise;
+    # the correction removes the rigid motion, so C = U''(base) is 0 in free air and 2q after.
+    w = vibrissa.Whisker.preset("artificial")
+    s = 1.0 - 0.18 * np.arange(80) / 79.0
+    a = w.length * (1.0 - s)
+    q = 1.25
+    rigid = lambda om, t: a * np.tan(0.05 * np.sin(om * t + 0.3))  # noqa: E731
+    ts, tf = np.arange(100) * 0.02, np.arange(200) * 1e-3
+    slow_u = np.array([rigid(2 * np.pi * 0.5, t) for t in ts])
+    fast_u = np.array([rigid(2 * np.pi * 15.0, t) + (q * a * a if t >= 0.1 else 0.0) for t in tf])
+    quiet = dict(size=(240, 90), base=(10.0, 45.0), full_well=0.0, read_noise=0.0)
+    vibrissa.render(w, tmp_path / "slow.cih", profiles={"s": s, "time_s": ts, "U_m": slow_u}, **quiet)
+    vibrissa.render(w, tmp_path / "fast.cih", profiles={"s": s, "time_s": tf, "U_m": fast_u}, **quiet)
+    args = dict(half_window=27, whisker=w)
+    slow = vibrissa.track(tmp_path / "slow.cih", (10, 45), "+x", (10, 0, 225, 90), **args)
+    fast = vibrissa.track(tmp_path / "fast.cih", (10, 45), "+x", (10, 0, 225, 90), **args,
+                          whisking_reference=slow, free_until=0.1)
+    expect = np.where(tf >= 0.1, 2 * q, 0.0)
+    assert np.max(np.abs(fast.curvature_per_m - expect)) < 0.15
+    # The same through the program, with the slow twin's NPZ.
+    roi = ["--roi", "10,0,225,90", "--half-window", "27", "--whisker", "artificial"]
+    run = lambda *x: subprocess.run([cli, "track", *x, "--base", "10,45", "--direction", "+x",  # noqa: E731
+                                     *roi], cwd=tmp_path, check=True, capture_output=True)
+    run("slow.cih", "--out", "slow.npz")
+    run("fast.cih", "--whisking-reference", "slow.npz", "--free-until", "100ms", "--out", "fast.npz")
+    np.testing.assert_array_equal(fast.curvature_per_m, np.load(tmp_path / "fast.npz")["curvature_per_m"])
+    by_path = vibrissa.track(tmp_path / "fast.cih", (10, 45), "+x", (10, 0, 225, 90), **args,
+                             whisking_reference=tmp_path / "slow.npz", free_until=0.1)
+    np.testing.assert_array_equal(by_path.curvature_per_m, fast.curvature_per_m)
+    with pytest.raises(ValueError, match="whisking"):
+        vibrissa.track(tmp_path / "fast.cih", (10, 45), "+x", (10, 0, 225, 90), half_window=27,
+                       whisking_reference=slow, free_until=0.1)
+    with pytest.raises(ValueError, match="free_until"):
+        vibrissa.track(tmp_path / "fast.cih", (10, 45), "+x", (10, 0, 225, 90), **args,
+                       whisking_reference=slow)

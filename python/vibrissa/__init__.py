@@ -24,7 +24,7 @@ from .mechanics import (ContactEvent, FreeWhisking, Modes, Shock, Statics, Wavef
                         WhiskingRun, modes, shock, shock_profiles, statics, wavefront, whisk)
 from .video import Traced, Tracked, Video, open_video, torque, trace, track
 from .readers import read_dlc, read_whisk
-from .render import render_pad
+from .render import Rendered, render, render_pad
 from .reproduction import Report, reproduce
 
 __all__ = [
@@ -32,7 +32,7 @@ __all__ = [
     "shock_profiles", "wavefront", "Wavefront", "whisk", "FreeWhisking", "WhiskingRun",
     "ContactEvent", "simulate", "Simulation", "Event", "detect", "Detection", "DetectionReport",
     "detection_map", "DetectionMap", "sweep", "open_video", "Video", "track", "Tracked", "trace",
-    "Traced", "torque", "read_whisk", "read_dlc", "render_pad", "reproduce", "Report",
+    "Traced", "torque", "read_whisk", "read_dlc", "render", "Rendered", "render_pad", "reproduce", "Report",
 ]
 
 

@@ -77,7 +77,10 @@ class _Video:
               polarity: str, half_window: int, min_contrast: Optional[float], smooth: int,
               whisker: Optional[Whisker], pixel_size: Optional[float],
               calibration: Optional[float], start: int, stop: int, reference: Tuple[int, int],
-              background: Optional[str], shock: Optional[int]) -> Dict[str, Any]: ...
+              background: Optional[str], shock: Optional[int],
+              whisking_path: Optional[_Path], whisking_positions: Optional[npt.NDArray[np.float64]],
+              whisking_lines: Optional[Tuple[int, int]], whisking_time_s: Optional[_F64],
+              free_until: Optional[float], whisking_hz: Tuple[float, float]) -> Dict[str, Any]: ...
 
 def statics_rates(whisker: Whisker, experiment: str, contact: float) -> Dict[str, float]: ...
 def modes(whisker: Whisker, boundary: str, contact: Optional[float], count: int) -> _ModeSet: ...
@@ -127,6 +130,14 @@ def read_dlc(path: _Path, nodes: List[str], individual: Optional[str], min_likel
              spacing: float, at: List[float], window: float, interpolation: str,
              fps: Optional[float], pixel_size: Optional[float], whisker: Optional[Whisker],
              reference: Optional[Tuple[int, int]]) -> Dict[str, Any]: ...
+def render(whisker: Whisker, out: _Path, s: Optional[_F64], time_s: Optional[_F64],
+           u_m: Optional[npt.NDArray[np.float64]], contact: Optional[float],
+           velocity: Optional[float], motion: str, modes: int, duration: float, before: int,
+           offset: float, fps: Optional[float], pixel_size: float,
+           size: Optional[Tuple[int, int]], base: Optional[Tuple[float, float]], direction: str,
+           blur: float, bit_depth: int, polarity: str, background_level: Optional[float],
+           whisker_level: Optional[float], full_well: float, read_noise: float, seed: int,
+           oversample: int) -> Dict[str, Any]: ...
 def render_pad(out: _Path, path: Optional[_Path], keys_json: Optional[str], polarity: str,
                fps: float, pixel_size: float, bit_depth: int, blur: float, full_well: float,
                read_noise: float, seed: int, oversample: int, background_level: Optional[float],

@@ -148,7 +148,9 @@ def track(video, base: Tuple[float, float], direction: str, roi: Tuple[int, int,
           polarity: str = "bright", half_window: int = 5, min_contrast: Optional[float] = None,
           smooth: int = 10, whisker=None, pixel_size: Optional[float] = None,
           calibration: Optional[float] = None, frames=None, reference=0,
-          background: Union[None, str, int] = None, shock: Optional[int] = None) -> Tracked:
+          background: Union[None, str, int] = None, shock: Optional[int] = None,
+          whisking_reference=None, free_until: Optional[float] = None,
+          whisking_hz: Tuple[float, float] = (0.5, 15.0)) -> Tracked:
     """The paper's tracking (§2.2), as ``vibrissa track``: in each frame, across each line of
     ``roi`` = (x0, y0, x1, y1) (x1, y1 excluded) from the ``base`` (x, y) toward ``direction``
     (``"+x"``, ``"-x"``, ``"+y"``, ``"-y"``), the barycenter of the whisker's intensity within
@@ -160,6 +162,13 @@ def track(video, base: Tuple[float, float], direction: str, roi: Tuple[int, int,
     ``calibration`` (N·m², §3.1) or EI(base). ``reference`` is a frame or (start, stop) of the
     unconstrained whisker; ``background`` ``"median"`` or a frame index without the whisker is
     removed first; ``shock`` (a frame) adds the deflection wave front after it (§3.3.1).
+
+    The whisking correction (§2.2, second bullet; ``--whisking-reference``): with
+    ``whisking_reference`` (the :class:`Tracked` slow twin recording, same ``roi``, base and
+    direction, or the NPZ of ``vibrissa track`` on it) and ``free_until`` (s, the recording is in
+    free air before it), the rigid whisking motion is removed before U: sine fits per line of the
+    slow twin (its amplitude) and of the free-air frames (pulsation and phase), searched within
+    ±30 % of ``whisking_hz`` = (slow, fast) Hz.
 
     The frames needed are read into memory first (frames × width × height samples).
 
@@ -183,8 +192,25 @@ def track(video, base: Tuple[float, float], direction: str, roi: Tuple[int, int,
                    None if pixel_size is None else float(pixel_size),
                    None if calibration is None else float(calibration), start, stop, ref,
                    None if background is None else str(background),
-                   None if shock is None else int(shock))
+                   None if shock is None else int(shock), *_whisking(whisking_reference),
+                   None if free_until is None else float(free_until),
+                   (float(whisking_hz[0]), float(whisking_hz[1])))
     return Tracked(fps=v.fps, **d)
+
+
+def _whisking(ref):
+    """The slow twin of the whisking correction as the extension takes it: (path, positions,
+    lines, times)."""
+    if ref is None:
+        return None, None, None, None
+    if isinstance(ref, (str, os.PathLike)):
+        return os.fspath(ref), None, None, None
+    if isinstance(ref, Tracked):
+        return (None, np.ascontiguousarray(ref.positions_px, dtype=np.float64),
+                (int(ref.lines[0]), int(ref.lines[1])),
+                np.ascontiguousarray(ref.time_s, dtype=np.float64))
+    raise ValueError(f"invalid whisking_reference = {type(ref).__name__}: must be a Tracked "
+                     "result or the path of an NPZ of `vibrissa track`")
 
 
 @dataclass(frozen=True)

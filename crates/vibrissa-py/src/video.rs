@@ -1,9 +1,11 @@
 //! Recordings (any FFmpeg-readable video, StreamPix `.seq`, Photron MRAW, TIFF, image folders) as
 //! numpy frames, and whiskers traced in them as curves (`vibrissa trace`), with their base torque.
 
-use crate::convert::{arr, invalid, io_err, lib_err};
+use crate::convert::{arr, invalid, io_err, lib_err, samples};
 use crate::whisker::{PyWhisker, py_dict};
-use numpy::{IntoPyArray, PyArrayMethods};
+use numpy::{
+    IntoPyArray, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
@@ -247,8 +249,10 @@ impl PyVideo {
     /// Tracks the whisker as the paper does (§2.2, `vibrissa track`): column (or row) barycenters
     /// from `base` toward `direction`, the reference profile, and with `whisker` U(s, t), the base
     /// curvature C and the torque M = K·C. The frames needed are read into memory (holding the
-    /// GIL), then tracked without it.
-    #[pyo3(signature = (base, direction, roi, polarity, half_window, min_contrast, smooth, whisker, pixel_size, calibration, start, stop, reference, background, shock))]
+    /// GIL), then tracked without it. The whisking correction (§2.2) takes the slow twin's
+    /// tracking from `whisking_path` (an NPZ of `vibrissa track`) or as arrays (`whisking_positions`,
+    /// frames × lines, of the lines `whisking_lines`, at `whisking_time_s`).
+    #[pyo3(signature = (base, direction, roi, polarity, half_window, min_contrast, smooth, whisker, pixel_size, calibration, start, stop, reference, background, shock, whisking_path, whisking_positions, whisking_lines, whisking_time_s, free_until, whisking_hz))]
     #[allow(clippy::too_many_arguments)]
     fn track<'py>(
         &mut self,
@@ -268,10 +272,16 @@ impl PyVideo {
         reference: (usize, usize),
         background: Option<String>,
         shock: Option<usize>,
+        whisking_path: Option<PathBuf>,
+        whisking_positions: Option<PyReadonlyArray2<'py, f64>>,
+        whisking_lines: Option<(usize, usize)>,
+        whisking_time_s: Option<PyReadonlyArray1<'py, f64>>,
+        free_until: Option<f64>,
+        whisking_hz: (f64, f64),
     ) -> PyResult<Bound<'py, PyDict>> {
         use vibrissa::track::{
             BackgroundChoice, BarycenterOptions, CurvatureModel, Direction, Geometry, InMemory,
-            TrackConfig, TrackRun,
+            TrackConfig, TrackRun, TrackedProfiles, WhiskingReference, WhiskingSettings,
         };
         let meta = self.src.metadata().clone();
         let config = TrackConfig {
@@ -319,6 +329,66 @@ impl PyVideo {
                 }
             },
         };
+        let slow = match (
+            whisking_path,
+            whisking_positions,
+            whisking_lines,
+            whisking_time_s,
+        ) {
+            (None, None, None, None) => None,
+            (Some(p), None, None, None) => {
+                Some(vibrissa_io::tracked::read_tracked(&p).map_err(io_err)?)
+            }
+            (None, Some(pos), Some((a, b)), Some(t)) => {
+                let pos = pos.as_array();
+                let (rows, lines) = pos.dim();
+                if lines != b.saturating_sub(a) || t.len() != rows {
+                    return Err(invalid(
+                        "whisking_reference",
+                        format!(
+                            "positions of {rows} x {lines}, lines {a}..{b}, {} times",
+                            t.len()
+                        ),
+                        "a Tracked result: positions of frames x lines, one time per frame",
+                    ));
+                }
+                Some(TrackedProfiles {
+                    lines: a..b,
+                    axis: config.geometry.direction.axis,
+                    positions: pos.iter().copied().collect(),
+                    frames: (0..rows).map(|i| i as f64).collect(),
+                    time_s: Some(samples(&t).into_owned()),
+                    base: None,
+                    direction: None,
+                    pixel_size_m: None,
+                })
+            }
+            _ => {
+                return Err(invalid(
+                    "whisking_reference",
+                    "incomplete",
+                    "a path or the positions, lines and times of a Tracked result",
+                ));
+            }
+        };
+        let whisking = match (slow, free_until) {
+            (None, None) => None,
+            (Some(slow), Some(free_until_s)) => Some(WhiskingReference {
+                settings: WhiskingSettings {
+                    free_until_s,
+                    slow_hz: whisking_hz.0,
+                    fast_hz: whisking_hz.1,
+                },
+                slow,
+            }),
+            _ => {
+                return Err(invalid(
+                    "free_until",
+                    "given alone",
+                    "given with whisking_reference, and needed by it",
+                ));
+            }
+        };
         let run = TrackRun {
             config,
             frames: start..stop,
@@ -326,7 +396,7 @@ impl PyVideo {
             background,
             model,
             shock,
-            whisking: None,
+            whisking,
             fps: meta.fps,
             pixel_size_m: pixel,
             keep_profiles: Vec::new(),

@@ -13,7 +13,7 @@ use vibrissa::render::{
     Camera, Layout, Motion, Profiles, Renderer, Timing, Truth, default_levels, fixed_experiment,
 };
 use vibrissa::track::{Direction, Frame, Polarity};
-use vibrissa_io::video::{VideoFormat, VideoMetadata, write};
+use vibrissa_io::video::{VideoMetadata, write};
 use vibrissa_io::{NamedArray, Table, npz_array, read_npz, write_table};
 
 /// Bright whisker on dark, or dark on bright.
@@ -273,15 +273,15 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             .map(|()| f)
             .unwrap_or_default()
     });
-    let mut meta = VideoMetadata::new(VideoFormat::Mraw, width, height, 0, a.bit_depth);
-    meta.fps = Some(profiles.fps);
-    meta.exposure_s = Some(1.0 / profiles.fps);
-    meta.pixel_size_m = Some(px);
-    meta.camera = Some("vibrissa render (synthetic)".into());
-    meta.comment = Some(format!(
-        "whisker base at {},{} direction {}",
-        base[0], base[1], a.direction
-    ));
+    let meta = VideoMetadata::synthetic(
+        &camera,
+        profiles.fps,
+        "vibrissa render (synthetic)",
+        format!(
+            "whisker base at {},{} direction {}",
+            base[0], base[1], a.direction
+        ),
+    );
     let (written, header) = write_frames(&a.out, &meta, frames)?;
     if let (Some(path), Some(sh)) = (&a.truth, &truth) {
         let t = profiles.time_s.clone();
@@ -381,12 +381,12 @@ fn run_pad(a: &Args, scene_path: &Path) -> anyhow::Result<()> {
             .map(|()| f)
             .unwrap_or_default()
     });
-    let mut meta = VideoMetadata::new(VideoFormat::Mraw, file.width, file.height, 0, a.bit_depth);
-    meta.fps = Some(fps);
-    meta.exposure_s = Some(1.0 / fps);
-    meta.pixel_size_m = Some(a.pixel_size);
-    meta.camera = Some("vibrissa render --pad (synthetic)".into());
-    meta.comment = Some(format!("whisker pad of {nw} whiskers"));
+    let meta = VideoMetadata::synthetic(
+        &renderer.scene().camera,
+        fps,
+        "vibrissa render --pad (synthetic)",
+        format!("whisker pad of {nw} whiskers"),
+    );
     let (written, header) = write_frames(&a.out, &meta, frames)?;
     vibrissa_io::write_npz(&truth_path, &vibrissa_io::traced::traced_arrays(&truth))?;
     let v = json!({

@@ -157,6 +157,30 @@ impl VideoMetadata {
         }
     }
 
+    /// The header of a recording drawn by vibrissa's renderer with `camera` at `fps` (one frame of
+    /// exposure): the frame size, depth and pixel size of the camera, `source` as the camera's
+    /// name (`vibrissa render (synthetic)`) and `comment` (where the whisker is).
+    pub fn synthetic(
+        camera: &vibrissa::render::Camera,
+        fps: f64,
+        source: &str,
+        comment: String,
+    ) -> Self {
+        let mut m = Self::new(
+            VideoFormat::Mraw,
+            camera.width,
+            camera.height,
+            0,
+            camera.bit_depth,
+        );
+        m.fps = Some(fps);
+        m.exposure_s = Some(1.0 / fps);
+        m.pixel_size_m = Some(camera.pixel_size_m);
+        m.camera = Some(source.into());
+        m.comment = Some(comment);
+        m
+    }
+
     /// The largest value a stored sample can take (255, 4095 or 65535).
     pub fn max_value(&self) -> u16 {
         if self.bit_depth >= 16 {
