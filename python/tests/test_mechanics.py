@@ -59,6 +59,11 @@ def test_the_wave_front_travels_at_the_cone_speed_scale():
     assert f.wave_speed_scale == pytest.approx(w.alpha * math.sqrt(w.E / w.rho))
     assert 0.3 < f.speed / f.wave_speed_scale < 3
     assert np.all(np.diff(f.time_s) > 0)
+    # The halves of the fit, by numpy's own least squares on the points of the track.
+    n = len(f.time_s) // 2
+    for part, speed in ((slice(0, max(n, 3)), f.speed_early), (slice(min(n, len(f.time_s) - 3), None), f.speed_late)):
+        slope = np.polyfit(f.time_s[part], f.front_m[part], 1)[0]
+        assert speed == pytest.approx(abs(slope), rel=1e-9)
 
 
 def test_free_whisking_is_rigid_far_below_resonance():

@@ -212,10 +212,13 @@ def shock_profiles(whisker, s, times, *, contact: float, experiment: str = "fixe
 
 @dataclass(frozen=True)
 class Wavefront(Table):
-    """The front of the deflection wave after a shock (§3.3.1, Fig. 5E) and its fitted speed."""
+    """The front of the deflection wave after a shock (§3.3.1, Fig. 5E) and its fitted speed, with
+    the speeds of the first and second halves of the points fitted (equal for a straight front)."""
 
     speed: float
     speed_stderr: float
+    speed_early: float
+    speed_late: float
     wave_speed_scale: float
     contact_distance_m: float
     time_s: np.ndarray = field(repr=False)

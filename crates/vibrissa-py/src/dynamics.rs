@@ -5,7 +5,7 @@ use crate::convert::{arr, arr2, invalid, lib_err};
 use crate::whisker::{PyWhisker, py_dict};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use vibrissa::dynamics::contact::{EventKind, InitialState, ObjectPlacement, WhiskingContact};
+use vibrissa::dynamics::contact::{EventKind, WhiskingContact};
 use vibrissa::dynamics::shock::{RotationStart, Shock, ShockKind};
 use vibrissa::dynamics::wavefront::camera_front_track;
 use vibrissa::dynamics::whisking::{FreeWhisking, Whisking};
@@ -164,12 +164,9 @@ fn wavefront<'py>(
         .detach(|| -> vibrissa::Result<_> {
             let shock = Shock::new(&w, contact, ShockKind::Fixed { velocity }, modes)?;
             let track = camera_front_track(&shock, &w, rate, points, stop_fraction)?;
-            let (t, d): (Vec<f64>, Vec<f64>) = track
-                .iter()
-                .filter(|p| p.time >= from && p.time <= to)
-                .map(|p| (p.time, p.distance))
-                .unzip();
-            let fit = vibrissa::fit::wave_speed::wave_speed(&t, &d)?;
+            let time: Vec<f64> = track.iter().map(|p| p.time).collect();
+            let front: Vec<f64> = track.iter().map(|p| p.distance).collect();
+            let fit = vibrissa::fit::wave_speed::wave_speed_in(&time, &front, (from, to))?;
             Ok((track, fit))
         })
         .map_err(lib_err)?;
@@ -180,8 +177,10 @@ fn wavefront<'py>(
         arr(py, track.iter().map(|p| p.distance).collect()),
     )?;
     d.set_item("front_s", arr(py, track.iter().map(|p| p.s).collect()))?;
-    d.set_item("speed", fit.speed)?;
-    d.set_item("speed_stderr", fit.speed_stderr)?;
+    d.set_item("speed", fit.fit.speed)?;
+    d.set_item("speed_stderr", fit.fit.speed_stderr)?;
+    d.set_item("speed_early", fit.early)?;
+    d.set_item("speed_late", fit.late)?;
     d.set_item("wave_speed_scale", w.wave_speed_scale())?;
     d.set_item("contact_distance_m", w.distance_from_contact(contact))?;
     Ok(d)
@@ -258,9 +257,6 @@ fn whisk_contact<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     use vibrissa::signal::filter::{Band, FilterSpec};
     let w = whisker.0;
-    if !(phase.is_finite() && phase > -1.0 && phase < 1.0) {
-        return Err(invalid("phase", phase, "in (-1, 1) (phi_c/phi0)"));
-    }
     let whisking = Whisking {
         amplitude,
         frequency,
@@ -273,17 +269,8 @@ fn whisk_contact<'py>(
     };
     let (run, filtered, fw, t0) = py
         .detach(|| -> vibrissa::Result<_> {
-            let engine = WhiskingContact::new(
-                &w,
-                whisking,
-                contact,
-                phase * amplitude,
-                ObjectPlacement::SteadyContact,
-                modes,
-                modes,
-            )?;
-            let t0 = whisking.protraction_start();
-            let run = engine.run(t0, InitialState::Steady, duration, rate)?;
+            let (run, t0) =
+                WhiskingContact::trial(&w, whisking, contact, phase, modes, duration, rate)?;
             let filtered = filter.apply(&run.torque, rate)?;
             let fw = FreeWhisking::new(&w, whisking, modes)?;
             Ok((run, filtered, fw, t0))

@@ -102,19 +102,7 @@ fn detection_map<'py>(
                     ));
                 }
             };
-            for c in [grid.contacts.first(), grid.contacts.last()]
-                .into_iter()
-                .flatten()
-            {
-                map.check_cell(*c, 0.0)?;
-            }
-            let mid = 0.5 * (1.0 + w.s_tip());
-            for r in [grid.phases.first(), grid.phases.last()]
-                .into_iter()
-                .flatten()
-            {
-                map.check_cell(mid, *r)?;
-            }
+            map.check_grid(&grid, 0.5 * (1.0 + w.s_tip()))?;
             let rows = map.compute(&cells, &|_| {})?;
             Ok((rows, map.sigma_w(), map.sigma_filtered()))
         })

@@ -203,15 +203,12 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     } else {
         Box::new(DetectionMap::new(&w, config)?)
     };
-    // Validate the corners before any work (exit 2 naming the flag).
-    for &e in &[a.contact.0, a.contact.1] {
-        map.check_cell(e, 0.0)
-            .map_err(|err| usage(format!("--contact: {err}")))?;
-    }
-    for &r in &[a.phase.0, a.phase.1] {
-        map.check_cell(0.5 * (1.0 + w.s_tip()), r)
-            .map_err(|err| usage(format!("--phase: {err}")))?;
-    }
+    // The grid's corners before any work (exit 2 naming the flag: --contact or --phase).
+    map.check_grid(&grid, 0.5 * (1.0 + w.s_tip()))
+        .map_err(|e| match &e {
+            vibrissa::Error::InvalidParameter { name, .. } => usage(format!("--{name}: {e}")),
+            _ => e.into(),
+        })?;
     let cells: Vec<Cell> = match a.shard {
         None => grid.cells(),
         Some((i, n)) => grid.shard(i, n)?,

@@ -7,7 +7,7 @@ use serde_json::json;
 use std::path::PathBuf;
 use vibrissa::dynamics::shock::{Shock, ShockKind};
 use vibrissa::dynamics::wavefront::camera_front_track;
-use vibrissa::fit::wave_speed::wave_speed;
+use vibrissa::fit::wave_speed::{WindowedSpeed, wave_speed_in};
 use vibrissa_io::{Table, write_table};
 
 /// Flags of `vibrissa wavefront`.
@@ -83,24 +83,15 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             (p(x)?, p(y)?)
         }
     };
-    let fit_pts: Vec<_> = track
-        .iter()
-        .filter(|p| p.time >= from && p.time <= to)
-        .collect();
-    let t: Vec<f64> = fit_pts.iter().map(|p| p.time).collect();
-    let d: Vec<f64> = fit_pts.iter().map(|p| p.distance).collect();
-    let fit = wave_speed(&t, &d)?;
-    // Constancy check: the speeds of the two halves of the fitted track.
-    let half = t.len() / 2;
-    let speed_half = |r: std::ops::Range<usize>| {
-        wave_speed(&t[r.clone()], &d[r])
-            .map(|f| f.speed)
-            .unwrap_or(f64::NAN)
-    };
-    let (early, late) = (
-        speed_half(0..half.max(3).min(t.len())),
-        speed_half(half.min(t.len().saturating_sub(3))..t.len()),
-    );
+    let time: Vec<f64> = track.iter().map(|p| p.time).collect();
+    let front: Vec<f64> = track.iter().map(|p| p.distance).collect();
+    let WindowedSpeed {
+        fit,
+        time: t,
+        early,
+        late,
+        ..
+    } = wave_speed_in(&time, &front, (from, to))?;
     if let Some(path) = &a.out {
         let table = Table::new()
             .with("time_s", track.iter().map(|p| p.time).collect())

@@ -1,6 +1,5 @@
 //! `vibrissa whisk`: free whisking in air (Eq. 8–11) — base torque and the threshold σ_w.
 
-use crate::cli_error::usage;
 use crate::output::{emit, num};
 use crate::whisker_arg::WhiskerArgs;
 use serde_json::json;
@@ -108,31 +107,16 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
 /// Whisking against an object (§3.4): the modal engine with contacts and releases, from steady free
 /// whisking at the start of a protraction (φ = −φ0), for --duration.
 fn run_contact(a: &Args) -> anyhow::Result<()> {
-    use vibrissa::dynamics::contact::{EventKind, InitialState, ObjectPlacement, WhiskingContact};
+    use vibrissa::dynamics::contact::{EventKind, WhiskingContact};
     use vibrissa::signal::filter::FilterSpec;
     let w = a.whisker.load()?;
     let (eps, r) = (a.contact.unwrap_or(f64::NAN), a.phase.unwrap_or(f64::NAN));
-    if !(r.is_finite() && r > -1.0 && r < 1.0) {
-        return Err(usage(format!(
-            "invalid phase = {r}: must be in (-1, 1) (phi_c/phi0)"
-        )));
-    }
     let whisking = Whisking {
         amplitude: a.amplitude,
         frequency: a.frequency,
         phase: 0.0,
     };
-    let engine = WhiskingContact::new(
-        &w,
-        whisking,
-        eps,
-        r * a.amplitude,
-        ObjectPlacement::SteadyContact,
-        a.modes,
-        a.modes,
-    )?;
-    let t0 = whisking.protraction_start();
-    let run = engine.run(t0, InitialState::Steady, a.duration, a.rate)?;
+    let (run, t0) = WhiskingContact::trial(&w, whisking, eps, r, a.modes, a.duration, a.rate)?;
     let filtered = FilterSpec::default().apply(&run.torque, a.rate)?;
     let fw = FreeWhisking::new(&w, whisking, a.modes)?;
     if let Some(path) = &a.out {

@@ -190,6 +190,40 @@ impl WhiskingContact {
         )
     }
 
+    /// The trial of §3.4 (`vibrissa whisk --contact --phase`): `whisker` whisking as `whisking`
+    /// (its own phase 0) against an object at s = `contact` placed at the phase `phase` =
+    /// φ_c/φ₀ in (−1, 1) of the protraction, where the whisker in steady free whisking meets it
+    /// ([`ObjectPlacement::SteadyContact`]), with `modes` clamped–free and clamped–pinned modes;
+    /// run from the start of a protraction in steady free whisking for `duration` s at `rate` Hz.
+    pub fn trial(
+        whisker: &Whisker,
+        whisking: Whisking,
+        contact: f64,
+        phase: f64,
+        modes: usize,
+        duration: f64,
+        rate: f64,
+    ) -> Result<(WhiskingRun, f64)> {
+        if !(phase.is_finite() && phase > -1.0 && phase < 1.0) {
+            return Err(Error::invalid("phase", phase, "in (-1, 1) (phi_c/phi0)"));
+        }
+        let whisking = Whisking {
+            phase: 0.0,
+            ..whisking
+        };
+        let engine = Self::new(
+            whisker,
+            whisking,
+            contact,
+            phase * whisking.amplitude,
+            ObjectPlacement::SteadyContact,
+            modes,
+            modes,
+        )?;
+        let t0 = whisking.protraction_start();
+        Ok((engine.run(t0, InitialState::Steady, duration, rate)?, t0))
+    }
+
     /// As [`WhiskingContact::new`] with the clamped–free modes given (computed once and shared by
     /// several contacts, as the maps of Fig. 10 do): `free` must be the set of
     /// `Boundary::ClampedFree { tip: whisker.s_tip() }`.

@@ -27,6 +27,47 @@ pub fn wave_speed(time: &[f64], front: &[f64]) -> Result<WaveSpeed> {
     })
 }
 
+/// The wave speed fitted over the points of a track within a time window, with the speeds of
+/// the two halves of those points (the front is straight when they agree, Fig. 5E).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindowedSpeed {
+    /// The fit over the window.
+    pub fit: WaveSpeed,
+    /// The times (s) of the points fitted.
+    pub time: Vec<f64>,
+    /// Their front positions (m).
+    pub front: Vec<f64>,
+    /// The speed fitted over the first half of the points (at least 3; NaN when it cannot be).
+    pub early: f64,
+    /// The speed fitted over the second half.
+    pub late: f64,
+}
+
+/// [`wave_speed`] of the points of (`time`, `front`) with `from ≤ time ≤ to`, and its halves.
+pub fn wave_speed_in(time: &[f64], front: &[f64], (from, to): (f64, f64)) -> Result<WindowedSpeed> {
+    let (t, d): (Vec<f64>, Vec<f64>) = time
+        .iter()
+        .zip(front)
+        .filter(|(t, _)| **t >= from && **t <= to)
+        .map(|(t, d)| (*t, *d))
+        .unzip();
+    let fit = wave_speed(&t, &d)?;
+    let n = t.len();
+    let half = n / 2;
+    let speed = |r: std::ops::Range<usize>| {
+        wave_speed(&t[r.clone()], &d[r])
+            .map(|f| f.speed)
+            .unwrap_or(f64::NAN)
+    };
+    Ok(WindowedSpeed {
+        fit,
+        early: speed(0..half.max(3).min(n)),
+        late: speed(half.min(n.saturating_sub(3))..n),
+        time: t,
+        front: d,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -60,5 +101,28 @@ mod tests {
         );
         let e = wave_speed(&[1e-4; 4], &[0.01, 0.02, 0.03, 0.04]).unwrap_err();
         assert!(e.to_string().contains("time"), "{e}");
+    }
+
+    #[test]
+    fn a_window_fits_only_its_points_and_halves_show_a_bend() {
+        // A front at 30 m/s until 1 ms, then 10 m/s: the window before the bend fits 30 m/s with
+        // equal halves; a window across it gives a late half slower than the early one.
+        let t: Vec<f64> = (0..50).map(|i| i as f64 * 4e-5).collect();
+        let x: Vec<f64> = t
+            .iter()
+            .map(|&s| 0.06 - 30.0 * s.min(1e-3) - 10.0 * (s - 1e-3).max(0.0))
+            .collect();
+        let w = wave_speed_in(&t, &x, (0.0, 1e-3)).unwrap();
+        assert_eq!(w.time.len(), 26);
+        assert!((w.fit.speed - 30.0).abs() < 1e-9 && (w.early - 30.0).abs() < 1e-9);
+        assert!((w.late - 30.0).abs() < 1e-9);
+        let all = wave_speed_in(&t, &x, (0.0, f64::INFINITY)).unwrap();
+        assert!(
+            all.early > 25.0 && all.late < 15.0,
+            "{} {}",
+            all.early,
+            all.late
+        );
+        assert!(wave_speed_in(&t, &x, (1.0, 2.0)).is_err());
     }
 }

@@ -91,6 +91,29 @@ pub trait DetectionEngine: Sync {
         cells: &[Cell],
         on_done: &(dyn Fn(&CellResult) + Sync),
     ) -> Result<Vec<CellResult>>;
+
+    /// Checks the corners of `grid` before any work, so that every shard of a bad grid is
+    /// refused whichever cells it holds: its first and last contacts (at phase 0) and its first
+    /// and last phases (at `contact`, a contact known to be valid, e.g. midway between the tip
+    /// and the base).
+    ///
+    /// # Errors
+    /// [`crate::Error::InvalidParameter`] naming `contact` or `phase`.
+    fn check_grid(&self, grid: &Grid, contact: f64) -> Result<()> {
+        for c in [grid.contacts.first(), grid.contacts.last()]
+            .into_iter()
+            .flatten()
+        {
+            self.check_cell(*c, 0.0)?;
+        }
+        for r in [grid.phases.first(), grid.phases.last()]
+            .into_iter()
+            .flatten()
+        {
+            self.check_cell(contact, *r)?;
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]
