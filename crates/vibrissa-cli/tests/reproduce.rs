@@ -189,11 +189,28 @@ fn quick_run_writes_every_figure_the_pages_and_a_finite_summary() {
     let rows = summary["rows"].as_array().unwrap();
     assert_eq!(rows.len(), KEYS.len());
     for r in rows {
-        for field in ["paper", "tolerance", "ours"] {
+        for field in ["tolerance", "ours"] {
             assert!(r[field].as_f64().is_some_and(f64::is_finite), "{r}");
+        }
+        // The paper's value, or null where the paper states an inequality without a number
+        // (never one of ours: the bound of an inequality is in `tolerance`).
+        let kind = r["tolerance_kind"].as_str().unwrap();
+        if r["paper"].is_null() {
+            assert!(kind == "above" || kind == "below", "{r}");
+        } else {
+            assert!(r["paper"].as_f64().is_some_and(f64::is_finite), "{r}");
         }
         assert!(r["agrees"].is_boolean(), "{r}");
     }
+    // §3.4 compares the two maps without a number: each fraction's bound is the other's.
+    let row = |k: &str| rows.iter().find(|r| r["key"] == k).unwrap();
+    let (t, f) = (
+        row("detected_fraction_total"),
+        row("detected_fraction_filtered"),
+    );
+    assert!(t["paper"].is_null() && f["paper"].is_null());
+    assert_eq!(t["tolerance"], f["ours"]);
+    assert_eq!(f["tolerance"], t["ours"]);
 }
 
 #[test]

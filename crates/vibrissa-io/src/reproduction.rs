@@ -939,36 +939,46 @@ fn show(x: f64, unit: &str) -> String {
 }
 
 fn row(c: &Comparison) -> Row {
-    let paper = match c.tolerance {
-        Tolerance::ErrorBar(e) => match c.unit {
-            "s" => format!("{:.2} ± {:.2} ms", c.paper * 1e3, e * 1e3),
-            "N·m²" => format!("({:.1} ± {:.1})·10⁻⁴ N·m²", c.paper * 1e4, e * 1e4),
-            "1" => format!("{} ± {}", c.paper, e),
-            u => format!("{} ± {} {u}", c.paper, e),
+    // The paper's value; rows without one are judged by an inequality alone.
+    let p = c.paper.unwrap_or(f64::NAN);
+    let paper = match (c.paper, c.tolerance) {
+        (Some(_), Tolerance::ErrorBar(e)) => match c.unit {
+            "s" => format!("{:.2} ± {:.2} ms", p * 1e3, e * 1e3),
+            "N·m²" => format!("({:.1} ± {:.1})·10⁻⁴ N·m²", p * 1e4, e * 1e4),
+            "1" => format!("{p} ± {e}"),
+            u => format!("{p} ± {e} {u}"),
         },
-        Tolerance::Factor(_) => format!("~{}", show(c.paper, c.unit)),
-        Tolerance::Rounding(_) => format!("{} (expected)", show(c.paper, c.unit)),
-        Tolerance::Above => format!("> {}", show(c.paper, c.unit)),
-        Tolerance::Below => format!("< {}", show(c.paper, c.unit)),
+        (Some(_), Tolerance::Factor(_)) => format!("~{}", show(p, c.unit)),
+        (Some(_), Tolerance::Rounding(_)) => format!("{} (expected)", show(p, c.unit)),
+        (Some(_), Tolerance::Above(_)) => format!("> {}", show(p, c.unit)),
+        (Some(_), Tolerance::Below(_)) => format!("< {}", show(p, c.unit)),
+        (None, _) => "no number (an inequality)".to_string(),
     };
     let verdict = match (c.agrees(), c.tolerance) {
         (true, Tolerance::ErrorBar(_)) => "agrees within the error bar".to_string(),
-        (false, Tolerance::ErrorBar(e)) => format!(
-            "does not agree: {:+.1} error bars off",
-            (c.ours - c.paper) / e
-        ),
+        (false, Tolerance::ErrorBar(e)) => {
+            format!("does not agree: {:+.1} error bars off", (c.ours - p) / e)
+        }
         (true, Tolerance::Factor(f)) => format!("agrees (within a factor {f} of “~”)"),
         (false, Tolerance::Factor(f)) => {
             format!("does not agree (more than a factor {f} from “~”)")
         }
         (true, Tolerance::Rounding(_)) => "agrees to the printed digits".to_string(),
         (false, Tolerance::Rounding(_)) => "does not agree to the printed digits".to_string(),
-        (true, Tolerance::Above | Tolerance::Below) => {
-            "agrees with the stated inequality".to_string()
-        }
-        (false, Tolerance::Above | Tolerance::Below) => {
-            "does not agree: the stated inequality fails".to_string()
-        }
+        (ok, Tolerance::Above(b) | Tolerance::Below(b)) => format!(
+            "{} the stated inequality (ours {} {})",
+            if ok {
+                "agrees with"
+            } else {
+                "does not agree: fails"
+            },
+            if matches!(c.tolerance, Tolerance::Above(_)) {
+                ">"
+            } else {
+                "<"
+            },
+            show(b, c.unit)
+        ),
     };
     Row {
         quantity: c.quantity.clone(),
@@ -998,7 +1008,7 @@ fn summary(
             "key": r.key,
             "quantity": r.quantity,
             "unit": r.unit,
-            "paper": num(r.paper),
+            "paper": r.paper.map(num),
             "tolerance_kind": r.tolerance.kind(),
             "tolerance": num(r.tolerance.value()),
             "ours": num(r.ours),

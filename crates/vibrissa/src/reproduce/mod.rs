@@ -736,46 +736,52 @@ pub enum Tolerance {
     Factor(f64),
     /// The paper gives a rounded value: |ours − paper| ≤ half a unit of its last digit (this value).
     Rounding(f64),
-    /// The paper states an inequality without a number: ours > `paper` (the bound; the value is 0).
-    Above,
-    /// The paper states an inequality without a number: ours < `paper` (the bound; the value is 0).
-    Below,
+    /// The paper states an inequality without a number: ours > this bound (a number the
+    /// inequality implies, e.g. 1 for a ratio, or another of our values).
+    Above(f64),
+    /// The paper states an inequality without a number: ours < this bound.
+    Below(f64),
 }
 
 impl Tolerance {
-    /// Whether `ours` agrees with `paper`.
-    pub fn agrees(self, paper: f64, ours: f64) -> bool {
-        match self {
-            Tolerance::ErrorBar(e) | Tolerance::Rounding(e) => (ours - paper).abs() <= e,
-            Tolerance::Factor(f) => {
-                paper > 0.0 && ours > 0.0 && (ours / paper).max(paper / ours) <= f
+    /// Whether `ours` agrees with the paper's value `paper` (None: the paper gives no number,
+    /// which only an inequality can judge).
+    pub fn agrees(self, paper: Option<f64>, ours: f64) -> bool {
+        match (self, paper) {
+            (Tolerance::ErrorBar(e) | Tolerance::Rounding(e), Some(p)) => (ours - p).abs() <= e,
+            (Tolerance::Factor(f), Some(p)) => {
+                p > 0.0 && ours > 0.0 && (ours / p).max(p / ours) <= f
             }
-            Tolerance::Above => ours > paper,
-            Tolerance::Below => ours < paper,
+            (Tolerance::Above(b), _) => ours > b,
+            (Tolerance::Below(b), _) => ours < b,
+            (_, None) => false,
         }
     }
 
-    /// The numeric size of the tolerance (error bar, factor or half unit).
+    /// The numeric size of the tolerance (error bar, factor or half unit) or the inequality's bound.
     pub fn value(self) -> f64 {
         match self {
-            Tolerance::ErrorBar(e) | Tolerance::Factor(e) | Tolerance::Rounding(e) => e,
-            Tolerance::Above | Tolerance::Below => 0.0,
+            Tolerance::ErrorBar(e)
+            | Tolerance::Factor(e)
+            | Tolerance::Rounding(e)
+            | Tolerance::Above(e)
+            | Tolerance::Below(e) => e,
         }
     }
 
-    /// A short name of the kind: `error bar`, `factor`, `rounding`.
+    /// A short name of the kind: `error bar`, `factor`, `rounding`, `above`, `below`.
     pub fn kind(self) -> &'static str {
         match self {
             Tolerance::ErrorBar(_) => "error bar",
             Tolerance::Factor(_) => "factor",
             Tolerance::Rounding(_) => "rounding",
-            Tolerance::Above => "above",
-            Tolerance::Below => "below",
+            Tolerance::Above(_) => "above",
+            Tolerance::Below(_) => "below",
         }
     }
 }
 
-/// One of the paper's numbers beside ours.
+/// One of the paper's numbers (or statements) beside ours.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Comparison {
     /// A stable machine name (`tau_t_minus_s`, …): the key of the report's summary.json.
@@ -784,8 +790,9 @@ pub struct Comparison {
     pub quantity: String,
     /// The unit of `paper`, `ours` and the tolerance (SI, or `1` for ratios).
     pub unit: &'static str,
-    /// The paper's value.
-    pub paper: f64,
+    /// The paper's value; None where the paper states an inequality without a number (the
+    /// tolerance then holds the bound).
+    pub paper: Option<f64>,
     /// How agreement is judged.
     pub tolerance: Tolerance,
     /// Ours, computed from the presets.
@@ -849,7 +856,7 @@ pub fn comparisons_with(
             key: "tau_t_mdot_plus_s",
             quantity: "τ as t(Ṁ+), artificial, ε = 0.44".into(),
             unit: "s",
-            paper: 4.5e-4,
+            paper: Some(4.5e-4),
             tolerance: Tolerance::ErrorBar(0.4e-4),
             ours: tau_plus,
             note: format!("Fig. 6D; ours: time of the largest dM/dt at 25 kHz, {v_range}"),
@@ -858,7 +865,7 @@ pub fn comparisons_with(
             key: "tau_t_mdot_minus_s",
             quantity: "τ as t(Ṁ−), artificial, ε = 0.44".into(),
             unit: "s",
-            paper: 4.5e-4,
+            paper: Some(4.5e-4),
             tolerance: Tolerance::ErrorBar(0.4e-4),
             ours: tau_minus,
             note: format!("Fig. 6D; ours: time of the smallest dM/dt at 25 kHz, {v_range}"),
@@ -867,7 +874,7 @@ pub fn comparisons_with(
             key: "delta_mdot_per_velocity_N",
             quantity: "ρ of ΔṀ = ρV, artificial, ε = 0.44".into(),
             unit: "N",
-            paper: 3.94,
+            paper: Some(3.94),
             tolerance: Tolerance::ErrorBar(0.07),
             ours: sweep.fit.slope,
             note:
@@ -878,7 +885,7 @@ pub fn comparisons_with(
             key: "wave_speed_artificial_m_per_s",
             quantity: "V_w, artificial, ε = 0.21, V = 0.99 m/s".into(),
             unit: "m/s",
-            paper: 33.0,
+            paper: Some(33.0),
             tolerance: Tolerance::ErrorBar(2.0),
             ours: va,
             note: format!(
@@ -890,7 +897,7 @@ pub fn comparisons_with(
             key: "wave_speed_rat_c1_m_per_s",
             quantity: "V_w, rat C1, ε = 0.19, V = 0.99 m/s".into(),
             unit: "m/s",
-            paper: 13.0,
+            paper: Some(13.0),
             tolerance: Tolerance::ErrorBar(1.0),
             ours: vr,
             note: format!(
@@ -902,7 +909,7 @@ pub fn comparisons_with(
             key: "wave_speed_ratio_measured",
             quantity: "V_w artificial / V_w rat C1 (measured)".into(),
             unit: "1",
-            paper: 2.5,
+            paper: Some(2.5),
             tolerance: Tolerance::ErrorBar(0.3),
             ours: va / vr,
             note: "§3.3.1; ours: ratio of the two fitted model speeds".into(),
@@ -911,7 +918,7 @@ pub fn comparisons_with(
             key: "wave_speed_ratio_expected",
             quantity: "α√(E/ρ) artificial / rat C1 (expected ratio)".into(),
             unit: "1",
-            paper: 2.7,
+            paper: Some(2.7),
             tolerance: Tolerance::Rounding(0.05),
             ours: art.wave_speed_scale() / rat.wave_speed_scale(),
             note: "§3.3.1, from Table 1; ours: the same scale from the presets".into(),
@@ -924,7 +931,7 @@ pub fn comparisons_with(
                 p.whisking.amplitude.to_degrees()
             ),
             unit: "N·m",
-            paper: 1e-7,
+            paper: Some(1e-7),
             tolerance: Tolerance::Factor(2.0),
             ours: sigma_w,
             note: format!(
@@ -936,7 +943,7 @@ pub fn comparisons_with(
             key: "k_artificial_Nm2",
             quantity: "K of M = K·C vs Eπb⁴/4, artificial".into(),
             unit: "N·m²",
-            paper: 1.8e-4,
+            paper: Some(1.8e-4),
             tolerance: Tolerance::ErrorBar(0.1e-4),
             ours: art.bending_stiffness_base(),
             note: "Fig. 3A (measured K); ours: Eπb⁴/4 of the preset (E = 1.19 GPa, b = 600 µm)"
@@ -951,7 +958,7 @@ pub fn comparisons_with(
             key: ["f0_h1_hz", "f0_h2_hz", "f0_h3_hz"][i],
             quantity: format!("f0, rat C1 pinned at {h} (d = {:.2} cm)", d * 100.0),
             unit: "Hz",
-            paper: 300.0,
+            paper: Some(300.0),
             tolerance: Tolerance::Factor(2.0),
             ours: f0,
             note: "§3.4, Fig. 8C–D (“around 300 Hz”); ours: first clamped–pinned mode".into(),
@@ -965,7 +972,7 @@ pub fn comparisons_with(
                 r.distance * 100.0
             ),
             unit: "Hz",
-            paper: 300.0,
+            paper: Some(300.0),
             tolerance: Tolerance::Factor(2.0),
             ours: r.spectra.f0.unwrap_or(f64::NAN),
             note: format!(
@@ -984,33 +991,33 @@ pub fn comparisons_with(
         key: "detected_fraction_total",
         quantity: "detected fraction, total torque (M > 3σ_w), Fig. 10A".into(),
         unit: "1",
-        paper: map.filtered.detected_fraction,
-        tolerance: Tolerance::Below,
+        paper: None,
+        tolerance: Tolerance::Below(map.filtered.detected_fraction),
         ours: map.total.detected_fraction,
         note: format!(
             "§3.4: “The number of undetected contacts (white zones in Figure 10) is larger in the case \
-             of the τ_M map than in the case of the τ_M̃ map” (no number given): the paper's column is \
-             our filtered fraction, the bound; ours: {grid}"
+             of the τ_M map than in the case of the τ_M̃ map” (no number given): the bound is our \
+             band-passed fraction; ours: {grid}"
         ),
     });
     rows.push(Comparison {
         key: "detected_fraction_filtered",
         quantity: "detected fraction, band-passed torque (M̃ > 3σ_M̃), Fig. 10B".into(),
         unit: "1",
-        paper: map.total.detected_fraction,
-        tolerance: Tolerance::Above,
+        paper: None,
+        tolerance: Tolerance::Above(map.total.detected_fraction),
         ours: map.filtered.detected_fraction,
         note: format!(
-            "§3.4 (as above; abstract: “faster and more robust”): the paper's column is our \
-             total-torque fraction, the bound; ours: {grid}"
+            "§3.4 (as above; abstract: “faster and more robust”): the bound is our \
+             total-torque fraction; ours: {grid}"
         ),
     });
     rows.push(Comparison {
         key: "tau_median_filtered_over_total",
         quantity: "median τ_M̃ / median τ_M (detected cells)".into(),
         unit: "1",
-        paper: 1.0,
-        tolerance: Tolerance::Below,
+        paper: None,
+        tolerance: Tolerance::Below(1.0),
         ours: map.filtered.median_s / map.total.median_s,
         note: format!(
             "abstract: detection on the vibrational signal “is faster”; ours: medians {:.3} ms and \
@@ -1023,8 +1030,8 @@ pub fn comparisons_with(
         key: "tau_iqr_filtered_over_total",
         quantity: "IQR of τ_M̃ / IQR of τ_M (detected cells)".into(),
         unit: "1",
-        paper: 1.0,
-        tolerance: Tolerance::Below,
+        paper: None,
+        tolerance: Tolerance::Below(1.0),
         ours: map.filtered.iqr_s / map.total.iqr_s,
         note: format!(
             "§3.4: “the dynamical detection gives an almost flat distribution of detection times … in \
@@ -1058,11 +1065,15 @@ mod tests {
 
     #[test]
     fn tolerances_judge_as_documented() {
-        assert!(Tolerance::ErrorBar(0.1).agrees(1.0, 1.09));
-        assert!(!Tolerance::ErrorBar(0.1).agrees(1.0, 1.11));
-        assert!(Tolerance::Factor(2.0).agrees(1.0, 0.5));
-        assert!(!Tolerance::Factor(2.0).agrees(1.0, 2.01));
-        assert!(!Tolerance::Factor(2.0).agrees(1.0, -1.0));
+        assert!(Tolerance::ErrorBar(0.1).agrees(Some(1.0), 1.09));
+        assert!(!Tolerance::ErrorBar(0.1).agrees(Some(1.0), 1.11));
+        assert!(Tolerance::Factor(2.0).agrees(Some(1.0), 0.5));
+        assert!(!Tolerance::Factor(2.0).agrees(Some(1.0), 2.01));
+        assert!(!Tolerance::Factor(2.0).agrees(Some(1.0), -1.0));
+        // A value needs the paper's number; an inequality needs only its bound.
+        assert!(!Tolerance::ErrorBar(0.1).agrees(None, 1.0));
+        assert!(Tolerance::Below(1.0).agrees(None, 0.9));
+        assert!(!Tolerance::Above(1.0).agrees(None, 0.9));
     }
 
     #[test]
