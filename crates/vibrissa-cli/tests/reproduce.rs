@@ -230,7 +230,33 @@ fn only_writes_the_named_figures_and_rejects_unknown_names() {
     check_png(&out.join("fig4d.png"));
     check_svg(&out.join("table2-fixed.svg"));
     assert!(!out.join("fig7a.png").exists());
-    assert!(out.join("summary.json").exists());
+    // Only what was asked is computed: no map, and only the paper's numbers that need no figure
+    // (the expected speed ratio, σ_w, K, f0 of the pinned modes; the others need Fig. 5E, 6C–D,
+    // 8 or 10).
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(
+        summary["detection_map"].is_null(),
+        "{}",
+        summary["detection_map"]
+    );
+    let keys: Vec<&str> = summary["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["key"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        keys,
+        [
+            "wave_speed_ratio_expected",
+            "sigma_w_rat_c1_Nm",
+            "k_artificial_Nm2",
+            "f0_h1_hz",
+            "f0_h2_hz",
+            "f0_h3_hz"
+        ]
+    );
 
     let err = vibrissa(&[
         "reproduce",

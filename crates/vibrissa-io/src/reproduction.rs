@@ -67,9 +67,9 @@ pub fn write_reproduction(
     let total = figures.len() as u64 + 2;
     let mut done = 0;
     progress(done, total, "paper numbers");
-    let map = reproduce::fig10(&p)?;
-    let approach = reproduce::fig8::fig8(&p.fig8)?;
-    let comparisons = reproduce::comparisons_with(&p, &map, &approach)?;
+    // Each figure's data once, and only the figures asked for; the paper's numbers of those.
+    let data = reproduce::Computed::of(&p, figures)?;
+    let comparisons = reproduce::comparisons_of(&p, &data)?;
     let rows: Vec<Row> = comparisons.iter().map(row).collect();
     done += 1;
     let mut w = Writer {
@@ -79,26 +79,29 @@ pub fn write_reproduction(
     let mut sections = Vec::new();
     for &f in figures {
         progress(done, total, f.name());
-        sections.push(figure_section(&mut w, f, &p, Some(&map), &approach)?);
+        sections.push(figure_section(&mut w, f, &p, &data)?);
         done += 1;
     }
     progress(done, total, "report");
-    let tau = &comparisons[..2];
-    let matches: Vec<&str> = tau
-        .iter()
-        .filter(|c| c.agrees())
-        .map(|c| {
-            if c.key.contains("plus") {
-                "t(Ṁ+)"
-            } else {
-                "t(Ṁ−)"
-            }
-        })
-        .collect();
-    let tau_text = match matches.as_slice() {
-        [] => "Neither t(Ṁ+) nor t(Ṁ−) matches the paper's τ within its error bar.".to_string(),
-        [one] => format!("Of the two delays, {one} matches the paper's τ within its error bar."),
-        _ => "Both t(Ṁ+) and t(Ṁ−) match the paper's τ within its error bar.".to_string(),
+    // The two delays of Fig. 6D, when it was computed.
+    let matches: Vec<&str> = [
+        ("tau_t_mdot_plus_s", "t(Ṁ+)"),
+        ("tau_t_mdot_minus_s", "t(Ṁ−)"),
+    ]
+    .into_iter()
+    .filter(|(key, _)| comparisons.iter().any(|c| c.key == *key && c.agrees()))
+    .map(|(_, name)| name)
+    .collect();
+    let has_tau = comparisons.iter().any(|c| c.key == "tau_t_mdot_plus_s");
+    let tau_text = match (has_tau, matches.as_slice()) {
+        (false, _) => String::new(),
+        (true, []) => {
+            " Neither t(Ṁ+) nor t(Ṁ−) matches the paper's τ within its error bar.".to_string()
+        }
+        (true, [one]) => {
+            format!(" Of the two delays, {one} matches the paper's τ within its error bar.")
+        }
+        (true, _) => " Both t(Ṁ+) and t(Ṁ−) match the paper's τ within its error bar.".to_string(),
     };
     let disagree = comparisons.iter().filter(|c| !c.agrees()).count();
     let report = Report {
@@ -109,7 +112,7 @@ pub fn write_reproduction(
              verdict of whether we agree within the paper's error bar. Where we do not, the table says so."
                 .into(),
             format!(
-                "{} of {} rows do not agree. {tau_text} Run: {}.",
+                "{} of {} rows do not agree.{tau_text} Run: {}.",
                 disagree,
                 comparisons.len(),
                 if quick {
@@ -127,7 +130,7 @@ pub fn write_reproduction(
     let index = out.join("index.html");
     w.files.push(index.clone());
     w.files.push(out.join("report.md"));
-    let summary = summary(&comparisons, &p, figures, quick, &map);
+    let summary = summary(&comparisons, &p, figures, quick, data.fig10.as_ref());
     let path = out.join("summary.json");
     let json = serde_json::to_string_pretty(&summary).map_err(|e| IoError::Format {
         path: path.clone(),
@@ -213,9 +216,15 @@ fn figure_section(
     w: &mut Writer,
     fig: Figure,
     p: &Parameters,
-    map: Option<&reproduce::Fig10>,
-    approach: &[ApproachRun],
+    data: &reproduce::Computed,
 ) -> Result<Section, ReproductionError> {
+    // Computed::of holds the data of every figure asked for.
+    let missing = |f: Figure| {
+        ReproductionError::Library(vibrissa::Error::Numerical {
+            context: "reproduction",
+            detail: format!("{} was not computed", f.name()),
+        })
+    };
     let mut s = Section::default();
     match fig {
         Figure::Table2 => {
@@ -309,14 +318,14 @@ fn figure_section(
             w.data(&mut s, "fig4d-points", &t)?;
         }
         Figure::Fig5e => {
-            let fronts = reproduce::fig5e(p)?;
+            let fronts = data.fig5e.as_ref().ok_or_else(|| missing(fig))?;
             s.title = "Fig. 5E: wave-front distance to the base".into();
             let mut plot = LinePlot::new(
                 "Fig. 5E, wave front after a shock (V = 0.99 m/s)",
                 "time after the shock t (ms)",
                 "front distance to the base (cm)",
             );
-            for f in &fronts {
+            for f in fronts {
                 s.paragraphs.push(format!(
                     "{}: ε = {}, camera {} Hz, {} front positions (minimum of U(s,t)); fitted speed \
                      {:.2} ± {:.2} m/s (α√(E/ρ) = {:.2} m/s).",
@@ -350,7 +359,7 @@ fn figure_section(
                 "Front distance to the base vs time, with the fitted lines",
                 &plot,
             )?);
-            for f in &fronts {
+            for f in fronts {
                 let fit = f.time.iter().map(|&x| f.fit.line.predict(x)).collect();
                 w.data(
                     &mut s,
@@ -408,7 +417,7 @@ fn figure_section(
             )?;
         }
         Figure::Fig6cd => {
-            let sw = reproduce::fig6cd(p)?;
+            let sw = data.fig6cd.as_ref().ok_or_else(|| missing(fig))?;
             s.title = "Fig. 6C–D: ΔṀ and the delays vs V".into();
             // The model is linear in V: the fit's standard error only measures rounding, so it is
             // not printed as an uncertainty.
@@ -507,17 +516,13 @@ fn figure_section(
                 &metrics_table("contact_epsilon", &sw.contact, &sw.metrics),
             )?;
         }
-        Figure::Fig8 => fig8_section(w, p, approach, &mut s)?,
+        Figure::Fig8 => {
+            let runs = data.fig8.as_deref().ok_or_else(|| missing(fig))?;
+            fig8_section(w, p, runs, &mut s)?
+        }
         Figure::Fig9 => fig9_section(w, p, &mut s)?,
         Figure::Fig10 => {
-            let owned;
-            let m = match map {
-                Some(m) => m,
-                None => {
-                    owned = reproduce::fig10(p)?;
-                    &owned
-                }
-            };
+            let m = data.fig10.as_ref().ok_or_else(|| missing(fig))?;
             fig10_section(w, p, m, &mut s)?;
         }
     }
@@ -994,7 +999,7 @@ fn summary(
     p: &Parameters,
     figs: &[Figure],
     quick: bool,
-    map: &reproduce::Fig10,
+    map: Option<&reproduce::Fig10>,
 ) -> serde_json::Value {
     let values: serde_json::Map<String, serde_json::Value> = rows
         .iter()
@@ -1014,7 +1019,7 @@ fn summary(
             "ours": num(r.ours),
             "agrees": r.agrees(),
         })).collect::<Vec<_>>(),
-        "detection_map": {
+        "detection_map": map.map(|map| json!({
             "cells": map.cells.len(),
             "contacts": map.grid.contacts.len(),
             "phases": map.grid.phases.len(),
@@ -1026,7 +1031,7 @@ fn summary(
             "tau_total_iqr_s": num(map.total.iqr_s),
             "tau_filtered_median_s": num(map.filtered.median_s),
             "tau_filtered_iqr_s": num(map.filtered.iqr_s),
-        },
+        })),
         "parameters": p.describe().into_iter().map(|(k, v)| json!({"name": k, "value": v})).collect::<Vec<_>>(),
     })
 }
