@@ -321,7 +321,10 @@ fn figure_section(
             let fronts = data.fig5e.as_ref().ok_or_else(|| missing(fig))?;
             s.title = "Fig. 5E: wave-front distance to the base".into();
             let mut plot = LinePlot::new(
-                "Fig. 5E, wave front after a shock (V = 0.99 m/s)",
+                &format!(
+                    "Fig. 5E, wave front after a shock (V = {} m/s)",
+                    p.velocity_fig57
+                ),
                 "time after the shock t (ms)",
                 "front distance to the base (cm)",
             );
@@ -389,7 +392,11 @@ fn figure_section(
             ));
             let t = scaled(&tr.time, 1e3);
             let a = LinePlot::new(
-                "Fig. 6A, base torque (ε = 0.44, V = 68.9 cm/s)",
+                &format!(
+                    "Fig. 6A, base torque (ε = {}, V = {:.1} cm/s)",
+                    p.contact_fig6,
+                    p.velocity_fig6ab * 100.0
+                ),
                 "time after the shock t (ms)",
                 "base torque (µN·m)",
             )
@@ -437,7 +444,7 @@ fn figure_section(
             let dm: Vec<f64> = sw.metrics.iter().map(|m| m.delta_mdot).collect();
             let fit: Vec<f64> = sw.velocity.iter().map(|&v| sw.fit.predict(v)).collect();
             let c = LinePlot::new(
-                "Fig. 6C, ΔṀ vs V (ε = 0.44)",
+                &format!("Fig. 6C, ΔṀ vs V (ε = {})", p.contact_fig6),
                 "object velocity V (m/s)",
                 "ΔṀ (N·m/s)",
             )
@@ -450,7 +457,7 @@ fn figure_section(
             let tp: Vec<f64> = sw.metrics.iter().map(|m| m.t_plus * 1e3).collect();
             let tm: Vec<f64> = sw.metrics.iter().map(|m| m.t_minus * 1e3).collect();
             let d = LinePlot::new(
-                "Fig. 6D, delays vs V (ε = 0.44)",
+                &format!("Fig. 6D, delays vs V (ε = {})", p.contact_fig6),
                 "object velocity V (m/s)",
                 "delay after the shock (ms)",
             )
@@ -478,7 +485,7 @@ fn figure_section(
                 sw.metrics.iter().map(f).collect()
             };
             let a = LinePlot::new(
-                "Fig. 7A, V = 0.99 m/s",
+                &format!("Fig. 7A, V = {} m/s", p.velocity_fig57),
                 "contact ε (1)",
                 "dM/dt extremes (N·m/s)",
             )
@@ -494,7 +501,7 @@ fn figure_section(
                 get(|m| m.mdot_minus),
             ));
             let b = LinePlot::new(
-                "Fig. 7B, V = 0.99 m/s",
+                &format!("Fig. 7B, V = {} m/s", p.velocity_fig57),
                 "contact ε (1)",
                 "delay after the shock (ms)",
             )

@@ -879,7 +879,7 @@ pub fn comparisons_of(p: &Parameters, data: &Computed) -> Result<Vec<Comparison>
         rows.extend([
             Comparison {
                 key: "tau_t_mdot_plus_s",
-                quantity: "τ as t(Ṁ+), artificial, ε = 0.44".into(),
+                quantity: format!("τ as t(Ṁ+), artificial, ε = {}", p.contact_fig6),
                 unit: "s",
                 paper: Some(4.5e-4),
                 tolerance: Tolerance::ErrorBar(0.4e-4),
@@ -888,7 +888,7 @@ pub fn comparisons_of(p: &Parameters, data: &Computed) -> Result<Vec<Comparison>
             },
             Comparison {
                 key: "tau_t_mdot_minus_s",
-                quantity: "τ as t(Ṁ−), artificial, ε = 0.44".into(),
+                quantity: format!("τ as t(Ṁ−), artificial, ε = {}", p.contact_fig6),
                 unit: "s",
                 paper: Some(4.5e-4),
                 tolerance: Tolerance::ErrorBar(0.4e-4),
@@ -897,7 +897,7 @@ pub fn comparisons_of(p: &Parameters, data: &Computed) -> Result<Vec<Comparison>
             },
             Comparison {
                 key: "delta_mdot_per_velocity_N",
-                quantity: "ρ of ΔṀ = ρV, artificial, ε = 0.44".into(),
+                quantity: format!("ρ of ΔṀ = ρV, artificial, ε = {}", p.contact_fig6),
                 unit: "N",
                 paper: Some(3.94),
                 tolerance: Tolerance::ErrorBar(0.07),
@@ -913,7 +913,10 @@ pub fn comparisons_of(p: &Parameters, data: &Computed) -> Result<Vec<Comparison>
         rows.extend([
             Comparison {
                 key: "wave_speed_artificial_m_per_s",
-                quantity: "V_w, artificial, ε = 0.21, V = 0.99 m/s".into(),
+                quantity: format!(
+                    "V_w, artificial, ε = {}, V = {} m/s",
+                    p.front_contact_artificial, p.velocity_fig57
+                ),
                 unit: "m/s",
                 paper: Some(33.0),
                 tolerance: Tolerance::ErrorBar(2.0),
@@ -925,7 +928,10 @@ pub fn comparisons_of(p: &Parameters, data: &Computed) -> Result<Vec<Comparison>
             },
             Comparison {
                 key: "wave_speed_rat_c1_m_per_s",
-                quantity: "V_w, rat C1, ε = 0.19, V = 0.99 m/s".into(),
+                quantity: format!(
+                    "V_w, rat C1, ε = {}, V = {} m/s",
+                    p.front_contact_real, p.velocity_fig57
+                ),
                 unit: "m/s",
                 paper: Some(13.0),
                 tolerance: Tolerance::ErrorBar(1.0),
