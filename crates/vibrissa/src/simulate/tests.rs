@@ -8,6 +8,7 @@ use crate::dynamics::shock::{Shock, ShockKind};
 use crate::dynamics::whisking::{FreeWhisking, Whisking};
 use crate::fem::Modulus;
 use crate::fem::assembly::Assembly;
+use crate::fem::mesh::Mesh;
 use crate::signal::filter::{Band, butter, sosfiltfilt};
 use crate::statics::{self, QuasiStaticShape};
 use system::{ConstrainedSystem, ModeSelection, ReducedModel};
