@@ -149,6 +149,44 @@ impl VideoArg {
     }
 }
 
+/// Checks, before any work, that each output's folder exists, so that a command writing several
+/// files does not leave the first behind when the last cannot be written (and fails at once
+/// rather than after a long computation). The error names the path.
+pub fn check_outputs(paths: &[Option<&Path>]) -> anyhow::Result<()> {
+    for p in paths.iter().flatten() {
+        let parent = match p.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        if !parent.is_dir() {
+            return Err(anyhow::Error::new(vibrissa_io::IoError::Os {
+                path: p.to_path_buf(),
+                source: std::io::Error::new(
+                    std::io::ErrorKind::NotFound,
+                    format!("its folder {} does not exist", parent.display()),
+                ),
+            }));
+        }
+        if p.is_dir() {
+            return Err(usage(format!("{}: is a folder, not a file", p.display())));
+        }
+    }
+    Ok(())
+}
+
+/// The widest window in pixels a flag takes (`--smooth`, `--half-window`): wider than any frame.
+pub const MAX_WINDOW_PX: usize = 100_000;
+
+/// Checks a window in pixels, `--flag N`: at most [`MAX_WINDOW_PX`].
+pub fn check_window(flag: &str, n: usize) -> anyhow::Result<()> {
+    if n > MAX_WINDOW_PX {
+        return Err(usage(format!(
+            "invalid --{flag} {n}: must be in 0..={MAX_WINDOW_PX} pixels"
+        )));
+    }
+    Ok(())
+}
+
 /// Parses `A..B`, `A..`, `..B` or `A` (one frame) against a recording of `n` frames.
 pub fn parse_frame_range(text: &str, n: usize) -> anyhow::Result<Range<usize>> {
     let bad = || {

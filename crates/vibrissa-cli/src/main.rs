@@ -66,12 +66,18 @@ enum Command {
 /// Every subcommand, at every depth, reads a negative value (`--contact -0.2`, `--amplitude
 /// -10deg`, `--noise -1e-9`) as the value of its flag, to be checked (and refused with its valid
 /// range where negative is meaningless) by the command, instead of clap's "unexpected argument
-/// '-0'": negative numbers anywhere, and any value of a number flag (they carry units, `-10deg`).
+/// '-0'": negative numbers anywhere, and any value of a flag that is not a path (they carry units,
+/// `-10deg`, or several numbers, `--size -1x-1`, `--base -3,4`). A path flag still refuses a value
+/// starting with '-', so that `--out --json` is an error and not a file named "--json".
 fn numbers_may_be_negative(cmd: clap::Command) -> clap::Command {
-    let number = std::any::TypeId::of::<f64>();
+    let path = std::any::TypeId::of::<std::path::PathBuf>();
     cmd.allow_negative_numbers(true)
         .mut_args(move |a| {
-            if a.get_value_parser().type_id() == number {
+            if a.get_action().takes_values()
+                && !a.is_positional()
+                && a.get_value_parser().type_id() != path
+                && a.get_value_parser().possible_values().is_none()
+            {
                 a.allow_hyphen_values(true)
             } else {
                 a

@@ -54,8 +54,9 @@ impl TraceArgs {
     /// time column (if present) uniform at the rate.
     pub fn load(&self) -> anyhow::Result<Trace> {
         let fs = self.rate;
-        if !(fs.is_finite() && fs > 0.0) {
-            return Err(Error::invalid("--rate", fs, "finite and > 0 (Hz)").into());
+        let max = vibrissa::numeric::sampling::MAX_RATE_HZ;
+        if !(fs.is_finite() && fs > 0.0 && fs <= max) {
+            return Err(Error::invalid("--rate", fs, format!("in (0, {max:e}] Hz")).into());
         }
         let table = vibrissa_io::read_csv(&self.signal)?;
         let x = table.require(&self.column, &self.signal)?.to_vec();

@@ -59,7 +59,15 @@ impl IoError {
     /// which the CLI reports with exit status 2.
     pub fn is_invalid_input(&self) -> bool {
         match self {
-            IoError::Os { source, .. } => source.kind() == std::io::ErrorKind::NotFound,
+            // The path the user gave: missing, a folder where a file is wanted (or the reverse),
+            // or not readable or writable by them. Other failures (a full disk) are the machine's.
+            IoError::Os { source, .. } => matches!(
+                source.kind(),
+                std::io::ErrorKind::NotFound
+                    | std::io::ErrorKind::PermissionDenied
+                    | std::io::ErrorKind::IsADirectory
+                    | std::io::ErrorKind::NotADirectory
+            ),
             IoError::Format { .. }
             | IoError::Invalid { .. }
             | IoError::Extension { .. }

@@ -282,11 +282,18 @@ pub fn detect_contacts(
     contacts: &[Contact],
     config: &DetectionConfig,
 ) -> Result<DetectionReport> {
-    require_positive("fs", fs)?;
+    crate::numeric::sampling::check_rate("fs", fs)?;
     if !t0.is_finite() {
         return Err(Error::invalid("start time", t0, "finite"));
     }
-    require_positive("threshold factor", config.factor)?;
+    let max = crate::map::config::MAX_THRESHOLD_FACTOR;
+    if !(config.factor.is_finite() && config.factor > 0.0 && config.factor <= max) {
+        return Err(Error::invalid(
+            "threshold factor",
+            config.factor,
+            format!("in (0, {max}]"),
+        ));
+    }
     require_finite("torque", torque, Sampling::new(fs, t0))?;
     let filtered = config.filter.apply(torque, fs)?;
     let sigma = |x: &[f64]| {

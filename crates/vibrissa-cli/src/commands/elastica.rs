@@ -78,6 +78,11 @@ const MAP_STEP: f64 = 0.005;
 const MAX_ANGLES: usize = 100_000;
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
+    crate::args::check_outputs(&[
+        a.shape.as_deref(),
+        a.plot.as_deref(),
+        a.validity_map.as_deref(),
+    ])?;
     let w = a.whisker.load()?;
     let options = ElasticaOptions {
         steps: a.steps,
@@ -137,9 +142,9 @@ fn parse_angles(text: &str) -> anyhow::Result<(Vec<f64>, bool)> {
     let parts: Vec<&str> = text.split(':').collect();
     let angle = |t: &str| -> anyhow::Result<f64> {
         match parse(t, Dim::Angle) {
-            Ok(v) if v.is_finite() => Ok(v),
+            Ok(v) if v.is_finite() && v.abs() <= std::f64::consts::PI => Ok(v),
             _ => Err(usage(format!(
-                "invalid --angle '{text}': '{t}' is not a finite angle (rad, or with a unit: 10deg)"
+                "invalid --angle '{text}': '{t}' is not an angle in [-π, π] rad (or with a unit: 10deg)"
             ))),
         }
     };

@@ -46,6 +46,7 @@ pub struct Args {
 }
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
+    crate::args::check_outputs(&[a.out.as_deref(), a.shapes.as_deref()])?;
     let w = a.whisker.load()?;
     let boundary = match a.boundary {
         BoundaryArg::ClampedPinned => {

@@ -224,12 +224,13 @@ fn from_experiment(a: &Args, w: &Whisker) -> anyhow::Result<(Profiles, Truth)> {
         None
     };
     let eps = w.check_contact(eps)?;
-    if !(v.is_finite() && v > 0.0) {
+    let vmax = vibrissa::dynamics::shock::MAX_VELOCITY;
+    if !(v.is_finite() && v > 0.0 && v <= vmax) {
         return Err(usage(format!(
-            "invalid --velocity {v}: must be finite and > 0 m/s"
+            "invalid --velocity {v}: must be in (0, {vmax}] m/s"
         )));
     }
-    let fps = a.fps.unwrap_or(25_000.0);
+    let fps = vibrissa::numeric::sampling::check_rate("fps", a.fps.unwrap_or(25_000.0))?;
     if !(a.offset.is_finite() && (0.0..1.0).contains(&a.offset)) {
         return Err(usage(format!(
             "invalid --offset {}: must be in [0, 1) frame",
@@ -239,8 +240,9 @@ fn from_experiment(a: &Args, w: &Whisker) -> anyhow::Result<(Profiles, Truth)> {
     let after = (a.duration * fps).round();
     if !(a.duration.is_finite() && a.duration > 0.0 && after + a.before as f64 <= 1e6) {
         return Err(usage(format!(
-            "invalid --duration {}: must be > 0 s and give at most 1e6 frames",
-            a.duration
+            "invalid --duration {} with --before {}: --duration must be > 0 s, and --before plus the \
+             frames of --duration at most 1e6",
+            a.duration, a.before
         )));
     }
     // s on a grid of about half a pixel of arc from the base to the contact.
@@ -297,6 +299,7 @@ fn from_experiment(a: &Args, w: &Whisker) -> anyhow::Result<(Profiles, Truth)> {
 }
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
+    crate::args::check_outputs(&[Some(a.out.as_path()), a.truth.as_deref()])?;
     // The output format, from the extension, before any work.
     let ext = vibrissa_io::table::extension(&a.out);
     if !write::is_video_output(&a.out) {

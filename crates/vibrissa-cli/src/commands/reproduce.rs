@@ -68,6 +68,12 @@ fn progress_bar() -> ProgressBar {
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
     let figs = selected(a.only.as_deref())?;
+    if a.out.exists() && !a.out.is_dir() {
+        return Err(crate::cli_error::usage(format!(
+            "invalid --out {}: must be a folder (it is a file)",
+            a.out.display()
+        )));
+    }
     // Created here too so that the error names what failed, as it did before the writer moved.
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("creating the report folder {}", a.out.display()))?;

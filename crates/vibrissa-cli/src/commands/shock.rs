@@ -88,6 +88,16 @@ pub struct Args {
 }
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
+    crate::args::check_outputs(&[a.out.as_deref(), a.plot.as_deref(), a.profiles.as_deref()])?;
+    // Checked before anything is computed or written, so that a bad time leaves no file.
+    for &time in &a.profile_times {
+        if !(time.is_finite() && time >= 0.0 && time <= a.duration) {
+            return Err(usage(format!(
+                "invalid --profile-times {time}: must be in [0, {}] s (the --duration)",
+                a.duration
+            )));
+        }
+    }
     let w = a.whisker.load()?;
     let kind = match a.experiment {
         ExperimentArg::Fixed => {
@@ -150,11 +160,6 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         let grid = shock.profile_grid(&s)?;
         let mut t = Table::new().with("s", s.clone());
         for &time in &a.profile_times {
-            if !(time.is_finite() && time >= 0.0) {
-                return Err(usage(format!(
-                    "invalid profile time = {time}: must be finite and >= 0 s"
-                )));
-            }
             t = t.with(&format!("U_m_at_{time:e}_s"), grid.at(time));
         }
         write_table(path, &t)?;

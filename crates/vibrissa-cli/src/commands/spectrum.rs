@@ -52,9 +52,17 @@ pub struct Args {
 }
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
+    crate::args::check_outputs(&[
+        a.out.as_deref(),
+        a.plot.as_deref(),
+        a.spectrogram.as_deref(),
+    ])?;
     let tr = a.trace.load()?;
-    if !(a.fmax.is_finite() && a.fmax > 0.0) {
-        return Err(vibrissa::Error::invalid("--fmax", a.fmax, "finite and > 0 (Hz)").into());
+    let max = vibrissa::numeric::sampling::MAX_RATE_HZ;
+    if !(a.fmax.is_finite() && a.fmax > 0.0 && a.fmax <= max) {
+        return Err(
+            vibrissa::Error::invalid("--fmax", a.fmax, format!("in (0, {max:e}] Hz")).into(),
+        );
     }
     let first_onset = a.onsets.iter().copied().fold(f64::INFINITY, f64::min);
     let free_end = a.free_until.unwrap_or(if first_onset.is_finite() {

@@ -89,7 +89,21 @@ fn reference_rows(text: &str, frames: &[f64]) -> anyhow::Result<Vec<usize>> {
     rows_in(frames, a, b).map_err(|_| bad())
 }
 
+fn fps_error(f: f64) -> anyhow::Error {
+    usage(format!(
+        "invalid --fps {f}: must be in (0, {:e}] Hz",
+        vibrissa::numeric::sampling::MAX_RATE_HZ
+    ))
+}
+
 pub fn run(a: &Args) -> anyhow::Result<()> {
+    crate::args::check_outputs(&[Some(a.out.as_path()), a.plot.as_deref()])?;
+    if let Some(f) = a.fps
+        && vibrissa::numeric::sampling::check_rate("fps", f).is_err()
+    {
+        return Err(fps_error(f));
+    }
+    crate::args::check_window("smooth", a.smooth)?;
     let arrays = read_npz(&a.profiles)?;
     if is_traced(&arrays) {
         return run_traced(a, &traced_from_arrays(&arrays, &a.profiles)?);
@@ -145,10 +159,10 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     let profiles = t.profiles(&geometry, &grid);
     let times: Option<Vec<f64>> = match (&t.time_s, a.fps) {
         (Some(ts), _) => Some(ts.clone()),
-        (None, Some(f)) if f.is_finite() && f > 0.0 => {
+        (None, Some(f)) if vibrissa::numeric::sampling::check_rate("fps", f).is_ok() => {
             Some(t.frames.iter().map(|&i| i / f).collect())
         }
-        (None, Some(f)) => return Err(usage(format!("invalid --fps {f}: must be > 0 Hz"))),
+        (None, Some(f)) => return Err(fps_error(f)),
         (None, None) => None,
     };
     let correction = a.whisking.load()?;
@@ -343,8 +357,10 @@ fn run_traced(a: &Args, t: &TracedCurves) -> anyhow::Result<()> {
         Some(t.time_s.clone())
     } else {
         match a.fps {
-            Some(f) if f.is_finite() && f > 0.0 => Some(t.frame.iter().map(|&i| i / f).collect()),
-            Some(f) => return Err(usage(format!("invalid --fps {f}: must be > 0 Hz"))),
+            Some(f) if vibrissa::numeric::sampling::check_rate("fps", f).is_ok() => {
+                Some(t.frame.iter().map(|&i| i / f).collect())
+            }
+            Some(f) => return Err(fps_error(f)),
             None => None,
         }
     };

@@ -197,6 +197,13 @@ fn bases(a: &Args) -> anyhow::Result<Vec<[f64; 2]>> {
 
 /// What is measured on every curve: `--spacing`, `--at`, `--window` (and the interpolation).
 fn measure_options(a: &Args, interpolation: Interpolation) -> anyhow::Result<MeasureOptions> {
+    let widest = crate::args::MAX_WINDOW_PX as f64;
+    if !(a.window.is_finite() && a.window <= widest) {
+        return Err(usage(format!(
+            "invalid --window {}: must be at most {widest} px",
+            a.window
+        )));
+    }
     if !(a.spacing.is_finite() && a.spacing > 0.0) {
         return Err(usage(format!(
             "invalid --spacing {}: must be > 0 px",
@@ -398,6 +405,7 @@ fn from_video(a: &Args, video: &std::path::Path) -> anyhow::Result<Measured> {
 }
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
+    crate::args::check_outputs(&[Some(a.out.as_path()), a.csv.as_deref()])?;
     let m = if let Some(path) = &a.from_whisk {
         trackers::from_whisk(a, path)?
     } else if let Some(path) = &a.from_dlc {

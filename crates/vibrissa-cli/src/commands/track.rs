@@ -148,6 +148,16 @@ fn plots(
 }
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
+    crate::args::check_outputs(&[Some(a.out.as_path()), a.plot.as_deref()])?;
+    crate::args::check_window("smooth", a.smooth)?;
+    crate::args::check_window("half-window", a.half_window)?;
+    if let Some(c) = a.min_contrast
+        && !(c.is_finite() && (0.0..=65535.0).contains(&c))
+    {
+        return Err(usage(format!(
+            "invalid --min-contrast {c}: must be in [0, 65535] stored units (16-bit full scale)"
+        )));
+    }
     let mut src = a.video.open()?;
     let meta = src.metadata().clone();
     let n_frames = meta.frames;

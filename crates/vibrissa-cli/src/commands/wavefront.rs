@@ -48,13 +48,9 @@ pub struct Args {
 }
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
+    crate::args::check_outputs(&[a.out.as_deref(), a.plot.as_deref()])?;
     let w = a.whisker.load()?;
-    if !(a.rate.is_finite() && a.rate > 0.0) {
-        return Err(usage(format!(
-            "invalid rate = {}: must be finite and > 0 Hz",
-            a.rate
-        )));
-    }
+    vibrissa::numeric::sampling::check_rate("rate", a.rate)?;
     if !(a.stop_fraction.is_finite() && a.stop_fraction > 0.0 && a.stop_fraction < 1.0) {
         return Err(usage(format!(
             "invalid stop-fraction = {}: must be in (0, 1)",

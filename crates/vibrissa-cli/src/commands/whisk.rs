@@ -47,6 +47,9 @@ pub struct Args {
 }
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
+    crate::args::check_outputs(&[a.out.as_deref(), a.plot.as_deref()])?;
+    // --rate and --duration are checked even when no series is written.
+    let n = vibrissa::numeric::sampling::series_length(a.duration, a.rate, 0)?;
     if a.contact.is_some() {
         return run_contact(a);
     }
@@ -58,7 +61,6 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     };
     let fw = FreeWhisking::new(&w, whisking, a.modes)?;
     if a.out.is_some() || a.plot.is_some() {
-        let n = vibrissa::numeric::sampling::series_length(a.duration, a.rate, 0)?;
         let t: Vec<f64> = (0..n).map(|j| j as f64 / a.rate).collect();
         let torque: Vec<f64> = t.iter().map(|&t| fw.torque(t)).collect();
         if let Some(path) = &a.plot {

@@ -229,11 +229,11 @@ fn sniff(path: &Path) -> Option<VideoFormat> {
 /// - any other file: by its first bytes (`.seq`, TIFF, PNG), else through FFmpeg when it is there.
 pub fn open_video(path: &Path, options: &OpenOptions) -> Result<Box<dyn FrameSource>, IoError> {
     if let Some(fps) = options.fps
-        && !(fps.is_finite() && fps > 0.0)
+        && let Err(source) = vibrissa::numeric::sampling::check_rate("fps", fps)
     {
         return Err(IoError::Invalid {
             path: path.to_path_buf(),
-            source: vibrissa::Error::invalid("fps", fps, "finite and > 0 Hz"),
+            source,
         });
     }
     let ext = crate::table::extension(path);

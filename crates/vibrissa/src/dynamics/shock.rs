@@ -132,14 +132,24 @@ impl ShockSeries {
     }
 }
 
+/// The fastest object a shock takes (m/s): a hundred times the paper's fastest (0.99 m/s, Fig. 5);
+/// beyond it the linear, small-slope model of Eq. 6 means nothing.
+pub const MAX_VELOCITY: f64 = 100.0;
+/// The fastest base rotation a shock takes (rad/s): 10⁴ rad/s, a rigid-tip speed of hundreds of m/s.
+pub const MAX_ANGULAR_VELOCITY: f64 = 1.0e4;
+
 impl Shock {
     /// The response of `whisker` (its ζ is the modal damping) to a shock at ε with `count` modes.
     pub fn new(whisker: &Whisker, contact: f64, kind: ShockKind, count: usize) -> Result<Self> {
         let eps = whisker.check_contact(contact)?;
         let (amplitude, shape, lever) = match kind {
             ShockKind::Fixed { velocity } => {
-                if !(velocity.is_finite() && velocity > 0.0) {
-                    return Err(Error::invalid("velocity", velocity, "finite and > 0 m/s"));
+                if !(velocity.is_finite() && velocity > 0.0 && velocity <= MAX_VELOCITY) {
+                    return Err(Error::invalid(
+                        "velocity",
+                        velocity,
+                        format!("in (0, {MAX_VELOCITY}] m/s"),
+                    ));
                 }
                 (velocity, QuasiStaticShape::fixed(eps), false)
             }
@@ -147,11 +157,14 @@ impl Shock {
                 angular_velocity,
                 start,
             } => {
-                if !(angular_velocity.is_finite() && angular_velocity > 0.0) {
+                if !(angular_velocity.is_finite()
+                    && angular_velocity > 0.0
+                    && angular_velocity <= MAX_ANGULAR_VELOCITY)
+                {
                     return Err(Error::invalid(
                         "angular_velocity",
                         angular_velocity,
-                        "finite and > 0 rad/s",
+                        format!("in (0, {MAX_ANGULAR_VELOCITY}] rad/s"),
                     ));
                 }
                 let a = whisker.length() * angular_velocity;

@@ -27,8 +27,8 @@ pub fn shock_front_track(
     times: &[f64],
     points: usize,
 ) -> Result<Vec<FrontPoint>> {
-    if points < 3 {
-        return Err(Error::invalid("points", points, "at least 3"));
+    if !(3..=1_000_000).contains(&points) {
+        return Err(Error::invalid("points", points, "in [3, 1000000]"));
     }
     let eps = shock.contact();
     let s = crate::numeric::grid::linspace(eps, 1.0, points);

@@ -25,6 +25,9 @@ pub struct Whisking {
     pub phase: f64,
 }
 
+/// The fastest whisking taken (Hz): 40 times a rat's fastest (about 25 Hz).
+pub const MAX_FREQUENCY_HZ: f64 = 1000.0;
+
 impl Whisking {
     /// The paper's whisking: 15 Hz, 10° (§2.1.3), phase 0.
     pub fn paper() -> Self {
@@ -44,11 +47,14 @@ impl Whisking {
                 "in (0, π/2) rad",
             ));
         }
-        if !(self.frequency.is_finite() && self.frequency > 0.0) {
+        if !(self.frequency.is_finite()
+            && self.frequency > 0.0
+            && self.frequency <= MAX_FREQUENCY_HZ)
+        {
             return Err(Error::invalid(
                 "frequency",
                 self.frequency,
-                "finite and > 0 Hz",
+                format!("in (0, {MAX_FREQUENCY_HZ}] Hz"),
             ));
         }
         if !self.phase.is_finite() {

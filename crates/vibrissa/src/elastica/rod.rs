@@ -30,6 +30,27 @@ pub struct Rod {
     rest: RestShape,
 }
 
+/// The steepest rest parabola taken: its slope 2aℓ at the far end at most this (atan 10 = 84°);
+/// beyond it the rest shape folds back on itself within the rod and the continuation cannot follow.
+pub const MAX_REST_SLOPE: f64 = 10.0;
+
+/// Checks that a parabola's a keeps its slope within [`MAX_REST_SLOPE`] over a rod of `length` m.
+fn check_rest(rest: &RestShape, length: f64) -> Result<()> {
+    if let RestShape::Parabola { a } = *rest
+        && (2.0 * a * length).abs() > MAX_REST_SLOPE
+    {
+        let max = MAX_REST_SLOPE / (2.0 * length);
+        return Err(Error::invalid(
+            "rest_curvature",
+            a,
+            format!(
+                "in [-{max}, {max}] 1/m for this {length} m rod (a slope 2aℓ of at most {MAX_REST_SLOPE} at its end)"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Sample points at which a modulus profile is checked to be finite and > 0 on the whisker.
 const MODULUS_CHECKS: usize = 65;
 
@@ -62,6 +83,7 @@ impl Rod {
                 ));
             }
         }
+        check_rest(&rest, whisker.real_length())?;
         let base_stiffness = whisker.bending_stiffness_base() * modulus.at(1.0);
         Ok(Rod {
             length: whisker.real_length(),

@@ -35,6 +35,11 @@ pub struct MapConfig {
     pub seed: u64,
 }
 
+/// The largest threshold factor k taken: at k = 1000 no contact of the linear model is detected.
+pub const MAX_THRESHOLD_FACTOR: f64 = 1000.0;
+/// The largest sensor noise taken (N·m): 1 N·m, 10⁵ times the whisker's torques (µN·m).
+pub const MAX_NOISE_NM: f64 = 1.0;
+
 impl MapConfig {
     /// The paper's settings (§3.4): 15 Hz and 10° whisking, first-order 80–1000 Hz causal band-pass,
     /// k = 3, no noise; 20 + 20 modes at 50 kHz.
@@ -62,9 +67,7 @@ impl MapConfig {
     pub fn validate(&self) -> Result<()> {
         let c = self;
         c.whisking.validate()?;
-        if !(c.rate.is_finite() && c.rate > 0.0) {
-            return Err(Error::invalid("rate", c.rate, "finite and > 0 Hz"));
-        }
+        crate::numeric::sampling::check_rate("rate", c.rate)?;
         if c.filter.zero_phase {
             return Err(Error::invalid(
                 "filter",
@@ -72,16 +75,24 @@ impl MapConfig {
                 "causal (a detector cannot look ahead)",
             ));
         }
-        if !(c.factor.is_finite() && c.factor > 0.0) {
-            return Err(Error::invalid("threshold", c.factor, "finite and > 0"));
+        if !(c.factor.is_finite() && c.factor > 0.0 && c.factor <= MAX_THRESHOLD_FACTOR) {
+            return Err(Error::invalid(
+                "threshold",
+                c.factor,
+                format!("in (0, {MAX_THRESHOLD_FACTOR}]"),
+            ));
         }
         if let Some(w) = c.max_delay_s {
             if !(w.is_finite() && w > 0.0) {
                 return Err(Error::invalid("window", w, "finite and > 0 s"));
             }
         }
-        if !(c.noise_rms.is_finite() && c.noise_rms >= 0.0) {
-            return Err(Error::invalid("noise", c.noise_rms, "finite and >= 0 N·m"));
+        if !(c.noise_rms.is_finite() && (0.0..=MAX_NOISE_NM).contains(&c.noise_rms)) {
+            return Err(Error::invalid(
+                "noise",
+                c.noise_rms,
+                format!("in [0, {MAX_NOISE_NM}] N·m"),
+            ));
         }
         if c.whisking.frequency * 2.0 > c.rate {
             return Err(Error::invalid(

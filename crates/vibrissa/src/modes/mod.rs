@@ -211,7 +211,7 @@ impl ModeSet {
         boundary.validate()?;
         if count == 0 || count > MAX_MODES {
             return Err(Error::invalid(
-                "count",
+                "count of modes",
                 count,
                 format!("in [1, {MAX_MODES}]"),
             ));

@@ -56,13 +56,28 @@ impl Sampling {
 /// profiles): 5·10⁷, 400 MB of f64 per column.
 pub const MAX_SERIES_SAMPLES: f64 = 5.0e7;
 
+/// The highest sampling or frame rate taken (Hz): 100 MHz, ten times the fastest high-speed
+/// cameras (10 Mfps); beyond it a rate is a typing mistake, and its sample counts overflow.
+pub const MAX_RATE_HZ: f64 = 1.0e8;
+
+/// Checks a sampling rate `name` (Hz): finite, > 0 and at most [`MAX_RATE_HZ`].
+pub fn check_rate(name: &str, rate: f64) -> Result<f64> {
+    if rate.is_finite() && rate > 0.0 && rate <= MAX_RATE_HZ {
+        Ok(rate)
+    } else {
+        Err(Error::invalid(
+            name,
+            rate,
+            format!("in (0, {MAX_RATE_HZ:e}] Hz"),
+        ))
+    }
+}
+
 /// The number of samples, `round(duration·rate) + 1`, of a series of `duration` seconds at `rate` Hz,
 /// which must span at least `min_intervals` sampling intervals and hold at most
 /// [`MAX_SERIES_SAMPLES`]. Errors name `rate` or `duration` and their range.
 pub fn series_length(duration: f64, rate: f64, min_intervals: usize) -> Result<usize> {
-    if !(rate.is_finite() && rate > 0.0) {
-        return Err(Error::invalid("rate", rate, "finite and > 0 Hz"));
-    }
+    check_rate("rate", rate)?;
     let intervals = (duration * rate).round();
     if !(duration.is_finite()
         && duration > 0.0

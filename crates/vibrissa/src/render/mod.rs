@@ -110,18 +110,20 @@ impl Camera {
         }
         frac("background level", self.background)?;
         frac("whisker level", self.whisker)?;
-        if !(self.full_well_electrons.is_finite() && self.full_well_electrons >= 0.0) {
+        if !(self.full_well_electrons.is_finite()
+            && (0.0..=1.0e8).contains(&self.full_well_electrons))
+        {
             return Err(Error::invalid(
                 "full well",
                 self.full_well_electrons,
-                "finite and ≥ 0 electrons (0: no shot noise)",
+                "in [0, 1e8] electrons (0: no shot noise)",
             ));
         }
-        if !(self.read_noise_dn.is_finite() && self.read_noise_dn >= 0.0) {
+        if !(self.read_noise_dn.is_finite() && (0.0..=65535.0).contains(&self.read_noise_dn)) {
             return Err(Error::invalid(
                 "read noise",
                 self.read_noise_dn,
-                "finite and ≥ 0 stored units",
+                "in [0, 65535] stored units (the 16-bit full scale)",
             ));
         }
         if !(1..=64).contains(&self.oversample) {

@@ -95,7 +95,9 @@ pub fn run_spectra(
     let TimeWindow { start_s, end_s } = config.free_window;
     let i0 = clock.index_at_or_after(start_s).max(0.0);
     let i1 = clock.index_at_or_after(end_s).min(n);
-    if !(start_s.is_finite() && end_s.is_finite()) || i1 - i0 < 2.0 {
+    // A window past the end of the trace (by more than a sample) is a mistake, not clipped.
+    let beyond = end_s > t_last + 1.5 / fs || start_s < t0 - 0.5 / fs;
+    if !(start_s.is_finite() && end_s.is_finite()) || beyond || i1 - i0 < 2.0 {
         return Err(Error::invalid(
             "free-whisking window",
             format!("[{start_s}, {end_s}) s"),
@@ -126,7 +128,17 @@ pub fn run_spectra(
         }
         windows.push(&x[j as usize..j as usize + nc]);
     }
-    let free_nperseg = config.free_nperseg.unwrap_or(free.len()).min(free.len());
+    let free_nperseg = match config.free_nperseg {
+        Some(k) if !(2..=free.len()).contains(&k) => {
+            return Err(Error::invalid(
+                "free nperseg",
+                k,
+                format!("in [2, {}] (the free window's samples)", free.len()),
+            ));
+        }
+        Some(k) => k,
+        None => free.len(),
+    };
     let nfft = free_nperseg.max(nc).next_power_of_two();
     let (f, free_psd) = welch_nfft(free, fs, free_nperseg, None, Some(nfft))?;
     let contact_psd = if windows.is_empty() {
@@ -156,7 +168,17 @@ pub fn run_spectra(
     let f0 = contact_psd
         .as_ref()
         .and_then(|p| peak(&f, p, config.f0_min_hz));
-    let sp = config.spectrogram_nperseg.unwrap_or(nc).min(x.len());
+    let sp = match config.spectrogram_nperseg {
+        Some(sp) if !(2..=x.len()).contains(&sp) => {
+            return Err(Error::invalid(
+                "nperseg",
+                sp,
+                format!("in [2, {}] (the trace's samples)", x.len()),
+            ));
+        }
+        Some(sp) => sp,
+        None => nc.min(x.len()),
+    };
     let step = (sp / 8).max(1);
     let mut spec = spectrogram(x, fs, sp, Some(sp - step), None)?;
     spec.t.iter_mut().for_each(|t| *t += t0);

@@ -163,11 +163,11 @@ impl TraceOptions {
                 "in [0, 1)",
             ));
         }
-        if !(self.min_contrast.is_finite() && self.min_contrast >= 0.0) {
+        if !(self.min_contrast.is_finite() && (0.0..=65535.0).contains(&self.min_contrast)) {
             return Err(Error::invalid(
                 "min contrast",
                 self.min_contrast,
-                "≥ 0 stored units",
+                "in [0, 65535] stored units",
             ));
         }
         if self.recover_steps == 0 || self.chord_steps == 0 {
@@ -267,9 +267,9 @@ impl Tracer {
                 ));
             }
             if let Some(d) = s.direction_deg
-                && !d.is_finite()
+                && !(d.is_finite() && d.abs() <= 360.0)
             {
-                return Err(Error::invalid("direction", d, "finite degrees"));
+                return Err(Error::invalid("direction", d, "in [-360, 360] degrees"));
             }
         }
         Ok(Tracer {

@@ -16,12 +16,12 @@ pub struct CurvatureTorque {
 }
 
 fn check_pixel(pixel_m: f64) -> Result<()> {
-    if pixel_m.is_finite() && pixel_m > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::invalid("pixel size", pixel_m, "> 0 m"))
-    }
+    crate::track::profile::check_pixel_size(pixel_m).map(|_| ())
 }
+
+/// The largest calibrated K taken (N·m²): ten times E·π·b⁴/4 of the stiffest documented whisker
+/// (b = 2 mm, E = 100 GPa: 1.3 N·m²).
+pub const MAX_CALIBRATION_NM2: f64 = 10.0;
 
 impl CurvatureTorque {
     /// EI(s) of `whisker` at `arc_px` from the base (where the curvature is measured:
@@ -54,8 +54,12 @@ impl CurvatureTorque {
     /// A K or a pixel size that is not finite and > 0.
     pub fn calibrated(k_nm2: f64, pixel_m: f64) -> Result<Self> {
         check_pixel(pixel_m)?;
-        if !(k_nm2.is_finite() && k_nm2 > 0.0) {
-            return Err(Error::invalid("calibration", k_nm2, "> 0 N·m²"));
+        if !(k_nm2.is_finite() && k_nm2 > 0.0 && k_nm2 <= MAX_CALIBRATION_NM2) {
+            return Err(Error::invalid(
+                "calibration",
+                k_nm2,
+                format!("in (0, {MAX_CALIBRATION_NM2}] N·m²"),
+            ));
         }
         Ok(CurvatureTorque {
             stiffness_nm2: k_nm2,

@@ -172,6 +172,8 @@ pub struct BaseCurvature {
     pub torque_nm: f64,
 }
 
+pub use crate::trace::torque::MAX_CALIBRATION_NM2;
+
 impl CurvatureModel {
     /// The model of `whisker` seen at `pixel_size_m`, with K = `calibration` when given (N·m²), else
     /// the whisker's EI at the base.
@@ -183,8 +185,14 @@ impl CurvatureModel {
     ) -> Result<Self> {
         let pixel_size_m = profile::check_pixel_size(pixel_size_m)?;
         let stiffness_nm2 = match calibration {
-            Some(k) if k.is_finite() && k != 0.0 => k,
-            Some(k) => return Err(Error::invalid("calibration K", k, "finite and ≠ 0 N·m²")),
+            Some(k) if k.is_finite() && k != 0.0 && k.abs() <= MAX_CALIBRATION_NM2 => k,
+            Some(k) => {
+                return Err(Error::invalid(
+                    "calibration K",
+                    k,
+                    format!("≠ 0 and in [-{MAX_CALIBRATION_NM2}, {MAX_CALIBRATION_NM2}] N·m²"),
+                ));
+            }
             None => whisker.bending_stiffness_base(),
         };
         Ok(CurvatureModel {

@@ -206,15 +206,18 @@ pub fn mean_profile<'a>(profiles: impl IntoIterator<Item = &'a [f64]>) -> Vec<f6
         .collect()
 }
 
-/// Checks a pixel size (m).
+/// The largest pixel size taken (m): 1 cm, at which a whisker (at most a few cm) spans a few pixels.
+pub const MAX_PIXEL_SIZE_M: f64 = 0.01;
+
+/// Checks a pixel size (m): finite, > 0 and at most [`MAX_PIXEL_SIZE_M`].
 pub fn check_pixel_size(pixel_size_m: f64) -> Result<f64> {
-    if pixel_size_m.is_finite() && pixel_size_m > 0.0 {
+    if pixel_size_m.is_finite() && pixel_size_m > 0.0 && pixel_size_m <= MAX_PIXEL_SIZE_M {
         Ok(pixel_size_m)
     } else {
         Err(Error::invalid(
             "pixel size",
             pixel_size_m,
-            "finite and > 0 m",
+            format!("in (0, {MAX_PIXEL_SIZE_M}] m"),
         ))
     }
 }
