@@ -174,3 +174,161 @@ fn a_kill_at_any_moment_leaves_nothing_or_the_whole_file() {
         );
     }
 }
+
+/// The writers of the second test: they read inputs made once (hard-linked into each run's
+/// folder), and every file they leave that is not an input is an output.
+const READER_CASES: &[&[&str]] = &[
+    &[
+        "torque",
+        "p.npz",
+        "--whisker",
+        "rat-c1",
+        "--out",
+        "tq.csv",
+        "--plot",
+        "tq.png",
+    ],
+    &[
+        "reproduce",
+        "--quick",
+        "--only",
+        "table2,fig4d,fig6ab",
+        "--out",
+        "report",
+    ],
+    &["video", "export", "in.tif", "--out", "frames.npy"],
+    &[
+        "fit",
+        "calibration",
+        "cal.csv",
+        "--whisker",
+        "rat-c1",
+        "--plot",
+        "fit.png",
+    ],
+];
+
+/// Every file under `dir` (relative paths), temporary files (`.NAME.tmpPID`) included.
+fn files(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.push(p.strip_prefix(dir).unwrap().to_path_buf());
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn torque_reproduce_export_and_fit_killed_leave_nothing_or_the_whole_file() {
+    // The inputs, made once: a rendered recording, its tracked profiles, and a calibration table of
+    // 200 000 rows (so that the fit runs long enough to be killed while it reads and plots).
+    let inputs = temp_dir();
+    std::fs::write(inputs.path().join("pad.toml"), SCENE).unwrap();
+    vibrissa_in(
+        inputs.path(),
+        &["render", "--pad", "pad.toml", "--out", "in.tif"],
+    )
+    .ok();
+    vibrissa_in(
+        inputs.path(),
+        &[
+            "track",
+            "in.tif",
+            "--fps",
+            "500",
+            "--base",
+            "10,60",
+            "--direction",
+            "+x",
+            "--roi",
+            "10,0,220,120",
+            "--polarity",
+            "bright",
+            "--pixel-size",
+            "30um",
+            "--out",
+            "p.npz",
+        ],
+    )
+    .ok();
+    let mut cal = String::from("curvature_per_m,torque_Nm\n");
+    for i in 0..200_000 {
+        let c = i as f64 * 1e-3;
+        cal.push_str(&format!(
+            "{c},{}\n",
+            1.5e-7 * c * (1.0 + 1e-3 * (i as f64).sin())
+        ));
+    }
+    std::fs::write(inputs.path().join("cal.csv"), cal).unwrap();
+    let input_names = ["in.tif", "p.npz", "cal.csv"];
+    let link = |dir: &Path| {
+        for n in input_names {
+            std::fs::hard_link(inputs.path().join(n), dir.join(n)).unwrap();
+        }
+    };
+    let mut rng = Lcg(14);
+    let mut survived = 0;
+    for args in READER_CASES {
+        let reference = temp_dir();
+        link(reference.path());
+        let start = Instant::now();
+        vibrissa_in(reference.path(), args).ok();
+        let full = start.elapsed();
+        let written: Vec<_> = files(reference.path())
+            .into_iter()
+            .filter(|p| !input_names.iter().any(|n| p == Path::new(n)))
+            .collect();
+        assert!(!written.is_empty(), "{args:?} wrote nothing");
+        let (mut interrupted, mut scale) = (0, 0.9);
+        for kill in 0..16 {
+            if interrupted >= 3 {
+                break;
+            }
+            let dir = temp_dir();
+            link(dir.path());
+            let delay = full.mul_f64(rng.next_fraction() * scale);
+            let mut child = Command::new(env!("CARGO_BIN_EXE_vibrissa"))
+                .current_dir(dir.path())
+                .args(*args)
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+                .unwrap();
+            std::thread::sleep(delay);
+            if child.try_wait().unwrap().is_none() {
+                interrupted += 1;
+            } else {
+                scale *= 0.5;
+            }
+            let _ = child.kill();
+            child.wait().unwrap();
+            for p in files(dir.path()) {
+                let name = p.file_name().unwrap().to_string_lossy();
+                if input_names.iter().any(|n| p == Path::new(n)) || name.starts_with('.') {
+                    continue; // an input, or a temporary file: not a final name
+                }
+                let want = std::fs::read(reference.path().join(&p)).unwrap_or_else(|_| {
+                    panic!("{args:?} killed after {delay:?} (kill {kill}) left {p:?}, which an uninterrupted run does not write")
+                });
+                assert!(
+                    std::fs::read(dir.path().join(&p)).unwrap() == want,
+                    "{args:?} killed after {delay:?} (kill {kill}): {p:?} is partial"
+                );
+            }
+            survived += 1;
+        }
+        assert!(
+            interrupted >= 3,
+            "{args:?}: only {interrupted} kills interrupted it"
+        );
+    }
+    eprintln!("{survived} kills of torque, reproduce, video export and fit survived");
+}
