@@ -3,13 +3,16 @@
 //! Each property is an identity of the model that holds whatever the parameters, not a value
 //! computed before: eigenvalues increasing with the asymptotic spacing of Eq. 5's Bessel form,
 //! modes normalized and orthogonal, the Table 2 rates positive and scaling as E·b⁴ at fixed L, the
-//! shock response linear in the object's speed, and the Butterworth band-pass at −3 dB at its
-//! corners.
+//! shock response linear in the object's speed, the Butterworth band-pass at −3 dB at its
+//! corners, up to 100 modes with the highest ones normalized and orthogonal, and the simulator's
+//! energy balance at ζ = 0 through contacts.
 
 use proptest::prelude::*;
 use vibrissa::dynamics::shock::{Shock, ShockKind};
+use vibrissa::dynamics::whisking::Whisking;
 use vibrissa::modes::{Boundary, ModeSet};
 use vibrissa::signal::filter::{Band, butter, sosfreqz};
+use vibrissa::simulate::{BaseMotion, Experiment, Object, simulate};
 use vibrissa::statics::{self, Setup};
 use vibrissa::{Tip, Whisker};
 
@@ -101,5 +104,111 @@ proptest! {
         for h in sosfreqz(&sos, &[lo, hi], fs) {
             prop_assert!((h.norm() - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-9, "|H| = {}", h.norm());
         }
+    }
+}
+
+/// The highest modes of a set of `count`: ∫s²V² = 1 and mutually orthogonal, and the last spacing of
+/// √μ at its asymptote π/(2(1 − √a)) within `spacing_tol` (the Bessel form's correction falls as
+/// 1/μ: 3e-4 of the asymptote at 100 modes for ε = 0.02, less elsewhere).
+fn check_top_modes(set: &ModeSet, start: f64, spacing_tol: f64) -> Result<(), TestCaseError> {
+    let mu = set.mus();
+    prop_assert!(mu.iter().all(|m| m.is_finite() && *m > 0.0));
+    for w in mu.windows(2) {
+        prop_assert!(w[1] > w[0], "not increasing: {w:?}");
+    }
+    let n = mu.len();
+    let spacing = mu[n - 1].sqrt() - mu[n - 2].sqrt();
+    let asymptotic = std::f64::consts::PI / (2.0 * (1.0 - start.sqrt()));
+    prop_assert!(
+        (spacing / asymptotic - 1.0).abs() < spacing_tol,
+        "spacing {spacing} vs {asymptotic}"
+    );
+    let modes = set.modes();
+    let top = [n - 1, n - 2, n / 2];
+    for &i in &top {
+        let norm = modes[i].norm_by_quadrature().unwrap();
+        prop_assert!(
+            norm.is_finite() && (norm - 1.0).abs() < 1e-9,
+            "mode {i}: ∫s²V² = {norm}"
+        );
+        for &j in &top {
+            if j != i {
+                let dot = modes[i].project(|s| modes[j].value(s).unwrap()).unwrap();
+                prop_assert!(dot.abs() < 1e-9, "modes {i}, {j}: ∫s²ViVj = {dot}");
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Trapezoidal quadrature of `p` sampled every `dt`, and a bound on its error: the rule's error on
+/// an interval is −dt³p''/12, with dt²p'' ≈ the second difference Δ²p, so a smooth p is within
+/// Σ dt|Δ²p|/12; across a jump of p (an impact between two samples) the error is at most dt|Δp|/2
+/// while Δ²p there is ≈ |Δp| at two neighbouring samples — the bound Σ dt|Δ²p|/2 covers both.
+fn trapezoid_with_bound(p: &[f64], dt: f64) -> (f64, f64) {
+    let integral = p.windows(2).map(|w| 0.5 * (w[0] + w[1]) * dt).sum();
+    let bound = p
+        .windows(3)
+        .map(|w| (w[0] - 2.0 * w[1] + w[2]).abs())
+        .sum::<f64>()
+        * dt
+        / 2.0;
+    (integral, bound)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+
+    /// Up to 100 modes (the closed-form Bessel solver stays accurate far beyond: at 200 modes the
+    /// highest are normalized to 1e-13 for ε, s_tip in [0.02, 0.98]).
+    #[test]
+    fn up_to_100_modes_stay_ordered_normalized_orthogonal(
+        eps in 0.02f64..0.98, tip in 0.0f64..0.9, count in 60usize..=100,
+    ) {
+        let pinned = ModeSet::new(Boundary::ClampedPinned { contact: eps }, count).unwrap();
+        check_top_modes(&pinned, eps, 1e-3)?;
+        let free = ModeSet::new(Boundary::ClampedFree { tip }, count).unwrap();
+        check_top_modes(&free, tip, 1e-3)?;
+    }
+
+    /// With ζ = 0 the mechanical energy (kinetic + potential) changes only by the work of the base
+    /// and of the objects and by the jumps at the events (a plastic onset, where the prescribed base
+    /// may also do impulsive work; a release keeps it), whatever the whisker and the object: ΔE = ∫P dt + Σ jumps. The time integration is
+    /// closed form between events (exact), so the only error is the trapezoidal quadrature of the
+    /// sampled power, second order in the step: bounded from the samples by
+    /// [`trapezoid_with_bound`], plus 1e-9 of the largest energy for rounding.
+    #[test]
+    fn energy_is_conserved_through_contacts_at_zero_damping(
+        // The documented ranges of the whisker (as for the Table 2 rates above).
+        b in 1e-5f64..2e-3, alpha in 1e-3f64..0.1, young in 1e6f64..1e11, rho in 100.0f64..1e4,
+        d_frac in 0.4f64..0.8, meet in 0.3f64..0.9, v in 0.0f64..0.05,
+    ) {
+        let w = Whisker::new(b, alpha, young, rho, 0.0, Tip::Truncation(0.05)).unwrap().with_zeta(0.0).unwrap();
+        let wk = Whisking::paper();
+        let rate = 100_000.0;
+        let d = d_frac * w.real_length();
+        let mut e = Experiment::new(
+            w,
+            BaseMotion::Whisking(wk),
+            vec![Object { velocity: v, stop: Some(-d * 0.1 * wk.amplitude), ..Object::fixed_at_angle(d, meet * wk.amplitude) }],
+            0.08,
+            rate,
+        );
+        // Modes below rate/40: the power's fastest oscillations (twice the highest mode) have 20
+        // samples per period, where the quadrature bound is tight.
+        e.model.max_frequency = Some(rate / 40.0);
+        e.model.elements = 24;
+        e.energy = true;
+        let sim = simulate(&e).unwrap();
+        prop_assert!(sim.energy.iter().chain(&sim.power).all(|x| x.is_finite()));
+        let (work, bound) = trapezoid_with_bound(&sim.power, 1.0 / rate);
+        let jumps: f64 = sim.events.iter().map(|ev| ev.energy_change).sum();
+        let de = sim.energy[sim.energy.len() - 1] - sim.energy[0];
+        let scale = sim.energy.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        prop_assert!(
+            (de - work - jumps).abs() <= bound + 1e-9 * scale,
+            "ΔE {de:e}, work {work:e}, jumps {jumps:e}, bound {bound:e}, scale {scale:e}, events {}",
+            sim.events.len()
+        );
     }
 }
