@@ -156,6 +156,7 @@ pub fn read_npz(path: &Path) -> Result<Vec<NamedArray>, IoError> {
         path: path.to_path_buf(),
         detail,
     };
+    check_npz_sizes(&file).map_err(fmt)?;
     let mut npz = ndarray_npy::NpzReader::new(file)
         .map_err(|e| fmt(format!("not a readable .npz archive ({e})")))?;
     let names = npz
@@ -186,6 +187,98 @@ pub fn read_npz(path: &Path) -> Result<Vec<NamedArray>, IoError> {
         });
     }
     Ok(out)
+}
+
+/// The most a deflate stream can expand (1032:1: a match of 258 bytes costs at least 2 bits, as
+/// zlib's documentation states): an entry claiming more (plus 4 KiB of margin) is refused.
+const DEFLATE_MAX_RATIO: u64 = 1032;
+
+/// Refuses, before anything is allocated, an archive whose arrays claim more bytes than it holds: for
+/// each `.npy` entry, the shape × item size of its header against the entry's uncompressed size, and
+/// that size against what its compressed bytes can expand to. (ndarray-npy allocates the claimed
+/// shape first: a 300-byte file claiming 10¹¹ float64 aborted the program on an 800 GB allocation.)
+fn check_npz_sizes(file: &std::fs::File) -> Result<(), String> {
+    use std::io::Read;
+    let mut zip =
+        zip::ZipArchive::new(file).map_err(|e| format!("not a readable .npz archive ({e})"))?;
+    for i in 0..zip.len() {
+        let mut entry = zip
+            .by_index(i)
+            .map_err(|e| format!("not a readable .npz archive ({e})"))?;
+        let name = entry
+            .name()
+            .map_or_else(|_| format!("#{i}"), |n| n.to_string());
+        let size = entry.size();
+        let packed = entry.compressed_size();
+        if size
+            > packed
+                .saturating_mul(DEFLATE_MAX_RATIO)
+                .saturating_add(4096)
+        {
+            return Err(format!(
+                "array {name} claims {size} bytes, more than its {packed} compressed bytes can hold"
+            ));
+        }
+        // The .npy header: magic, version, header length (2 bytes in version 1, 4 after), text.
+        let mut head = [0u8; 12];
+        if entry.read_exact(&mut head[..10]).is_err() || &head[..6] != b"\x93NUMPY" {
+            continue; // not an array: ndarray-npy says so
+        }
+        let (len, start) = if head[6] == 1 {
+            (u16::from_le_bytes([head[8], head[9]]) as u64, 10)
+        } else {
+            if entry.read_exact(&mut head[10..12]).is_err() {
+                continue;
+            }
+            (
+                u32::from_le_bytes([head[8], head[9], head[10], head[11]]) as u64,
+                12,
+            )
+        };
+        if len > size {
+            return Err(format!(
+                "array {name}: its header claims {len} bytes, more than the entry's {size}"
+            ));
+        }
+        let mut text = Vec::new();
+        if (&mut entry).take(len).read_to_end(&mut text).is_err() {
+            continue;
+        }
+        let text = String::from_utf8_lossy(&text);
+        let Some(bytes) = npy_data_bytes(&text) else {
+            continue; // a header ndarray-npy will refuse
+        };
+        let room = size.saturating_sub(start + len);
+        if bytes.is_none_or(|b| b > room) {
+            return Err(format!(
+                "array {name} claims {} bytes of data ({}), more than the {room} the archive holds for it",
+                bytes.map_or("more than 2^64".to_string(), |b| b.to_string()),
+                text.trim()
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The data size that an `.npy` header dictionary (`{'descr': '<f8', 'fortran_order': False,
+/// 'shape': (3, 4), }`) claims: None when it cannot be read, Some(None) on overflow.
+fn npy_data_bytes(header: &str) -> Option<Option<u64>> {
+    let descr = header.split("'descr':").nth(1)?;
+    let descr = descr.split('\'').nth(1)?;
+    let digits: String = descr
+        .chars()
+        .rev()
+        .take_while(char::is_ascii_digit)
+        .collect();
+    let item: u64 = digits.chars().rev().collect::<String>().parse().ok()?;
+    let shape = header.split("'shape':").nth(1)?;
+    let shape = shape.trim_start().strip_prefix('(')?.split(')').next()?;
+    let mut n: Option<u64> = Some(item);
+    for d in shape.split(',').map(str::trim).filter(|d| !d.is_empty()) {
+        let d: u64 = d.parse().ok()?;
+        n = n.and_then(|n| n.checked_mul(d));
+    }
+    Some(n)
 }
 
 /// The array called `name` in `arrays` (as [`read_npz`] returns them), or an error naming the file.
@@ -291,6 +384,51 @@ pub fn format_number(x: f64) -> String {
 
 #[cfg(test)]
 mod tests {
+
+    /// An `.npy` header claiming `shape` over `data`, in an archive stored without compression.
+    fn crafted_npz(path: &Path, shape: &str, data: &[u8]) {
+        use std::io::Write;
+        let mut header = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': {shape}, }}");
+        while (10 + header.len() + 1) % 64 != 0 {
+            header.push(' ');
+        }
+        header.push('\n');
+        let mut npy = b"\x93NUMPY\x01\x00".to_vec();
+        npy.extend((header.len() as u16).to_le_bytes());
+        npy.extend(header.as_bytes());
+        npy.extend(data);
+        let mut z = zip::ZipWriter::new(std::fs::File::create(path).unwrap());
+        let opts = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Stored);
+        z.start_file("time_s.npy", opts).unwrap();
+        z.write_all(&npy).unwrap();
+        z.finish().unwrap();
+    }
+
+    /// Found by the npz fuzz target's seed review: a 300-byte archive claiming 10¹¹ float64 made
+    /// ndarray-npy allocate 800 GB (an abort). Refused from the header, the shape named.
+    #[test]
+    fn an_array_claiming_more_bytes_than_the_archive_holds_is_refused_before_allocating() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("huge.npz");
+        for shape in ["(100000000000,)", "(4611686018427387904, 4)", "(9, 1)"] {
+            crafted_npz(&p, shape, &[0u8; 64]);
+            let err = read_npz(&p).unwrap_err().to_string();
+            assert!(
+                err.contains("claims") && err.contains("time_s"),
+                "{shape}: {err}"
+            );
+        }
+        // The same header with its data is read.
+        crafted_npz(&p, "(8,)", &[0u8; 64]);
+        let a = read_npz(&p).unwrap();
+        assert_eq!(
+            (a[0].name.as_str(), a[0].shape.as_slice()),
+            ("time_s", &[8usize][..])
+        );
+        assert!(npy_data_bytes("{'descr': '<f8', 'shape': (3, 4), }") == Some(Some(96)));
+    }
+
     use super::*;
 
     #[test]

@@ -63,10 +63,7 @@ impl MrawReader {
             .metadata()
             .map_err(|e| IoError::os(&mraw_path, e))?
             .len();
-        let pixels = (meta.width as u64)
-            .checked_mul(meta.height as u64)
-            .and_then(|p| p.checked_mul(meta.frames as u64));
-        let expected = pixels.and_then(|p| byte_len(p, meta.bit_depth));
+        let expected = payload_len(&meta);
         if expected != Some(actual) {
             let expected = expected.map_or("more than 2^64".to_string(), |e| e.to_string());
             return Err(format_error(
@@ -111,19 +108,7 @@ impl FrameSource for MrawReader {
         if self.next >= m.frames {
             return Ok(false);
         }
-        let n = m.width * m.height;
-        let first = self.next as u64 * n as u64;
-        // Byte range holding pixels first..first+n (for 12 bits: whole 3-byte pairs).
-        let (start, end) = match m.bit_depth {
-            12 => {
-                let end = byte_len(first + n as u64, 12).expect("checked at open");
-                ((first / 2) * 3, end)
-            }
-            b => {
-                let s = first * (b as u64 / 8);
-                (s, s + n as u64 * (b as u64 / 8))
-            }
-        };
+        let (start, end) = frame_bytes(m, self.next);
         self.bytes.resize((end - start) as usize, 0);
         let read = self
             .file
@@ -139,24 +124,59 @@ impl FrameSource for MrawReader {
                 IoError::os(&self.mraw_path, e)
             });
         }
-        match m.bit_depth {
-            8 => frame
-                .reset_u8(m.width, m.height)
-                .copy_from_slice(&self.bytes),
-            16 => {
-                let out = frame.reset_u16(m.width, m.height);
-                for (o, b) in out.iter_mut().zip(self.bytes.chunks_exact(2)) {
-                    *o = u16::from_le_bytes([b[0], b[1]]);
-                }
-            }
-            _ => unpack12(
-                &self.bytes,
-                (first % 2) as usize,
-                frame.reset_u16(m.width, m.height),
-            ),
-        }
+        decode_frame(m, self.next, &self.bytes, frame);
         self.next += 1;
         Ok(true)
+    }
+}
+
+/// The size of the `.mraw` payload that `meta` describes (⌈N·W·H·bits/8⌉ bytes), or None when it
+/// exceeds 2^64: the reader refuses any file of another size before reading a frame.
+pub fn payload_len(meta: &VideoMetadata) -> Option<u64> {
+    (meta.width as u64)
+        .checked_mul(meta.height as u64)
+        .and_then(|p| p.checked_mul(meta.frames as u64))
+        .and_then(|p| byte_len(p, meta.bit_depth))
+}
+
+/// The byte range `start..end` of the payload holding frame `index` of a recording whose size
+/// [`payload_len`] accepted (for 12 bits, the whole 3-byte pairs that hold its samples).
+pub fn frame_bytes(meta: &VideoMetadata, index: usize) -> (u64, u64) {
+    let n = (meta.width * meta.height) as u64;
+    let first = index as u64 * n;
+    match meta.bit_depth {
+        12 => ((first / 2) * 3, (first + n).saturating_mul(12).div_ceil(8)),
+        b => {
+            let s = first * (b as u64 / 8);
+            (s, s + n * (b as u64 / 8))
+        }
+    }
+}
+
+/// Decodes frame `index` from `bytes`, the range [`frame_bytes`] gives, into `frame`.
+///
+/// # Panics
+/// When `bytes` is not that range's length (the reader reads exactly it).
+pub fn decode_frame(meta: &VideoMetadata, index: usize, bytes: &[u8], frame: &mut Frame) {
+    let (start, end) = frame_bytes(meta, index);
+    assert_eq!(
+        bytes.len() as u64,
+        end - start,
+        "the bytes of frame {index}"
+    );
+    let (w, h) = (meta.width, meta.height);
+    match meta.bit_depth {
+        8 => frame.reset_u8(w, h).copy_from_slice(bytes),
+        16 => {
+            let out = frame.reset_u16(w, h);
+            for (o, b) in out.iter_mut().zip(bytes.chunks_exact(2)) {
+                *o = u16::from_le_bytes([b[0], b[1]]);
+            }
+        }
+        _ => {
+            let first = index as u64 * (w * h) as u64;
+            unpack12(bytes, (first % 2) as usize, frame.reset_u16(w, h))
+        }
     }
 }
 

@@ -1,0 +1,19 @@
+//! Fuzz target: the Photron `.cihx` container (a binary preamble, then the XML block) and its XML
+//! parser must return a value or an error on any bytes, never panic; an accepted header describes
+//! a frame the MRAW reader can size.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    if let Ok(xml) = vibrissa_io::video::cih::cihx_xml_block(data)
+        && let Ok(m) = vibrissa_io::video::cih::parse_cihx_xml(xml)
+    {
+        assert!(m.width >= 1 && m.height >= 1 && m.frames >= 1);
+        assert!([8, 12, 16].contains(&m.bit_depth));
+    }
+    // The XML parser on any text too (not only what the container framing lets through).
+    if let Ok(text) = std::str::from_utf8(data) {
+        let _ = vibrissa_io::video::cih::parse_cihx_xml(text);
+    }
+});
