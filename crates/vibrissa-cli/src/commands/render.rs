@@ -182,6 +182,7 @@ fn from_experiment(a: &Args, w: &Whisker) -> anyhow::Result<(Profiles, Truth)> {
 }
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
+    crate::args::check_outputs(&[Some(a.out.as_path()), a.truth.as_deref()])?;
     // The output format, from the extension, before any work.
     let ext = vibrissa_io::table::extension(&a.out);
     if !write::is_video_output(&a.out) {

@@ -200,8 +200,13 @@ pub fn fixed_experiment(
         Motion::QuasiStatic => None,
     };
     let eps = whisker.check_contact(contact)?;
-    if !(velocity.is_finite() && velocity > 0.0) {
-        return Err(Error::invalid("velocity", velocity, "finite and > 0 m/s"));
+    let vmax = crate::dynamics::shock::MAX_VELOCITY;
+    if !(velocity.is_finite() && velocity > 0.0 && velocity <= vmax) {
+        return Err(Error::invalid(
+            "velocity",
+            velocity,
+            format!("in (0, {vmax}] m/s"),
+        ));
     }
     crate::track::profile::check_pixel_size(pixel_size_m)?;
     let Timing {
@@ -210,18 +215,19 @@ pub fn fixed_experiment(
         duration_s,
         offset,
     } = timing;
-    if !(fps.is_finite() && fps > 0.0) {
-        return Err(Error::invalid("fps", fps, "finite and > 0 Hz"));
-    }
+    let fps = crate::numeric::sampling::check_rate("fps", fps)?;
     if !(offset.is_finite() && (0.0..1.0).contains(&offset)) {
         return Err(Error::invalid("offset", offset, "in [0, 1) frame"));
     }
+    if !(duration_s.is_finite() && duration_s > 0.0) {
+        return Err(Error::invalid("duration", duration_s, "finite and > 0 s"));
+    }
     let after = (duration_s * fps).round();
-    if !(duration_s.is_finite() && duration_s > 0.0 && after + before as f64 <= 1e6) {
+    if after + before as f64 > 1e6 {
         return Err(Error::invalid(
             "duration",
-            duration_s,
-            "> 0 s and giving at most 1e6 frames",
+            format!("{duration_s} s with before = {before} frames"),
+            "such that before plus the frames of the duration are at most 1e6",
         ));
     }
     let arc = whisker.length() * (1.0 - eps);
