@@ -12,6 +12,7 @@
 #![deny(missing_docs)]
 
 pub mod atomic;
+pub mod contacts;
 pub mod dlc;
 pub mod error;
 pub mod experiment_toml;

@@ -14,10 +14,13 @@
 //! - [`noise_level`]: σ over a whole number of whisking cycles of a free-whisking window.
 //! - [`detection_time`]: the delay to the first crossing of a level after an onset.
 //! - [`detect_contacts`]: both detectors of the paper on one torque trace.
+//! - [`events`]: the contacts of a record whose onsets are not known (onsets and releases found).
 
 use crate::error::{Error, Result, require_positive};
 use crate::numeric::sampling::{Sampling, TimeWindow, require_finite};
 use crate::signal::filter::FilterSpec;
+
+pub mod events;
 
 /// How the noise level of the free-whisking signal is measured.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
