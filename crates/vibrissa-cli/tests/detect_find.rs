@@ -115,7 +115,10 @@ fn contacts_found_in_a_simulated_run_match_the_simulated_contacts() {
     };
     for (k, &(onset, end)) in truth.iter().enumerate() {
         let d = &known["detections"][k];
-        for (found, tau) in [(&total, &d["tau_total_s"]), (&filtered, &d["tau_filtered_s"])] {
+        for (found, tau) in [
+            (&total, &d["tau_total_s"]),
+            (&filtered, &d["tau_filtered_s"]),
+        ] {
             let delay = delay_of(found, onset);
             // The same delay as the first crossing after the known onset, or undetected in both.
             match (delay, tau.as_f64()) {
@@ -150,7 +153,10 @@ fn contacts_found_in_a_simulated_run_match_the_simulated_contacts() {
         assert!(c["onset_s"].as_f64().unwrap() >= truth[0].0, "{c}");
     }
     // As many missed as `detect --onsets` leaves undetected.
-    for (key, tau) in [("missed_total", "tau_total_s"), ("missed_filtered", "tau_filtered_s")] {
+    for (key, tau) in [
+        ("missed_total", "tau_total_s"),
+        ("missed_filtered", "tau_filtered_s"),
+    ] {
         let undetected = (0..truth.len())
             .filter(|&k| known["detections"][k][tau].is_null())
             .count();
@@ -200,7 +206,10 @@ fn bad_input_without_onsets_exits_2_naming_the_flag() {
     let with = |extra: &[&'static str]| [&base[..], extra].concat();
     let cases: [(Vec<&str>, &[&str]); 6] = [
         (with(&[]), &["--onsets"]),
-        (with(&["--free-until", "0.1", "--hold", "-1ms"]), &["--hold"]),
+        (
+            with(&["--free-until", "0.1", "--hold", "-1ms"]),
+            &["--hold"],
+        ),
         (
             with(&["--free-until", "0.1", "--hold-filtered", "nan"]),
             &["--hold-filtered"],
@@ -236,7 +245,13 @@ fn bad_input_without_onsets_exits_2_naming_the_flag() {
     let v = vibrissa(
         &[
             &base[..],
-            &["--free-until", "0.1", "--csv", out.to_str().unwrap(), "--json"],
+            &[
+                "--free-until",
+                "0.1",
+                "--csv",
+                out.to_str().unwrap(),
+                "--json",
+            ],
         ]
         .concat(),
     )

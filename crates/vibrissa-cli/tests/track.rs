@@ -5,6 +5,7 @@
 mod common;
 
 use common::{temp_dir, vibrissa};
+use std::path::Path;
 use vibrissa_io::video::{Frame, VideoFormat, VideoMetadata, mraw};
 
 const W: usize = 300;
@@ -258,5 +259,73 @@ fn track_follows_the_wave_front_of_a_shock() {
             pos[[k]]
         );
         assert!((t[[k]] - k as f64 / 20_000.0).abs() < 1e-15);
+    }
+}
+
+/// `--background median` on a whisker that does not move subtracts the whisker itself: `track`
+/// says so on stderr (and in `background_contrast_kept`); on a whisker that moves across the frame
+/// the median is the background and nothing is said.
+#[test]
+fn a_median_background_that_removes_the_whisker_is_warned_about() {
+    let dir = temp_dir();
+    let dir = dir.path();
+    let mut meta = VideoMetadata::new(VideoFormat::Mraw, W, H, 0, 8);
+    meta.fps = Some(1000.0);
+    let still = dir.join("still.cih");
+    mraw::write_mraw(&still, &meta, (0..9).map(|_| render(0))).unwrap();
+    let moving = dir.join("moving.cih");
+    mraw::write_mraw(
+        &moving,
+        &meta,
+        (0..9).map(|k| render_line(move |x| (x >= BASE_X).then_some(12.0 + 6.0 * k as f64))),
+    )
+    .unwrap();
+    let track = |video: &Path| {
+        let out = dir.join("out.npz");
+        vibrissa(&[
+            "track",
+            video.to_str().unwrap(),
+            "--base",
+            "10,40",
+            "--direction",
+            "+x",
+            "--background",
+            "median",
+            "--out",
+            out.to_str().unwrap(),
+            "--json",
+        ])
+        .ok()
+    };
+    let run = track(&still);
+    assert!(
+        run.stderr.contains("warning") && run.stderr.contains("--background median"),
+        "{}",
+        run.stderr
+    );
+    let v: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
+    // The line (200 grey levels above 12) is gone; what is left is rounding, far below half.
+    assert!(v["background_contrast_kept"].as_f64().unwrap() < 0.1, "{v}");
+    let run = track(&moving);
+    assert!(!run.stderr.contains("warning"), "{}", run.stderr);
+    let v: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
+    assert!(v["background_contrast_kept"].as_f64().unwrap() > 0.9, "{v}");
+    // The window matched to the line's section (σ = 1.6 px: a quarter of its height 2.7 px away).
+    assert_eq!(v["half_window"].as_u64(), Some(3), "{v}");
+    for bad in ["0", "wide", "-2"] {
+        let err = vibrissa(&[
+            "track",
+            still.to_str().unwrap(),
+            "--base",
+            "10,40",
+            "--direction",
+            "+x",
+            "--half-window",
+            bad,
+            "--out",
+            dir.join("bad.npz").to_str().unwrap(),
+        ])
+        .usage_error();
+        assert!(err.contains("--half-window"), "{bad}: {err}");
     }
 }

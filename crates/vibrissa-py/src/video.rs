@@ -295,6 +295,9 @@ impl PyVideo {
                 },
                 half_window,
                 min_contrast: min_contrast.unwrap_or(0.05 * meta.max_value() as f64),
+                // The binding keeps the plain barycenter with the given window (the CLI's defaults
+                // are the matched window and the local level).
+                local_level: false,
             },
         };
         let pixel = pixel_size.or(meta.pixel_size_m);
@@ -330,6 +333,7 @@ impl PyVideo {
             fps: meta.fps,
             pixel_size_m: pixel,
             keep_profiles: Vec::new(),
+            matched_window: false,
         };
         run.check(meta.frames).map_err(lib_err)?;
         // The frames any step reads: one block from the first to the last needed.

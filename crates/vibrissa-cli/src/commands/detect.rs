@@ -9,8 +9,8 @@ use serde_json::{Value, json};
 use vibrissa::Error;
 use vibrissa::detect::events::{FindConfig, FoundContact, find_contacts, match_truth};
 use vibrissa::detect::{Contact, Crossing, DetectionConfig, NoiseMeasure, detect_contacts};
-use vibrissa_io::contacts::{ContactRow, write_contacts_csv};
 use vibrissa::numeric::sampling::TimeWindow;
+use vibrissa_io::contacts::{ContactRow, write_contacts_csv};
 
 /// Flags of `vibrissa detect`.
 #[derive(clap::Args)]
@@ -234,9 +234,9 @@ fn find(a: &Args, tr: &crate::trace_arg::Trace) -> anyhow::Result<()> {
         })
         .collect();
     let truth_flag = |e: vibrissa::Error| match e {
-        vibrissa::Error::InvalidParameter { value, expected, .. } => {
-            Error::invalid("--true-onsets/--true-ends", value, expected)
-        }
+        vibrissa::Error::InvalidParameter {
+            value, expected, ..
+        } => Error::invalid("--true-onsets/--true-ends", value, expected),
         e => e,
     };
     // For each found contact, the known onset it detects.
@@ -287,9 +287,8 @@ fn find(a: &Args, tr: &crate::trace_arg::Trace) -> anyhow::Result<()> {
             })
             .collect()
     };
-    let missed = |k: usize| {
-        (!truth.is_empty()).then(|| truth.len() - lists[k].2.iter().flatten().count())
-    };
+    let missed =
+        |k: usize| (!truth.is_empty()).then(|| truth.len() - lists[k].2.iter().flatten().count());
     let mut v = settings_json(a, free);
     v["sigma_w"] = num(found.sigma_w);
     v["sigma_filtered"] = num(found.sigma_filtered);
@@ -338,7 +337,8 @@ fn find(a: &Args, tr: &crate::trace_arg::Trace) -> anyhow::Result<()> {
             r.onset_s,
             r.release_s
                 .map_or("(open)".to_string(), |e| format!("{e:.6}")),
-            r.delay_s.map_or("-".to_string(), |d| format!("{:.3}", d * 1e3)),
+            r.delay_s
+                .map_or("-".to_string(), |d| format!("{:.3}", d * 1e3)),
         ));
     }
     emit(a.json, &v, &text)

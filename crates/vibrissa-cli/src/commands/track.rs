@@ -27,6 +27,15 @@ pub enum PolarityArg {
     Dark,
 }
 
+/// The level under the barycenter.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LevelArg {
+    /// The local background beside the window; the window centred on the estimate.
+    Local,
+    /// The window's lowest pixel; the window fixed on the brightest pixel (§2.2's plain barycenter).
+    WindowMin,
+}
+
 /// Flags of `vibrissa track`.
 #[derive(clap::Args)]
 pub struct Args {
@@ -38,9 +47,9 @@ pub struct Args {
     /// Direction from the base toward the tip: +x, -x, +y or -y.
     #[arg(long, allow_hyphen_values = true)]
     direction: String,
-    /// Region searched, X0,Y0,X1,Y1 (pixels, X1 and Y1 excluded).
+    /// Region searched, X0,Y0,X1,Y1 (pixels, X1 and Y1 excluded). Default: the whole frame.
     #[arg(long, value_name = "X0,Y0,X1,Y1")]
-    roi: String,
+    roi: Option<String>,
     /// Size of a pixel in the object plane (m, or 60um); default: the header's calibration.
     #[arg(long, value_parser = crate::units::length)]
     pixel_size: Option<f64>,
@@ -57,9 +66,15 @@ pub struct Args {
     /// index of a dark frame without the whisker.
     #[arg(long, default_value = "none")]
     background: String,
-    /// Half-width of the barycenter window around the extreme pixel (pixels).
-    #[arg(long, default_value_t = 5)]
-    half_window: usize,
+    /// Half-width of the barycenter window (pixels), or auto: matched to the whisker's section in
+    /// the first reference frame (the distance at which it falls to 10 % of its contrast).
+    #[arg(long, value_name = "N|auto", default_value = "auto")]
+    half_window: String,
+    /// The level under the barycenter: local (the mean of the pixels beside the window, a Gaussian
+    /// window centred on the estimate) or window-min (the window's lowest pixel, the paper's plain
+    /// barycenter). Default: local with --half-window auto, window-min with a given half-window.
+    #[arg(long, value_enum)]
+    level: Option<LevelArg>,
     /// Least rise of the whisker above its surroundings, in stored pixel units. Default: 5 % of the
     /// full scale (13 for 8-bit, 205 for 12-bit).
     #[arg(long, value_parser = crate::units::number)]
@@ -161,8 +176,27 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         PolarityArg::Bright => Polarity::Bright,
         PolarityArg::Dark => Polarity::Dark,
     };
+    let (half_window, matched_window) = match a.half_window.trim() {
+        "auto" => (5, true),
+        t => match t.parse::<usize>() {
+            Ok(h) if h >= 1 => (h, false),
+            _ => {
+                return Err(usage(format!(
+                    "invalid --half-window '{t}': auto or a whole number of pixels >= 1"
+                )));
+            }
+        },
+    };
+    let level = a.level.unwrap_or(if matched_window {
+        LevelArg::Local
+    } else {
+        LevelArg::WindowMin
+    });
     let config = TrackConfig {
-        roi: roi(&a.roi, meta.width, meta.height)?,
+        roi: match &a.roi {
+            Some(t) => roi(t, meta.width, meta.height)?,
+            None => Roi::new(0, 0, meta.width, meta.height, meta.width, meta.height)?,
+        },
         geometry: Geometry {
             base_x: bx,
             base_y: by,
@@ -170,8 +204,9 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         },
         barycenter: BarycenterOptions {
             polarity,
-            half_window: a.half_window,
+            half_window,
             min_contrast: a.min_contrast.unwrap_or(0.05 * meta.max_value() as f64),
+            local_level: level == LevelArg::Local,
         },
     };
     // Region and geometry checked before any frame is read.
@@ -259,6 +294,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         fps: meta.fps,
         pixel_size_m: pixel,
         keep_profiles: plotted,
+        matched_window,
     };
     let out = request
         .run::<anyhow::Error>(meta.width, meta.height, n_frames, &mut |r, sink| {
@@ -273,6 +309,15 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
                 e
             }
         })?;
+    if out.background_removed_whisker() {
+        eprintln!(
+            "warning: --background median removed {:.0} % of the whisker's contrast (a whisker that \
+             barely moves is part of its own median): the positions are mostly noise; give a frame \
+             without the whisker (--background FRAME) or --background none",
+            100.0 * (1.0 - out.contrast_kept.unwrap_or(0.0).max(0.0))
+        );
+    }
+    let (out_half_window, out_contrast_kept) = (out.half_window, out.contrast_kept);
     let lines = out.lines.len();
     let grid = out.grid_px.clone();
     let (curvature, torque) = (out.curvature_per_m.clone(), out.torque_nm.clone());
@@ -352,6 +397,9 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         "first_frame": range.start,
         "lines": lines,
         "tracked_fraction": num(fraction),
+        "half_window": out_half_window,
+        "level": if level == LevelArg::Local { "local" } else { "window-min" },
+        "background_contrast_kept": out_contrast_kept.map_or(serde_json::Value::Null, num),
         "reference": format!("{}..{}", ref_range.start, ref_range.end),
         "arrays": arrays.iter().map(|x| x.name.clone()).collect::<Vec<_>>(),
     });

@@ -193,7 +193,9 @@ pub fn find_contacts(x: &[f64], fs: f64, t0: f64, config: &FindConfig) -> Result
     let sigma_w = sigma(&m)?;
     let sigma_filtered = sigma(&filtered)?;
     // The first sample after the free window (its end is excluded).
-    let from = (Sampling::new(fs, t0).index_at_or_after(d.free_window.end_s).max(0.0) as usize)
+    let from = (Sampling::new(fs, t0)
+        .index_at_or_after(d.free_window.end_s)
+        .max(0.0) as usize)
         .min(x.len());
     let find = |s: &[f64], sig: f64, hold_s: f64| {
         let hold = (hold_s * fs).round() as usize;
@@ -373,7 +375,8 @@ mod tests {
             // (each at most 1e-7 and 1.2e-7): s within [(level − 2.2e-7)/r, (level + 2.2e-7)/r].
             let delay = f.onset_s - o;
             assert!(
-                delay >= (level - 2.2e-7) / r - 1.0 / fs && delay <= (level + 2.2e-7) / r + 1.0 / fs,
+                delay >= (level - 2.2e-7) / r - 1.0 / fs
+                    && delay <= (level + 2.2e-7) / r + 1.0 / fs,
                 "contact {k}: {delay}"
             );
             // Released at the step down at o + 40 ms, to the sample.

@@ -1,8 +1,17 @@
 //! The whisker's position across each line of the image, with sub-pixel resolution, as the
 //! intensity barycenter (§2.2): for a whisker along x, in each column of the region of interest, the
 //! brightest pixel is found, then the barycenter of the intensities in a window of ±`half_window`
-//! pixels around it, above the window's lowest level. A column whose peak does not rise
+//! pixels around it, above a level: the window's lowest value (the paper's plain barycenter), or —
+//! the default — the local background, the mean of the pixels just beyond the window on both sides,
+//! with a Gaussian window that follows the estimate. A column whose peak does not rise
 //! `min_contrast` above that level holds no whisker and gives NaN: it is flagged, never guessed.
+//!
+//! Why: above the window's minimum, every background pixel of the window has a positive weight
+//! (its noise above the lowest noise sample), which pulls the barycenter toward the window's centre,
+//! the brightest pixel; a window wider than the whisker holds more of them. Above the true
+//! background level the noise weighs zero on average; a smooth window centred on the estimate
+//! weighs a symmetric section symmetrically (no pull toward a pixel) and gives the noise of the
+//! section's flanks little weight. [`matched_half_window`] sizes the window to the section.
 
 use super::{Background, Frame, Pixels, Polarity, Sample};
 use crate::error::{Error, Result};
@@ -89,9 +98,15 @@ pub struct BarycenterOptions {
     pub polarity: Polarity,
     /// Half-width of the barycenter window around the extreme pixel (pixels).
     pub half_window: usize,
-    /// Least rise of the peak above the window's lowest level, in stored units, for a line to hold a
-    /// whisker.
+    /// Least rise of the peak above the level, in stored units, for a line to hold a whisker.
     pub min_contrast: f64,
+    /// The level and the weights of the barycenter: when true, above the local background (the
+    /// mean of the `half_window + 1` pixels beyond ±`half_window` on each side), with a Gaussian
+    /// weight of standard deviation `half_window`/2 centred on the estimate and moved onto it pass
+    /// after pass (at most [`CENTRING_PASSES`]); when false (or when the region leaves fewer than two
+    /// pixels beside the window), the paper's plain barycenter: uniform weights over ±`half_window`
+    /// around the brightest pixel, above the window's lowest value.
+    pub local_level: bool,
 }
 
 impl Default for BarycenterOptions {
@@ -100,8 +115,221 @@ impl Default for BarycenterOptions {
             polarity: Polarity::Bright,
             half_window: 5,
             min_contrast: 10.0,
+            local_level: true,
         }
     }
+}
+
+/// Passes, at most, of the windowed barycenter; it stops earlier once a pass moves the estimate by
+/// less than 1e-4 px.
+pub const CENTRING_PASSES: usize = 8;
+
+/// The windowed barycenter of `signal(i) − level` in `lo..hi`: with the Gaussian weight
+/// g_i = exp(−(i − c)²/2s²), s = h/2, over |i − c| ≤ 3s + 1, each pass moves the estimate to
+/// c + 2·Σ g_i w_i (i − c)/Σ g_i w_i (the windowed position of SExtractor, Bertin & Arnouts 1996: for
+/// a Gaussian section of standard deviation s it lands on the centre in one pass; for any symmetric
+/// section the centre is its fixed point), starting from `peak`. NaN without weight or when the
+/// estimate leaves the window around the peak.
+fn centred_centroid(
+    signal: impl Fn(usize) -> f32,
+    peak: usize,
+    lo: usize,
+    hi: usize,
+    h: usize,
+    level: f64,
+) -> f64 {
+    let sw = (h as f64 / 2.0).max(0.5);
+    let reach = 3.0 * sw + 1.0;
+    let k = -0.5 / (sw * sw);
+    let mut c = peak as f64;
+    for _ in 0..CENTRING_PASSES {
+        let first = (c - reach).ceil().max(lo as f64) as usize;
+        let last = ((c + reach).floor().min(hi as f64 - 1.0)).max(first as f64) as usize;
+        let (mut sum_w, mut sum_wd) = (0.0f64, 0.0f64);
+        for i in first..=last {
+            let d = i as f64 - c;
+            let w = (k * d * d).exp() * (signal(i) as f64 - level);
+            sum_w += w;
+            sum_wd += w * d;
+        }
+        if !(sum_w > 0.0) {
+            return f64::NAN;
+        }
+        let step = 2.0 * sum_wd / sum_w;
+        let next = c + step;
+        if !(next.is_finite() && (next - peak as f64).abs() <= h as f64 + 0.5) {
+            return f64::NAN;
+        }
+        c = next;
+        if step.abs() < 1e-4 {
+            break;
+        }
+    }
+    c
+}
+
+/// The position across one line: the barycenter around `peak` in `lo..hi` (the region's extent
+/// along the line) as `options` say, or NaN.
+fn locate(
+    signal: impl Fn(usize) -> f32,
+    peak: usize,
+    lo: usize,
+    hi: usize,
+    options: &BarycenterOptions,
+) -> f64 {
+    let h = options.half_window;
+    let wlo = peak.saturating_sub(h).max(lo);
+    let whi = peak.saturating_add(h).saturating_add(1).min(hi);
+    if options.local_level {
+        // The flanks: h + 1 pixels beyond the window on each side, inside the region.
+        let left = peak.saturating_sub(2 * h + 2).max(lo)..wlo;
+        let right = whi..peak.saturating_add(2 * h + 3).min(hi);
+        let n = left.len() + right.len();
+        if n >= 2 {
+            let level = left.chain(right).map(|i| signal(i) as f64).sum::<f64>() / n as f64;
+            let rise = signal(peak) as f64 - level;
+            if !(rise >= options.min_contrast) || rise <= 0.0 {
+                return f64::NAN;
+            }
+            return centred_centroid(signal, peak, lo, hi, h, level);
+        }
+    }
+    centroid(signal, wlo, whi, options.min_contrast)
+}
+
+/// The half-window matched to the whisker's section in `frame` (minus `background`): in each line
+/// of `roi` whose brightest pixel (for the polarity) rises at least `min_contrast` above the line's
+/// median, the distance from that pixel to the first pixel on either side below a quarter of the
+/// rise (the larger of the two); the median of these distances over the lines, at least 2. `None`
+/// when no line holds a whisker. For a Gaussian section of σ px this is about 1.7σ rounded up (3
+/// for the paper's rat whiskers), so that the windowed barycenter's weight (σ = half-window/2)
+/// matches the section; for a flat strip of half-width r, about r + 1.
+///
+/// # Errors
+/// As [`barycenters`] for a region or background that does not fit the frame.
+pub fn matched_half_window(
+    frame: &Frame,
+    background: Option<&Background>,
+    roi: &Roi,
+    axis: Axis,
+    polarity: Polarity,
+    min_contrast: f64,
+) -> Result<Option<usize>> {
+    let stats = line_stats(frame, background, roi, axis, polarity)?;
+    let mut extents: Vec<usize> = stats
+        .iter()
+        .filter(|s| s.rise >= min_contrast && s.rise > 0.0)
+        .map(|s| s.extent)
+        .collect();
+    if extents.is_empty() {
+        return Ok(None);
+    }
+    extents.sort_unstable();
+    Ok(Some(extents[extents.len() / 2].max(2)))
+}
+
+/// The median over the lines of `roi` of the rise of the brightest pixel (for the polarity) above
+/// the line's median, in `frame` minus `background`: the whisker's contrast, in stored units (NaN
+/// for an empty region). Compared with and without a background, it says how much of the whisker
+/// the background removed.
+///
+/// # Errors
+/// As [`barycenters`].
+pub fn median_contrast(
+    frame: &Frame,
+    background: Option<&Background>,
+    roi: &Roi,
+    axis: Axis,
+    polarity: Polarity,
+) -> Result<f64> {
+    let mut rises: Vec<f64> = line_stats(frame, background, roi, axis, polarity)?
+        .iter()
+        .map(|s| s.rise)
+        .collect();
+    if rises.is_empty() {
+        return Ok(f64::NAN);
+    }
+    rises.sort_by(f64::total_cmp);
+    Ok(rises[rises.len() / 2])
+}
+
+/// One line's section: the rise of its extreme pixel above the line's median, and how far the
+/// section reaches (pixels to the first one below a quarter of the rise, the larger side).
+struct LineStat {
+    rise: f64,
+    extent: usize,
+}
+
+fn line_stats(
+    frame: &Frame,
+    background: Option<&Background>,
+    roi: &Roi,
+    axis: Axis,
+    polarity: Polarity,
+) -> Result<Vec<LineStat>> {
+    check_sizes(frame, background, roi)?;
+    let sign = match polarity {
+        Polarity::Bright => 1.0,
+        Polarity::Dark => -1.0,
+    };
+    let value = |x: usize, y: usize| {
+        let b = background.map_or(0.0, |b| b.row(y)[x] as f64);
+        sign * (frame.get(x, y) as f64 - b)
+    };
+    let mut out = Vec::new();
+    let mut line = Vec::new();
+    for l in roi.lines(axis) {
+        line.clear();
+        match axis {
+            Axis::X => line.extend((roi.y0..roi.y1).map(|y| value(l, y))),
+            Axis::Y => line.extend((roi.x0..roi.x1).map(|x| value(x, l))),
+        }
+        let mut sorted = line.clone();
+        sorted.sort_by(f64::total_cmp);
+        let median = sorted[sorted.len() / 2];
+        let (peak, &top) = line
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)))
+            .expect("a non-empty region");
+        let rise = top - median;
+        let floor = median + 0.25 * rise;
+        let reach = |step: isize| {
+            let mut d = 1usize;
+            loop {
+                let i = peak as isize + step * d as isize;
+                if i < 0 || i >= line.len() as isize || line[i as usize] < floor {
+                    return d;
+                }
+                d += 1;
+            }
+        };
+        out.push(LineStat {
+            rise,
+            extent: reach(-1).max(reach(1)),
+        });
+    }
+    Ok(out)
+}
+
+fn check_sizes(frame: &Frame, background: Option<&Background>, roi: &Roi) -> Result<()> {
+    if roi.x1 > frame.width() || roi.y1 > frame.height() {
+        return Err(Error::invalid(
+            "roi",
+            format!("{},{},{},{}", roi.x0, roi.y0, roi.x1, roi.y1),
+            format!("inside the {}×{} frame", frame.width(), frame.height()),
+        ));
+    }
+    if let Some(b) = background
+        && (b.width(), b.height()) != (frame.width(), frame.height())
+    {
+        return Err(Error::invalid(
+            "background size",
+            format!("{}×{}", b.width(), b.height()),
+            format!("{}×{} like the frames", frame.width(), frame.height()),
+        ));
+    }
+    Ok(())
 }
 
 /// The barycenter of `signal(i)` for `i` in `lo..hi` above its minimum there, or NaN when the peak
@@ -139,22 +367,7 @@ pub fn barycenters(
     options: &BarycenterOptions,
     out: &mut Vec<f64>,
 ) -> Result<()> {
-    if roi.x1 > frame.width() || roi.y1 > frame.height() {
-        return Err(Error::invalid(
-            "roi",
-            format!("{},{},{},{}", roi.x0, roi.y0, roi.x1, roi.y1),
-            format!("inside the {}×{} frame", frame.width(), frame.height()),
-        ));
-    }
-    if let Some(b) = background
-        && (b.width(), b.height()) != (frame.width(), frame.height())
-    {
-        return Err(Error::invalid(
-            "background size",
-            format!("{}×{}", b.width(), b.height()),
-            format!("{}×{} like the frames", frame.width(), frame.height()),
-        ));
-    }
+    check_sizes(frame, background, roi)?;
     match frame.pixels() {
         Pixels::U8(p) => barycenters_in(p, frame.width(), background, roi, axis, options, out),
         Pixels::U16(p) => barycenters_in(p, frame.width(), background, roi, axis, options, out),
@@ -176,7 +389,6 @@ fn barycenters_in<P: Sample>(
         Polarity::Bright => 1.0,
         Polarity::Dark => -1.0,
     };
-    let h = options.half_window;
     let signal_at = |x: usize, y: usize| -> f32 {
         let v = pixels[y * width + x].value() as f32;
         let b = background.map_or(0.0, |b| b.row(y)[x]);
@@ -195,10 +407,8 @@ fn barycenters_in<P: Sample>(
                 _ => column_peaks_float(pixels, width, background, roi, sign, &mut arg),
             }
             for (i, &peak) in arg.iter().enumerate() {
-                let lo = peak.saturating_sub(h).max(roi.y0);
-                let hi = peak.saturating_add(h).saturating_add(1).min(roi.y1);
                 let x = roi.x0 + i;
-                out.push(centroid(|y| signal_at(x, y), lo, hi, options.min_contrast));
+                out.push(locate(|y| signal_at(x, y), peak, roi.y0, roi.y1, options));
             }
         }
         Axis::Y => {
@@ -212,9 +422,7 @@ fn barycenters_in<P: Sample>(
                         peak = x;
                     }
                 }
-                let lo = peak.saturating_sub(h).max(roi.x0);
-                let hi = peak.saturating_add(h).saturating_add(1).min(roi.x1);
-                out.push(centroid(|x| signal_at(x, y), lo, hi, options.min_contrast));
+                out.push(locate(|x| signal_at(x, y), peak, roi.x0, roi.x1, options));
             }
         }
     }

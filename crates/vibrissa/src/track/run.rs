@@ -62,7 +62,16 @@ pub struct TrackRun {
     pub pixel_size_m: Option<f64>,
     /// Frames whose profiles are kept in the output (plots).
     pub keep_profiles: Vec<usize>,
+    /// Size the barycenter window to the whisker: the half-window is
+    /// [`super::barycenter::matched_half_window`] of the first reference frame (minus the background),
+    /// replacing `config.barycenter.half_window` (which stays when no line holds a whisker).
+    pub matched_window: bool,
 }
+
+/// Below this fraction of the whisker's contrast left by a median background, the background has
+/// removed the whisker itself (a whisker that barely moves is part of its own median):
+/// [`TrackOutput::background_removed_whisker`].
+pub const MEDIAN_CONTRAST_KEPT_MIN: f64 = 0.5;
 
 /// The results of a run.
 #[derive(Debug, Clone, Default)]
@@ -89,6 +98,20 @@ pub struct TrackOutput {
     pub profiles: Vec<(usize, Vec<f64>)>,
     /// Fraction of (frame, line) pairs with a whisker found.
     pub tracked_fraction: f64,
+    /// The barycenter's half-window used (pixels): matched to the whisker, or as configured.
+    pub half_window: usize,
+    /// With a median background: the whisker's contrast in the first reference frame after the
+    /// background is removed, as a fraction of its contrast before ([`super::barycenter::median_contrast`]).
+    pub contrast_kept: Option<f64>,
+}
+
+impl TrackOutput {
+    /// True when a median background left less than [`MEDIAN_CONTRAST_KEPT_MIN`] of the whisker's
+    /// contrast: the tracked positions are then mostly noise, and the caller should say so.
+    pub fn background_removed_whisker(&self) -> bool {
+        self.contrast_kept
+            .is_some_and(|k| !(k >= MEDIAN_CONTRAST_KEPT_MIN))
+    }
 }
 
 /// Takes a batch of consecutive frames: `sink(index of the first, frames)`.
@@ -240,7 +263,8 @@ impl TrackRun {
         read: &mut Read<'_, E>,
     ) -> std::result::Result<TrackOutput, E> {
         self.check(frames)?;
-        let tracker = Tracker::new(self.config, width, height)?;
+        let mut config = self.config;
+        Tracker::new(config, width, height)?;
         let range = self.frames.clone();
         let background = match self.background {
             BackgroundChoice::None => None,
@@ -255,6 +279,39 @@ impl TrackRun {
             BackgroundChoice::Frame(i) => Some(Background::from_frame(&one_frame(i, read)?)),
         };
         let bg = background.as_ref();
+        let first_reference = if self.matched_window || bg.is_some() {
+            Some(one_frame(self.reference.start, read)?)
+        } else {
+            None
+        };
+        let b = config.barycenter;
+        let axis = config.geometry.direction.axis;
+        let mut contrast_kept = None;
+        if let Some(f) = &first_reference {
+            if self.matched_window
+                && let Some(h) = super::barycenter::matched_half_window(
+                    f,
+                    bg,
+                    &config.roi,
+                    axis,
+                    b.polarity,
+                    b.min_contrast,
+                )?
+            {
+                config.barycenter.half_window = h;
+            }
+            if self.background == BackgroundChoice::Median {
+                let contrast =
+                    |bg| super::barycenter::median_contrast(f, bg, &config.roi, axis, b.polarity);
+                let (after, before) = (contrast(bg)?, contrast(None)?);
+                contrast_kept = Some(if before > 0.0 {
+                    after / before
+                } else {
+                    f64::NAN
+                });
+            }
+        }
+        let tracker = Tracker::new(config, width, height)?;
         let mut ref_profiles: Vec<Vec<f64>> = Vec::new();
         positions_of(&tracker, bg, self.reference.clone(), read, |_, pos| {
             let mut p = Vec::new();
@@ -280,6 +337,8 @@ impl TrackRun {
         let lines = tracker.lines().len();
         let mut out = TrackOutput {
             grid_px: grid.clone(),
+            half_window: config.barycenter.half_window,
+            contrast_kept,
             lines: tracker.lines(),
             positions: Vec::with_capacity(range.len() * lines),
             ..TrackOutput::default()
@@ -318,7 +377,7 @@ impl TrackRun {
             let d = whisking_displacements(
                 w.settings,
                 &w.slow,
-                &self.config.geometry,
+                &config.geometry,
                 tracker.lines(),
                 &grid,
                 &times,
@@ -373,6 +432,7 @@ mod tests {
                     polarity: Polarity::Bright,
                     half_window: 5,
                     min_contrast: 40.0,
+                    local_level: true,
                 },
             },
             frames: 0..3,
@@ -384,6 +444,7 @@ mod tests {
             fps: Some(1000.0),
             pixel_size_m: Some(1e-4),
             keep_profiles: vec![2],
+            matched_window: true,
         }
     }
 

@@ -249,6 +249,7 @@ fn integer_peaks_match_the_float_path() {
             polarity,
             half_window: 3,
             min_contrast: 1.0,
+            local_level: false,
         };
         let (mut a, mut b) = (Vec::new(), Vec::new());
         barycenters(&f, None, &roi, Axis::X, &opts, &mut a).unwrap();
@@ -307,6 +308,7 @@ fn eight_bit_storage_tracks_bit_identically() {
                 polarity,
                 half_window: 4,
                 min_contrast: 5.0,
+                local_level: true,
             };
             for axis in [Axis::X, Axis::Y] {
                 for background in [None, Some(&bg)] {

@@ -134,6 +134,8 @@ pub fn run(frames: &[usize], noise: Noise, bits: u32, blur_px: f64, seed: u64) -
             // the flat top: twice the half-width plus the blur.
             half_window: (2.0 * (r_base_px + 3.0 * blur_px)).ceil() as usize + 1,
             min_contrast: 0.05 * ((1u32 << bits) - 1) as f64,
+            // The paper's plain barycenter (the table of docs/video.md measures it).
+            local_level: false,
         },
     };
     let tracker = Tracker::new(config, width, height).unwrap();
