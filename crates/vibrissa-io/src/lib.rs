@@ -17,6 +17,7 @@ pub mod dlc;
 pub mod error;
 pub mod experiment_toml;
 pub mod map_table;
+pub mod overlay;
 pub mod pad_scene;
 pub mod plot;
 pub mod report;

@@ -149,6 +149,19 @@ pub struct Args {
     /// Also write the per-frame table (length, angle, curvature per whisker) as CSV.
     #[arg(long, value_name = "FILE.csv")]
     csv: Option<PathBuf>,
+    /// Draw the traced curves on these frames (indices, comma-separated: 0,10,20), one colour PNG
+    /// each (whisker 0 red, 1 green, 2 blue, 3 yellow, 4 magenta, 5 cyan), named by --plot-to.
+    #[arg(long, value_name = "F1,F2,...", value_delimiter = ',', conflicts_with_all = ["from_whisk", "from_dlc"])]
+    plot: Vec<usize>,
+    /// Where --plot writes: a folder (existing, or ending in /) gets frame-NNNNNN.png, anything else
+    /// is a prefix (PREFIX-NNNNNN.png). Default: the --out path without .npz, as a prefix.
+    #[arg(long, value_name = "DIR/|PREFIX", requires = "plot")]
+    plot_to: Option<PathBuf>,
+    /// Every traced frame with its curves drawn: a grey lossless video (.avi, .mkv, .mov: FFV1,
+    /// needs FFmpeg; or .tif, .seq, .cih), the curves in white on dark whiskers and black on bright
+    /// ones; or .png, a strip of up to 8 frames spread over the range, in colour.
+    #[arg(long, value_name = "OUT.avi|OUT.png", conflicts_with_all = ["from_whisk", "from_dlc"])]
+    overlay: Option<PathBuf>,
     /// Print a JSON summary.
     #[arg(long)]
     json: bool,
@@ -286,6 +299,125 @@ fn trace_range(
     })
 }
 
+/// Frames of the strip of `--overlay OUT.png`, at most.
+const STRIP_FRAMES: usize = 8;
+
+/// The curves of one traced row, as (x, y) slices.
+fn curves(row: &[Traced]) -> Vec<(&[f64], &[f64])> {
+    row.iter()
+        .map(|t| (t.x.as_slice(), t.y.as_slice()))
+        .collect()
+}
+
+/// The file of `--plot` for frame `i`.
+fn plot_path(a: &Args, i: usize) -> PathBuf {
+    let to = a
+        .plot_to
+        .clone()
+        .unwrap_or_else(|| a.out.with_extension(""));
+    let dir = to.is_dir() || to.as_os_str().to_string_lossy().ends_with('/');
+    if dir {
+        to.join(format!("frame-{i:06}.png"))
+    } else {
+        let mut name = to.into_os_string();
+        name.push(format!("-{i:06}.png"));
+        PathBuf::from(name)
+    }
+}
+
+/// `--plot` and `--overlay`: the traced curves of `rows` (frames `range`) drawn on the frames of
+/// `src`, read a second time. The files written.
+fn draw_overlays(
+    a: &Args,
+    src: &mut dyn FrameSource,
+    range: &std::ops::Range<usize>,
+    rows: &[Vec<Traced>],
+    polarity: Option<Polarity>,
+) -> anyhow::Result<Vec<PathBuf>> {
+    use vibrissa_io::overlay::{overlay_grey, overlay_rgb, save_png, strip};
+    let meta = src.metadata().clone();
+    let mut written = Vec::new();
+    if let Some(&bad) = a.plot.iter().find(|i| !range.contains(i)) {
+        return Err(usage(format!(
+            "invalid --plot {bad}: frames to draw must be traced frames, in {}..{}",
+            range.start, range.end
+        )));
+    }
+    let read = |src: &mut dyn FrameSource, i: usize| -> anyhow::Result<vibrissa::track::Frame> {
+        let mut f = vibrissa::track::Frame::default();
+        src.seek(i)?;
+        if !src.read_frame(&mut f)? {
+            return Err(anyhow::anyhow!("frame {i} could not be read"));
+        }
+        Ok(f)
+    };
+    for &i in &a.plot {
+        let f = read(src, i)?;
+        let path = plot_path(a, i);
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)?;
+        }
+        save_png(
+            &path,
+            &overlay_rgb(&f, meta.max_value(), &curves(&rows[i - range.start])),
+        )?;
+        written.push(path);
+    }
+    let Some(out) = &a.overlay else {
+        return Ok(written);
+    };
+    if vibrissa_io::table::extension(out).as_deref() == Some("png") {
+        let k = STRIP_FRAMES.min(range.len());
+        let mut images = Vec::with_capacity(k);
+        for j in 0..k {
+            let i = range.start + j * range.len() / k;
+            let f = read(src, i)?;
+            images.push(overlay_rgb(
+                &f,
+                meta.max_value(),
+                &curves(&rows[i - range.start]),
+            ));
+        }
+        save_png(out, &strip(&images))?;
+    } else {
+        if !vibrissa_io::video::write::is_video_output(out) {
+            return Err(usage(format!(
+                "invalid --overlay {}: .png (a strip) or a video, {}",
+                out.display(),
+                vibrissa_io::video::write::OUTPUT_EXTENSIONS
+            )));
+        }
+        // Curves in the extreme opposite to the whiskers, so that they stand out on them.
+        let value = match polarity {
+            Some(Polarity::Bright) => 0,
+            _ => meta.max_value(),
+        };
+        src.seek(range.start)?;
+        let mut out_meta = meta.clone();
+        out_meta.frames = range.len();
+        let mut next = range.start;
+        let frames = std::iter::from_fn(|| {
+            if next >= range.end {
+                return None;
+            }
+            let mut f = vibrissa::track::Frame::default();
+            let r = match src.read_frame(&mut f) {
+                Ok(true) => Ok(overlay_grey(&f, value, &curves(&rows[next - range.start]))),
+                Ok(false) => Err(vibrissa_io::IoError::Format {
+                    path: src.path().to_path_buf(),
+                    detail: format!("frame {next} could not be read"),
+                }),
+                Err(e) => Err(e),
+            };
+            next += 1;
+            Some(r)
+        });
+        vibrissa_io::video::write::write_video(out, &out_meta, frames)?;
+    }
+    written.push(out.clone());
+    Ok(written)
+}
+
 /// The whiskers of a video, traced from their bases.
 fn from_video(a: &Args, video: &std::path::Path) -> anyhow::Result<Measured> {
     let mut src = VideoArg {
@@ -354,6 +486,7 @@ fn from_video(a: &Args, video: &std::path::Path) -> anyhow::Result<Measured> {
         rows.push(row)
     })?;
     let polarity = tracer.polarity();
+    let drawn = draw_overlays(a, src.as_mut(), &range, &rows, polarity)?;
 
     // Reference curvature per whisker: a fresh tracer over the reference frames.
     let kappa_ref: Vec<f64> = if torque.is_some() {
@@ -377,6 +510,17 @@ fn from_video(a: &Args, video: &std::path::Path) -> anyhow::Result<Measured> {
     };
     let mut summary = serde_json::Map::new();
     summary.insert("polarity".into(), json!(pol));
+    if !drawn.is_empty() {
+        summary.insert(
+            "drawn".into(),
+            json!(
+                drawn
+                    .iter()
+                    .map(|p| p.display().to_string())
+                    .collect::<Vec<_>>()
+            ),
+        );
+    }
     let headline = format!(
         "traced {nw} whisker(s) in {} frames ({pol} on {}) -> {}\n",
         rows.len(),
