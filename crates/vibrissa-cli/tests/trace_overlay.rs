@@ -178,9 +178,9 @@ fn plotted_frames_show_the_traced_curves_over_the_frame() {
     // The strip: the 5 frames side by side (fewer than 8), each drawn.
     let strip = image::open(d.join("strip.png")).unwrap().to_rgb8();
     assert_eq!(strip.dimensions(), (5 * 160, 120));
-    for j in 0..5 {
+    for (j, page) in pages.iter().enumerate() {
         let part = image::imageops::crop_imm(&strip, 160 * j as u32, 0, 160, 120).to_image();
-        check_drawn(&part, &pages[j], &curves_of(&npz, j));
+        check_drawn(&part, page, &curves_of(&npz, j));
     }
     // A prefix instead of a folder; a frame that was not traced is refused.
     vibrissa_in(

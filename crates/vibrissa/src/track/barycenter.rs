@@ -152,7 +152,7 @@ fn centred_centroid(
             sum_w += w;
             sum_wd += w * d;
         }
-        if !(sum_w > 0.0) {
+        if sum_w.is_nan() || sum_w <= 0.0 {
             return f64::NAN;
         }
         let step = 2.0 * sum_wd / sum_w;
@@ -188,7 +188,7 @@ fn locate(
         if n >= 2 {
             let level = left.chain(right).map(|i| signal(i) as f64).sum::<f64>() / n as f64;
             let rise = signal(peak) as f64 - level;
-            if !(rise >= options.min_contrast) || rise <= 0.0 {
+            if rise.is_nan() || rise < options.min_contrast || rise <= 0.0 {
                 return f64::NAN;
             }
             return centred_centroid(signal, peak, lo, hi, h, level);

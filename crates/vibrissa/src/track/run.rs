@@ -110,7 +110,7 @@ impl TrackOutput {
     /// contrast: the tracked positions are then mostly noise, and the caller should say so.
     pub fn background_removed_whisker(&self) -> bool {
         self.contrast_kept
-            .is_some_and(|k| !(k >= MEDIAN_CONTRAST_KEPT_MIN))
+            .is_some_and(|k| k.is_nan() || k < MEDIAN_CONTRAST_KEPT_MIN)
     }
 }
 
