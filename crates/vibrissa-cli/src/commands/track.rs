@@ -404,9 +404,16 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         "arrays": arrays.iter().map(|x| x.name.clone()).collect::<Vec<_>>(),
     });
     let mut text = format!(
-        "tracked {nf} frames x {lines} lines ({:.1} % with a whisker) -> {}\n",
+        "tracked {nf} frames x {lines} lines ({:.1} % with a whisker) -> {}\n\
+         barycenter: half-window {out_half_window} px{}, {} level\n",
         100.0 * fraction,
-        a.out.display()
+        a.out.display(),
+        if matched_window { " (matched)" } else { "" },
+        if level == LevelArg::Local {
+            "local"
+        } else {
+            "window-min"
+        },
     );
     if let Some(m) = &model {
         let finite: Vec<f64> = curvature
