@@ -12,10 +12,12 @@
 #![deny(missing_docs)]
 
 pub mod atomic;
+pub mod contacts;
 pub mod dlc;
 pub mod error;
 pub mod experiment_toml;
 pub mod map_table;
+pub mod overlay;
 pub mod pad_scene;
 pub mod plot;
 pub mod report;
