@@ -165,7 +165,6 @@ fn plots(
 pub fn run(a: &Args) -> anyhow::Result<()> {
     crate::args::check_outputs(&[Some(a.out.as_path()), a.plot.as_deref()])?;
     crate::args::check_window("smooth", a.smooth)?;
-    crate::args::check_window("half-window", a.half_window)?;
     if let Some(c) = a.min_contrast
         && !(c.is_finite() && (0.0..=65535.0).contains(&c))
     {
@@ -189,7 +188,10 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     let (half_window, matched_window) = match a.half_window.trim() {
         "auto" => (5, true),
         t => match t.parse::<usize>() {
-            Ok(h) if h >= 1 => (h, false),
+            Ok(h) if h >= 1 => {
+                crate::args::check_window("half-window", h)?;
+                (h, false)
+            }
             _ => {
                 return Err(usage(format!(
                     "invalid --half-window '{t}': auto or a whole number of pixels >= 1"
