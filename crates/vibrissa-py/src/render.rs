@@ -30,6 +30,27 @@ fn polarity(name: &str) -> PyResult<Polarity> {
     }
 }
 
+/// The paper's camera with the given optics, depth and noise (full well, read noise, seed); the
+/// frame size and levels are the caller's.
+fn camera_of(
+    pixel_size: f64,
+    bit_depth: u32,
+    blur: f64,
+    (full_well, read_noise, seed): (f64, f64, u64),
+    oversample: usize,
+) -> Camera {
+    Camera {
+        pixel_size_m: pixel_size,
+        bit_depth,
+        blur_px: blur,
+        full_well_electrons: full_well,
+        read_noise_dn: read_noise,
+        seed,
+        oversample,
+        ..Camera::paper(1, 1)
+    }
+}
+
 /// Renders one whisker into the video file `out`: the profiles `(s, time_s, U_m)` when given, else
 /// the fixed-whisker experiment at `contact` and `velocity` (`motion` "shock" or "quasi-static").
 /// Returns the frame's size and base, the file to open (`header`) and, for an experiment, the
@@ -128,16 +149,15 @@ fn render<'py>(
         None => Layout::fit(&w, &profiles, pixel_size, blur, direction).map_err(lib_err)?,
     };
     let camera = layout.camera(Camera {
-        pixel_size_m: pixel_size,
-        bit_depth,
-        blur_px: blur,
         background: background_level.unwrap_or(bg),
         whisker: whisker_level.unwrap_or(wh),
-        full_well_electrons: full_well,
-        read_noise_dn: read_noise,
-        seed,
-        oversample,
-        ..Camera::paper(1, 1)
+        ..camera_of(
+            pixel_size,
+            bit_depth,
+            blur,
+            (full_well, read_noise, seed),
+            oversample,
+        )
     });
     let renderer = Renderer::new(&w, camera, layout.placement, &profiles.s).map_err(lib_err)?;
     profiles.check(&renderer).map_err(lib_err)?;
@@ -233,16 +253,17 @@ fn render_pad<'py>(
         return Err(invalid("fps", fps, "finite and > 0 Hz"));
     }
     let camera = Camera {
-        pixel_size_m: pixel_size,
-        bit_depth,
-        blur_px: blur,
+        width: file.width,
+        height: file.height,
         background: background_level.unwrap_or(bg),
         whisker: whisker_level.unwrap_or(wh),
-        full_well_electrons: full_well,
-        read_noise_dn: read_noise,
-        seed,
-        oversample,
-        ..Camera::paper(file.width, file.height)
+        ..camera_of(
+            pixel_size,
+            bit_depth,
+            blur,
+            (full_well, read_noise, seed),
+            oversample,
+        )
     };
     let renderer = PadRenderer::new(file.scene(camera, fps)).map_err(lib_err)?;
     let (truth, header) = py.detach(|| -> PyResult<_> {
