@@ -281,7 +281,7 @@ fn render_and_torque_refuse_bad_input_with_status_2() {
         vibrissa(&v)
     };
     for (extra, needle) in [
-        (vec!["--bit-depth", "10", "--out", &out], "bit depth"),
+        (vec!["--bit-depth", "10", "--out", &out], "--bit-depth"),
         (vec!["--blur=-1", "--out", &out], "blur"),
         (vec!["--duration", "10s", "--out", &out], "5e7"),
         (vec!["--contact", "1.5", "--out", &out], "contact"),

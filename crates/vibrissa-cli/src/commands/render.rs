@@ -184,7 +184,6 @@ fn from_experiment(a: &Args, w: &Whisker) -> anyhow::Result<(Profiles, Truth)> {
 pub fn run(a: &Args) -> anyhow::Result<()> {
     crate::args::check_outputs(&[Some(a.out.as_path()), a.truth.as_deref()])?;
     // The output format, from the extension, before any work.
-    let ext = vibrissa_io::table::extension(&a.out);
     if !write::is_video_output(&a.out) {
         return Err(usage(format!(
             "invalid --out '{}': expected {}",
@@ -192,10 +191,10 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             write::OUTPUT_EXTENSIONS
         )));
     }
-    if a.bit_depth == 12 && matches!(ext.as_deref(), Some("tif" | "tiff" | "seq")) {
-        return Err(usage(
-            "--bit-depth 12 is MRAW and FFV1 only: write .mraw, .cih, .cihx, .avi, .mkv or .mov",
-        ));
+    if let Some(format) = write::output_format(&a.out)
+        && let Err(e) = format.check_bit_depth(a.bit_depth)
+    {
+        return Err(usage(format!("--bit-depth: {e}")));
     }
     let px = a.pixel_size;
     if !(px.is_finite() && px > 0.0) {

@@ -377,7 +377,7 @@ impl Fields {
             }
         }
         let bits = parse_count(bn, &need(self.bits, bn)?)?;
-        if ![8, 12, 16].contains(&bits) {
+        if !u32::try_from(bits).is_ok_and(|b| VideoFormat::Mraw.bit_depths().contains(&b)) {
             return Err(format!(
                 "unsupported {bn} = {bits}: only 8, 12 (packed) and 16 bits per pixel are read \
                  (24 or more bits is a colour recording)"

@@ -44,6 +44,33 @@ pub enum VideoFormat {
 }
 
 impl VideoFormat {
+    /// The sample depths (bits) the format stores: 8, 12 (packed) and 16 for MRAW and FFV1, 8 and
+    /// 16 for TIFF, image files and `.seq` (12-bit samples are stored there in 16 bits). The one
+    /// rule of the readers and the writers.
+    pub fn bit_depths(self) -> &'static [u32] {
+        match self {
+            VideoFormat::Mraw | VideoFormat::Ffmpeg => &[8, 12, 16],
+            VideoFormat::Tiff | VideoFormat::ImageSequence | VideoFormat::Seq => &[8, 16],
+        }
+    }
+
+    /// Checks that the format stores `bits` per sample; the error names `bit_depth` and the depths
+    /// it stores (and where 12 bits can go).
+    pub fn check_bit_depth(self, bits: u32) -> Result<u32, vibrissa::Error> {
+        if self.bit_depths().contains(&bits) {
+            return Ok(bits);
+        }
+        let expected = if self.bit_depths().contains(&12) {
+            format!("8, 12 or 16 for {}", self.name())
+        } else {
+            format!(
+                "8 or 16 for {} (12-bit samples: write .cih, .cihx, .mraw, .avi, .mkv or .mov)",
+                self.name()
+            )
+        };
+        Err(vibrissa::Error::invalid("bit_depth", bits, expected))
+    }
+
     /// A short lower-case name (`mraw`, `tiff`, `image-sequence`, `seq`, `ffmpeg`).
     pub fn name(self) -> &'static str {
         match self {

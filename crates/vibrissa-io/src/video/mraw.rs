@@ -280,13 +280,9 @@ pub fn write_mraw_frames(
         path: cih_path.to_path_buf(),
         source,
     };
-    if ![8, 12, 16].contains(&meta.bit_depth) {
-        return Err(invalid(vibrissa::Error::invalid(
-            "bit_depth",
-            meta.bit_depth,
-            "8, 12 or 16",
-        )));
-    }
+    VideoFormat::Mraw
+        .check_bit_depth(meta.bit_depth)
+        .map_err(invalid)?;
     if meta.width == 0 || meta.height == 0 {
         return Err(invalid(vibrissa::Error::invalid(
             "frame size",

@@ -185,7 +185,7 @@ pub fn parse_header(bytes: &[u8]) -> Result<SeqHeader, String> {
             h.compression_format
         ));
     }
-    if h.bit_depth != 8 && h.bit_depth != 16 {
+    if !VideoFormat::Seq.bit_depths().contains(&h.bit_depth) {
         return Err(format!(
             "ImageBitDepth {} is not read: 8 or 16 bits per sample",
             h.bit_depth
@@ -495,13 +495,9 @@ pub fn write_seq(
         path: path.to_path_buf(),
         source,
     };
-    if meta.bit_depth != 8 && meta.bit_depth != 16 {
-        return Err(invalid(vibrissa::Error::invalid(
-            "bit_depth",
-            meta.bit_depth,
-            "8 or 16 for .seq (12-bit samples are stored in 16 bits)",
-        )));
-    }
+    VideoFormat::Seq
+        .check_bit_depth(meta.bit_depth)
+        .map_err(invalid)?;
     let image = (meta.width as u64)
         .checked_mul(meta.height as u64)
         .and_then(|p| p.checked_mul(meta.bit_depth as u64 / 8))

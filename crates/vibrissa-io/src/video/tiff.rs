@@ -181,13 +181,7 @@ pub fn write_tiff_frames(
         path: path.to_path_buf(),
         source,
     };
-    if bits != 8 && bits != 16 {
-        return Err(invalid(vibrissa::Error::invalid(
-            "bit_depth",
-            bits,
-            "8 or 16",
-        )));
-    }
+    VideoFormat::Tiff.check_bit_depth(bits).map_err(invalid)?;
     let max = ((1u32 << bits) - 1) as u16;
     let mut bad: Option<IoError> = None;
     let mut count = 0usize;

@@ -27,12 +27,20 @@ pub struct Written {
     pub files: Vec<PathBuf>,
 }
 
+/// The format [`write_video`] writes for `path`'s extension, if it writes one.
+pub fn output_format(path: &Path) -> Option<VideoFormat> {
+    match crate::table::extension(path).as_deref()? {
+        "cih" | "cihx" | "mraw" => Some(VideoFormat::Mraw),
+        "tif" | "tiff" => Some(VideoFormat::Tiff),
+        "seq" => Some(VideoFormat::Seq),
+        "avi" | "mkv" | "mov" => Some(VideoFormat::Ffmpeg),
+        _ => None,
+    }
+}
+
 /// True when `path`'s extension names a format [`write_video`] writes.
 pub fn is_video_output(path: &Path) -> bool {
-    matches!(
-        crate::table::extension(path).as_deref(),
-        Some("cih" | "cihx" | "mraw" | "tif" | "tiff" | "seq" | "avi" | "mkv" | "mov")
-    )
+    output_format(path).is_some()
 }
 
 /// Writes `frames` in the format `path`'s extension names (see the module's table). `meta` gives
@@ -45,16 +53,14 @@ pub fn write_video(
     frames: impl IntoIterator<Item = Result<Frame, IoError>>,
 ) -> Result<Written, IoError> {
     let ext = crate::table::extension(path);
-    let depth_error = |formats: &str| IoError::Invalid {
-        path: path.to_path_buf(),
-        source: vibrissa::Error::invalid(
-            "bit_depth",
-            meta.bit_depth,
-            format!(
-                "8 or 16 for {formats} (12-bit samples: write .cih, .cihx, .mraw, .avi, .mkv or .mov)"
-            ),
-        ),
-    };
+    if let Some(format) = output_format(path) {
+        format
+            .check_bit_depth(meta.bit_depth)
+            .map_err(|source| IoError::Invalid {
+                path: path.to_path_buf(),
+                source,
+            })?;
+    }
     let single = |format, frames| Written {
         format,
         frames,
@@ -75,16 +81,10 @@ pub fn write_video(
             })
         }
         Some("tif" | "tiff") => {
-            if meta.bit_depth != 8 && meta.bit_depth != 16 {
-                return Err(depth_error(".tif"));
-            }
             let n = tiff::write_tiff_frames(path, meta.bit_depth, frames)?;
             Ok(single(VideoFormat::Tiff, n))
         }
         Some("seq") => {
-            if meta.bit_depth != 8 && meta.bit_depth != 16 {
-                return Err(depth_error(".seq"));
-            }
             let m = seq::write_seq(path, meta, frames)?;
             Ok(single(VideoFormat::Seq, m.frames))
         }

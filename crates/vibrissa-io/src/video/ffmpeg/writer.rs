@@ -14,7 +14,7 @@
 
 use super::{Programs, file_url, last_words, spawn_error};
 use crate::error::IoError;
-use crate::video::{Frame, VideoMetadata, format_error};
+use crate::video::{Frame, VideoFormat, VideoMetadata, format_error};
 use std::io::{Read, Write};
 use std::path::Path;
 use std::process::Stdio;
@@ -72,13 +72,9 @@ pub fn write_ffv1_with(
             expected: ".avi, .mkv or .mov (FFV1)",
         });
     };
-    if ![8, 12, 16].contains(&meta.bit_depth) {
-        return Err(invalid(vibrissa::Error::invalid(
-            "bit_depth",
-            meta.bit_depth,
-            "8, 12 or 16",
-        )));
-    }
+    VideoFormat::Ffmpeg
+        .check_bit_depth(meta.bit_depth)
+        .map_err(invalid)?;
     if meta.width == 0 || meta.height == 0 || meta.width > 1 << 16 || meta.height > 1 << 16 {
         return Err(invalid(vibrissa::Error::invalid(
             "frame size",
