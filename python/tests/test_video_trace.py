@@ -282,3 +282,31 @@ def test_track_with_the_whisking_correction_recovers_a_contact_bend(tmp_path, cl
     with pytest.raises(ValueError, match="free_until"):
         vibrissa.track(tmp_path / "fast.cih", (10, 45), "+x", (10, 0, 225, 90), **args,
                        whisking_reference=slow)
+
+
+def test_track_defaults_are_the_programs(tmp_path, cli):
+    # The matched window and local level by default, as `vibrissa track`; a number of pixels
+    # keeps the paper's plain barycenter. Against the program, value for value, both ways.
+    import json
+
+    w = vibrissa.Whisker.preset("rat-c1")
+    r = vibrissa.render(w, tmp_path / "push.tif", contact=0.4, velocity=0.5, motion="quasi-static",
+                        duration=1e-3, before=2, fps=10_000, seed=1)
+    bx, by = r.base
+    roi = (int(bx), 0, int(bx) + 300, r.height)
+    for kwargs, flags in (({}, []), ({"half_window": 4}, ["--half-window", "4"])):
+        t = vibrissa.track(tmp_path / "push.tif", (bx, by), "+x", roi, whisker=w, pixel_size=60e-6,
+                           **kwargs)
+        out = tmp_path / f"t{len(flags)}.npz"
+        js = json.loads(subprocess.run(
+            [cli, "track", "push.tif", "--base", f"{bx},{by}", "--direction", "+x", "--roi",
+             ",".join(map(str, roi)), "--whisker", "rat-c1", "--pixel-size", "60um", *flags,
+             "--out", out.name, "--json"], cwd=tmp_path, check=True, capture_output=True,
+            text=True).stdout)
+        assert t.half_window == js["half_window"]
+        np.testing.assert_array_equal(t.positions_px, np.load(out)["y_px"])
+    assert t.half_window == 4
+    with pytest.raises(ValueError, match="half_window"):
+        vibrissa.track(tmp_path / "push.tif", (bx, by), "+x", roi, half_window="wide")
+    with pytest.raises(ValueError, match="level"):
+        vibrissa.track(tmp_path / "push.tif", (bx, by), "+x", roi, level="median")

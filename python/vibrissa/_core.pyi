@@ -74,7 +74,8 @@ class _Video:
               start: int, stop: int, whisker: Optional[Whisker], pixel_size: Optional[float],
               reference: Tuple[int, int]) -> Dict[str, Any]: ...
     def track(self, base: Tuple[float, float], direction: str, roi: Tuple[int, int, int, int],
-              polarity: str, half_window: int, min_contrast: Optional[float], smooth: int,
+              polarity: str, half_window: Optional[int], local_level: Optional[bool],
+              min_contrast: Optional[float], smooth: int,
               whisker: Optional[Whisker], pixel_size: Optional[float],
               calibration: Optional[float], start: int, stop: int, reference: Tuple[int, int],
               background: Optional[str], shock: Optional[int],

@@ -124,6 +124,8 @@ class Tracked:
     reference_px: np.ndarray = field(repr=False)
     grid_px: np.ndarray = field(repr=False)
     tracked_fraction: float
+    half_window: int = 0
+    background_contrast_kept: Optional[float] = None
     pixel_size_m: Optional[float] = None
     fps: Optional[float] = None
     arc_m: Optional[np.ndarray] = field(default=None, repr=False)
@@ -145,7 +147,8 @@ class Tracked:
 
 
 def track(video, base: Tuple[float, float], direction: str, roi: Tuple[int, int, int, int], *,
-          polarity: str = "bright", half_window: int = 5, min_contrast: Optional[float] = None,
+          polarity: str = "bright", half_window: Union[int, str] = "auto",
+          level: Optional[str] = None, min_contrast: Optional[float] = None,
           smooth: int = 10, whisker=None, pixel_size: Optional[float] = None,
           calibration: Optional[float] = None, frames=None, reference=0,
           background: Union[None, str, int] = None, shock: Optional[int] = None,
@@ -155,7 +158,13 @@ def track(video, base: Tuple[float, float], direction: str, roi: Tuple[int, int,
     ``roi`` = (x0, y0, x1, y1) (x1, y1 excluded) from the ``base`` (x, y) toward ``direction``
     (``"+x"``, ``"-x"``, ``"+y"``, ``"-y"``), the barycenter of the whisker's intensity within
     ``half_window`` px of its extreme pixel (``polarity`` ``"bright"`` or ``"dark"``; lines whose
-    contrast is below ``min_contrast``, default 5 % of full scale, hold no whisker).
+    contrast is below ``min_contrast``, default 5 % of full scale, hold no whisker). As the CLI:
+    ``half_window="auto"`` (the default) matches the window to the whisker's width in the first
+    reference frame and implies ``level="local"`` (the background level beside the window, a
+    Gaussian-weighted barycenter re-centred on its estimate); a number of pixels keeps the paper's
+    plain barycenter (``level="window-min"``) unless ``level="local"`` is given. The window used is
+    ``half_window`` of the result; with ``background="median"``, ``background_contrast_kept`` is the
+    fraction of the whisker's contrast the median left (below 0.5 it removed the whisker itself).
 
     With ``whisker`` and a pixel size: U = (profile − reference)·pixel size, smoothed over
     ``smooth`` px, a cubic clamped at the base fitted, C = U''(base) and M = K·C with K =
@@ -186,8 +195,21 @@ def track(video, base: Tuple[float, float], direction: str, roi: Tuple[int, int,
     n = len(v)
     start, stop = _range(frames, n, "frames")
     ref = _range(reference, n, "reference")
+    if isinstance(half_window, str):
+        if half_window != "auto":
+            raise ValueError(f"invalid half_window = {half_window!r}: must be 'auto' or a whole "
+                             "number of pixels >= 1")
+        hw = None
+    else:
+        hw = int(half_window)
+        if hw < 1:
+            raise ValueError(f"invalid half_window = {hw}: must be 'auto' or a whole number of "
+                             "pixels >= 1")
+    if level not in (None, "local", "window-min"):
+        raise ValueError(f"invalid level = {level!r}: must be None, 'local' or 'window-min'")
+    local = None if level is None else level == "local"
     d = v._v.track((float(base[0]), float(base[1])), str(direction), tuple(int(r) for r in roi),
-                   polarity, int(half_window), None if min_contrast is None else float(min_contrast),
+                   polarity, hw, local, None if min_contrast is None else float(min_contrast),
                    int(smooth), None if whisker is None else _whisker(whisker),
                    None if pixel_size is None else float(pixel_size),
                    None if calibration is None else float(calibration), start, stop, ref,

@@ -252,7 +252,7 @@ impl PyVideo {
     /// GIL), then tracked without it. The whisking correction (§2.2) takes the slow twin's
     /// tracking from `whisking_path` (an NPZ of `vibrissa track`) or as arrays (`whisking_positions`,
     /// frames × lines, of the lines `whisking_lines`, at `whisking_time_s`).
-    #[pyo3(signature = (base, direction, roi, polarity, half_window, min_contrast, smooth, whisker, pixel_size, calibration, start, stop, reference, background, shock, whisking_path, whisking_positions, whisking_lines, whisking_time_s, free_until, whisking_hz))]
+    #[pyo3(signature = (base, direction, roi, polarity, half_window, local_level, min_contrast, smooth, whisker, pixel_size, calibration, start, stop, reference, background, shock, whisking_path, whisking_positions, whisking_lines, whisking_time_s, free_until, whisking_hz))]
     #[allow(clippy::too_many_arguments)]
     fn track<'py>(
         &mut self,
@@ -261,7 +261,8 @@ impl PyVideo {
         direction: &str,
         roi: (usize, usize, usize, usize),
         polarity: &str,
-        half_window: usize,
+        half_window: Option<usize>,
+        local_level: Option<bool>,
         min_contrast: Option<f64>,
         smooth: usize,
         whisker: Option<PyWhisker>,
@@ -303,11 +304,12 @@ impl PyVideo {
                         ));
                     }
                 },
-                half_window,
+                // None: matched to the whisker (`TrackRun::matched_window`); 5 px where no line
+                // holds a whisker, as the CLI.
+                half_window: half_window.unwrap_or(5),
                 min_contrast: min_contrast.unwrap_or(0.05 * meta.max_value() as f64),
-                // The binding keeps the plain barycenter with the given window (the CLI's defaults
-                // are the matched window and the local level).
-                local_level: false,
+                // As the CLI: the local level with the matched window, else the plain barycenter.
+                local_level: local_level.unwrap_or(half_window.is_none()),
             },
         };
         let pixel = pixel_size.or(meta.pixel_size_m);
@@ -403,7 +405,7 @@ impl PyVideo {
             fps: meta.fps,
             pixel_size_m: pixel,
             keep_profiles: Vec::new(),
-            matched_window: false,
+            matched_window: half_window.is_none(),
         };
         run.check(meta.frames).map_err(lib_err)?;
         // The frames any step reads: one block from the first to the last needed.
@@ -460,6 +462,8 @@ impl PyVideo {
         }
         d.set_item("grid_px", arr(py, out.grid_px))?;
         d.set_item("tracked_fraction", out.tracked_fraction)?;
+        d.set_item("half_window", out.half_window)?;
+        d.set_item("background_contrast_kept", out.contrast_kept)?;
         d.set_item("pixel_size_m", pixel)?;
         Ok(d)
     }
