@@ -151,11 +151,12 @@ fn from_npz(path: &Path, fps: Option<f64>) -> anyhow::Result<Profiles> {
         )));
     }
     Profiles::new(s.data.clone(), t.data.clone(), &u.data, fps).map_err(|e| {
-        usage(format!(
-            "{}: {e}{}",
-            path.display(),
-            if fps.is_none() { " (give --fps)" } else { "" }
-        ))
+        // The frame rate is the one thing a flag can supply.
+        let hint = match &e {
+            vibrissa::Error::InvalidParameter { name, .. } if name == "fps" => " (give --fps)",
+            _ => "",
+        };
+        usage(format!("{}: {e}{hint}", path.display()))
     })
 }
 
