@@ -5,6 +5,7 @@
 
 mod common;
 
+use common::commands::*;
 use common::{temp_dir, vibrissa_in};
 use std::path::Path;
 
@@ -75,126 +76,6 @@ fn make_inputs(dir: &Path) {
     )
     .ok();
 }
-
-const TRACK: &[&str] = &[
-    "track",
-    "../in.tif",
-    "--fps",
-    "500",
-    "--base",
-    "5,30",
-    "--direction",
-    "+x",
-    "--roi",
-    "5,0,110,60",
-    "--polarity",
-    "bright",
-    "--pixel-size",
-    "30um",
-    "--whisker",
-    "rat-c1",
-    "--out",
-    "p.npz",
-];
-const TRACE: &[&str] = &[
-    "trace",
-    "../in.tif",
-    "--fps",
-    "500",
-    "--base",
-    "5,30",
-    "--pixel-size",
-    "30um",
-    "-o",
-    "t.npz",
-];
-const MAP: &[&str] = &[
-    "map",
-    "--whisker",
-    "rat-c1",
-    "--contact",
-    "0.3:0.5:2",
-    "--phase",
-    "-0.5:0.5:2",
-    "--modes",
-    "4",
-    "--out",
-    "m.csv",
-];
-const MAP_DEFAULT_MODES: &[&str] = &[
-    "map",
-    "--whisker",
-    "rat-c1",
-    "--contact",
-    "0.3:0.5:2",
-    "--phase",
-    "-0.5:0.5:2",
-    "--out",
-    "m.csv",
-];
-const RENDER: &[&str] = &[
-    "render",
-    "--whisker",
-    "artificial",
-    "--shock",
-    "--contact",
-    "0.44",
-    "--velocity",
-    "0.689",
-    "--out",
-    "r.tif",
-];
-const SHOCK: &[&str] = &[
-    "shock",
-    "--whisker",
-    "artificial",
-    "--contact",
-    "0.44",
-    "--velocity",
-    "0.5",
-];
-const DETECT: &[&str] = &[
-    "detect",
-    "../sig.csv",
-    "--rate",
-    "50kHz",
-    "--onsets",
-    "0.1372",
-];
-const SPECTRUM: &[&str] = &[
-    "spectrum",
-    "../sig.csv",
-    "--rate",
-    "50kHz",
-    "--onsets",
-    "0.1372",
-];
-const ELASTICA: &[&str] = &[
-    "elastica",
-    "--whisker",
-    "rat-c1",
-    "--pole",
-    "2cm,0.3cm",
-    "--angle",
-    "10deg",
-];
-const WAVEFRONT: &[&str] = &[
-    "wavefront",
-    "--whisker",
-    "rat-c1",
-    "--contact",
-    "0.2",
-    "--velocity",
-    "1",
-];
-const TORQUE: &[&str] = &[
-    "torque",
-    "../p.npz",
-    "--whisker",
-    "rat-c1",
-    "--out",
-    "tq.csv",
-];
 
 /// Integers too large for any type (clap refuses them), not numbers, fractions and negatives:
 /// refused by every integer flag.

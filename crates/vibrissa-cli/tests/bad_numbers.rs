@@ -5,6 +5,7 @@
 
 mod common;
 
+use common::commands::{MAP, RENDER};
 use common::{temp_dir, vibrissa_in};
 
 /// (command and its valid flags, the flag under test, the name the message must carry, bad values).
@@ -129,77 +130,10 @@ const CASES: &[(&[&str], &str, &str, &[&str])] = &[
         "s_tip",
         &["-0.1", "1", "inf"],
     ),
-    (
-        &[
-            "map",
-            "--whisker",
-            "rat-c1",
-            "--contact",
-            "0.3:0.5:2",
-            "--phase",
-            "-0.5:0.5:2",
-            "--modes",
-            "4",
-            "--out",
-            "m.csv",
-        ],
-        "--threshold",
-        "threshold",
-        &["-3", "0", "nan"],
-    ),
-    (
-        &[
-            "map",
-            "--whisker",
-            "rat-c1",
-            "--contact",
-            "0.3:0.5:2",
-            "--phase",
-            "-0.5:0.5:2",
-            "--modes",
-            "4",
-            "--out",
-            "m.csv",
-        ],
-        "--rate",
-        "rate",
-        &["-1", "0", "nan"],
-    ),
-    (
-        &[
-            "map",
-            "--whisker",
-            "rat-c1",
-            "--contact",
-            "0.3:0.5:2",
-            "--phase",
-            "-0.5:0.5:2",
-            "--modes",
-            "4",
-            "--out",
-            "m.csv",
-        ],
-        "--noise",
-        "noise",
-        &["-1e-9", "nan", "inf"],
-    ),
-    (
-        &[
-            "render",
-            "--whisker",
-            "artificial",
-            "--shock",
-            "--contact",
-            "0.44",
-            "--velocity",
-            "0.689",
-            "--out",
-            "r.tif",
-        ],
-        "--pixel-size",
-        "pixel-size",
-        &["-60um", "0", "nan"],
-    ),
+    (MAP, "--threshold", "threshold", &["-3", "0", "nan"]),
+    (MAP, "--rate", "rate", &["-1", "0", "nan"]),
+    (MAP, "--noise", "noise", &["-1e-9", "nan", "inf"]),
+    (RENDER, "--pixel-size", "pixel-size", &["-60um", "0", "nan"]),
 ];
 
 #[test]

@@ -7,6 +7,8 @@
 //! passes as on a fresh clone, every skip printed (`-- --nocapture` shows them).
 #![allow(dead_code)] // each test binary uses its own part of the harness
 
+pub mod commands;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
