@@ -20,6 +20,7 @@ pub mod map_table;
 pub mod overlay;
 pub mod pad_scene;
 pub mod plot;
+pub mod profiles;
 pub mod report;
 pub mod reproduction;
 pub mod table;

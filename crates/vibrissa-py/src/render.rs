@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
 use vibrissa::render::{
-    Camera, Layout, Motion, PadRenderer, Profiles, Renderer, Timing, default_levels,
+    Camera, FrameProfiles, Layout, Motion, PadRenderer, Renderer, Timing, default_levels,
     fixed_experiment,
 };
 use vibrissa::track::{Direction, Frame, Polarity};
@@ -94,7 +94,7 @@ fn render<'py>(
         (Some(s), Some(t), Some(u)) => {
             let u = u.as_array();
             let flat: Vec<f64> = u.iter().copied().collect();
-            let p = Profiles::new(
+            let p = FrameProfiles::new(
                 samples(&s).into_owned(),
                 samples(&t).into_owned(),
                 &flat,

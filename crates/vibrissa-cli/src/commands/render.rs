@@ -10,11 +10,12 @@ use serde_json::json;
 use std::path::{Path, PathBuf};
 use vibrissa::Whisker;
 use vibrissa::render::{
-    Camera, Layout, Motion, Profiles, Renderer, Timing, Truth, default_levels, fixed_experiment,
+    Camera, FrameProfiles, Layout, Motion, Renderer, Timing, Truth, default_levels,
+    fixed_experiment,
 };
 use vibrissa::track::{Direction, Frame, Polarity};
 use vibrissa_io::video::{VideoMetadata, write};
-use vibrissa_io::{NamedArray, Table, npz_array, read_npz, write_table};
+use vibrissa_io::{Table, write_table};
 
 /// Bright whisker on dark, or dark on bright.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -52,7 +53,7 @@ pub struct Args {
     /// come from the flags. The true centre lines go to --truth (default NAME-truth.npz beside --out).
     #[arg(long, value_name = "SCENE.toml", conflicts_with_all = ["profiles", "shock", "quasi_static"])]
     pad: Option<PathBuf>,
-    /// Profiles to draw: an NPZ with time_s (T), s (N, 1 at the base) and U_m (T x N, m).
+    /// FrameProfiles to draw: an NPZ with time_s (T), s (N, 1 at the base) and U_m (T x N, m).
     #[arg(long, value_name = "FILE.npz", conflicts_with = "shock")]
     profiles: Option<PathBuf>,
     /// Draw the fixed-whisker shock response (Eq. 6-7) at --contact and --velocity instead.
@@ -137,20 +138,12 @@ pub struct Args {
 }
 
 /// The profiles of an NPZ file (`time_s`, `s`, `U_m`; the simulator's `--profiles` output).
-fn from_npz(path: &Path, fps: Option<f64>) -> anyhow::Result<Profiles> {
-    let arrays = read_npz(path)?;
-    let get = |name: &str| -> anyhow::Result<&NamedArray> { Ok(npz_array(&arrays, name, path)?) };
-    let (t, s, u) = (get("time_s")?, get("s")?, get("U_m")?);
-    if t.shape.len() != 1 || s.shape.len() != 1 || u.shape != [t.data.len(), s.data.len()] {
-        return Err(usage(format!(
-            "{}: expected 1-d time_s (T) and s (N) and U_m of T x N, got shapes {:?}, {:?}, {:?}",
-            path.display(),
-            t.shape,
-            s.shape,
-            u.shape
-        )));
-    }
-    Profiles::new(s.data.clone(), t.data.clone(), &u.data, fps).map_err(|e| {
+fn from_npz(path: &Path, fps: Option<f64>) -> anyhow::Result<FrameProfiles> {
+    let f = vibrissa_io::profiles::read_profiles(path).map_err(|e| match e {
+        vibrissa_io::IoError::Format { .. } => usage(e.to_string()),
+        other => other.into(),
+    })?;
+    FrameProfiles::new(f.s, f.time_s, &f.u_m, fps).map_err(|e| {
         // The frame rate is the one thing a flag can supply.
         let hint = match &e {
             vibrissa::Error::InvalidParameter { name, .. } if name == "fps" => " (give --fps)",
@@ -160,9 +153,9 @@ fn from_npz(path: &Path, fps: Option<f64>) -> anyhow::Result<Profiles> {
     })
 }
 
-/// Profiles of the fixed-whisker experiment at --contact and --velocity: the modal shock response or
+/// FrameProfiles of the fixed-whisker experiment at --contact and --velocity: the modal shock response or
 /// the quasi-static push, sampled at the camera rate from --before frames before the contact.
-fn from_experiment(a: &Args, w: &Whisker) -> anyhow::Result<(Profiles, Truth)> {
+fn from_experiment(a: &Args, w: &Whisker) -> anyhow::Result<(FrameProfiles, Truth)> {
     let (Some(eps), Some(v)) = (a.contact, a.velocity) else {
         return Err(usage(
             "--shock and --quasi-static need --contact and --velocity",

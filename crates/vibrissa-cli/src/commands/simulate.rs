@@ -7,7 +7,7 @@ use serde_json::json;
 use std::path::PathBuf;
 use vibrissa::simulate::{EventKind, simulate};
 use vibrissa_io::experiment_toml::read_experiment;
-use vibrissa_io::{NamedArray, Table, write_bytes_atomic, write_npz, write_table};
+use vibrissa_io::{Table, write_bytes_atomic, write_npz, write_table};
 
 /// Flags of `vibrissa simulate`.
 #[derive(clap::Args)]
@@ -82,27 +82,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     let p = &sim.profiles;
     if !p.time.is_empty() {
         let path = a.out.join("profiles.npz");
-        let flat: Vec<f64> = p.displacement.iter().flatten().copied().collect();
-        write_npz(
-            &path,
-            &[
-                NamedArray {
-                    name: "time_s".into(),
-                    shape: vec![p.time.len()],
-                    data: p.time.clone(),
-                },
-                NamedArray {
-                    name: "s".into(),
-                    shape: vec![p.s.len()],
-                    data: p.s.clone(),
-                },
-                NamedArray {
-                    name: "U_m".into(),
-                    shape: vec![p.time.len(), p.s.len()],
-                    data: flat,
-                },
-            ],
-        )?;
+        write_npz(&path, &vibrissa_io::profiles::profiles_arrays(p))?;
         written.push(path.display().to_string());
     }
     let plot_ext = a

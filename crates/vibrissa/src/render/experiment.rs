@@ -24,7 +24,7 @@ pub fn default_levels(polarity: Polarity) -> (f64, f64) {
 
 /// Displacement profiles to draw: U (m) on a grid of s (1 at the base), one row per frame.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Profiles {
+pub struct FrameProfiles {
     /// The grid of s.
     pub s: Vec<f64>,
     /// The time of each frame (s).
@@ -35,8 +35,8 @@ pub struct Profiles {
     pub fps: f64,
 }
 
-impl Profiles {
-    /// Profiles `u_m` (time-major: `time_s.len()` rows of `s.len()` values) at `time_s`. The frame
+impl FrameProfiles {
+    /// FrameProfiles `u_m` (time-major: `time_s.len()` rows of `s.len()` values) at `time_s`. The frame
     /// rate is `fps` when given, else 1/spacing of `time_s`, which must then be uniform (to 1e-6).
     pub fn new(s: Vec<f64>, time_s: Vec<f64>, u_m: &[f64], fps: Option<f64>) -> Result<Self> {
         let (nt, ns) = (time_s.len(), s.len());
@@ -82,7 +82,7 @@ impl Profiles {
                 ));
             }
         };
-        Ok(Profiles {
+        Ok(FrameProfiles {
             u_m: u_m.chunks(ns.max(1)).map(<[f64]>::to_vec).collect(),
             s,
             time_s,
@@ -189,7 +189,7 @@ pub fn fixed_experiment(
     motion: Motion,
     timing: Timing,
     pixel_size_m: f64,
-) -> Result<(Profiles, Truth)> {
+) -> Result<(FrameProfiles, Truth)> {
     let shock = match motion {
         Motion::Shock { modes } => Some(Shock::new(
             whisker,
@@ -271,7 +271,7 @@ pub fn fixed_experiment(
         }
     };
     Ok((
-        Profiles {
+        FrameProfiles {
             s,
             time_s,
             u_m,
@@ -301,7 +301,7 @@ impl Layout {
     /// [`MARGIN_PX`] on each side; the base [`MARGIN_PX`] in from the edge it leaves from.
     pub fn fit(
         whisker: &Whisker,
-        profiles: &Profiles,
+        profiles: &FrameProfiles,
         pixel_size_m: f64,
         blur_px: f64,
         direction: Direction,
@@ -527,14 +527,14 @@ mod tests {
     #[test]
     fn profiles_need_a_frame_rate_and_their_shape() {
         let s = vec![1.0, 0.5];
-        assert!(Profiles::new(s.clone(), vec![0.0, 1e-3], &[0.0; 4], None).is_ok());
-        let p = Profiles::new(s.clone(), vec![0.0, 1e-3, 3e-3], &[0.0; 6], None).unwrap_err();
+        assert!(FrameProfiles::new(s.clone(), vec![0.0, 1e-3], &[0.0; 4], None).is_ok());
+        let p = FrameProfiles::new(s.clone(), vec![0.0, 1e-3, 3e-3], &[0.0; 6], None).unwrap_err();
         assert!(p.to_string().contains("fps"), "{p}");
-        let p = Profiles::new(s.clone(), vec![0.0], &[0.0; 2], None).unwrap_err();
+        let p = FrameProfiles::new(s.clone(), vec![0.0], &[0.0; 2], None).unwrap_err();
         assert!(p.to_string().contains("fps"), "{p}");
-        let p = Profiles::new(s, vec![0.0, 1e-3], &[0.0; 3], None).unwrap_err();
+        let p = FrameProfiles::new(s, vec![0.0, 1e-3], &[0.0; 3], None).unwrap_err();
         assert!(p.to_string().contains("U_m"), "{p}");
-        let fps = Profiles::new(vec![1.0, 0.5], vec![0.0, 2e-4], &[0.0; 4], None)
+        let fps = FrameProfiles::new(vec![1.0, 0.5], vec![0.0, 2e-4], &[0.0; 4], None)
             .unwrap()
             .fps;
         assert!((fps - 5000.0).abs() < 1e-9);

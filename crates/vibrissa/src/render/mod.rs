@@ -28,7 +28,9 @@ pub mod pad;
 mod section;
 
 pub use curve::{Centerline, CurvatureLaw};
-pub use experiment::{Layout, Motion, Profiles, Timing, Truth, default_levels, fixed_experiment};
+pub use experiment::{
+    FrameProfiles, Layout, Motion, Timing, Truth, default_levels, fixed_experiment,
+};
 pub use pad::{Face, PadFrame, PadRenderer, PadScene, PadWhisker, WhiskerShape};
 
 use crate::error::{Error, Result};
