@@ -21,6 +21,15 @@ pub enum IoError {
         /// What is wrong, in words.
         detail: String,
     },
+    /// A recording's header (Photron `.cih`/`.cihx`, StreamPix `.seq`) cannot be read: the
+    /// [`HeaderError`](crate::video::HeaderError) says which field and why.
+    #[error("{path}: {source}")]
+    Header {
+        /// The header's file (the `.cih`/`.cihx`, or the `.seq`).
+        path: PathBuf,
+        /// What is wrong with it.
+        source: crate::video::HeaderError,
+    },
     /// A value in the file (or a derived parameter) is out of range.
     #[error("{path}: {source}")]
     Invalid {
@@ -69,6 +78,7 @@ impl IoError {
                     | std::io::ErrorKind::NotADirectory
             ),
             IoError::Format { .. }
+            | IoError::Header { .. }
             | IoError::Invalid { .. }
             | IoError::Extension { .. }
             | IoError::FfmpegMissing { .. } => true,

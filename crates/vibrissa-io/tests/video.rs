@@ -459,7 +459,7 @@ fn video_header_parser_survives_seeded_mutations() {
                 }
                 Err(e) => {
                     refused += 1;
-                    assert!(!e.is_empty());
+                    assert!(!e.to_string().is_empty());
                 }
             }
         }

@@ -15,7 +15,7 @@
 //! (`sizeOfPixel` in that unit); an uncalibrated header (empty unit) has none. The text form has no
 //! standard pixel-scale key: vibrissa reads and writes its own `Pixel Size(m)`.
 
-use super::{BitSide, VideoFormat, VideoMetadata};
+use super::{BitSide, HeaderError, VideoFormat, VideoMetadata};
 use crate::error::IoError;
 use std::path::Path;
 
@@ -30,26 +30,33 @@ pub const CIHX_ENTRY_SIZE: usize = 24;
 /// Block kind of the XML document in a `.cihx` container.
 pub const CIHX_KIND_XML: u32 = 0;
 
-/// Reads the header `path` (`.cih` text or `.cihx`, told apart by content, not by extension).
+/// Reads the header `path` (`.cih` text or `.cihx`, told apart by content, not by extension); a
+/// header that cannot be read is an [`IoError::Header`] holding the [`HeaderError`].
 pub fn read_header(path: &Path) -> Result<VideoMetadata, IoError> {
     let bytes = std::fs::read(path).map_err(|e| IoError::os(path, e))?;
-    parse_header(&bytes).map_err(|detail| IoError::Format {
+    parse_header(&bytes).map_err(|source| IoError::Header {
         path: path.to_path_buf(),
-        detail,
+        source,
     })
 }
 
-/// Parses header bytes of any of the three forms; the error says what is wrong, in words.
-pub fn parse_header(bytes: &[u8]) -> Result<VideoMetadata, String> {
+/// Parses header bytes of any of the three forms.
+///
+/// # Errors
+/// [`HeaderError::NotAHeader`] for bytes that are neither a `.cihx` container nor text with
+/// `Key : Value` lines nor XML; otherwise the errors of [`cihx_xml_block`], [`parse_cihx_xml`] and
+/// [`parse_cih_text`].
+pub fn parse_header(bytes: &[u8]) -> Result<VideoMetadata, HeaderError> {
     if bytes.len() >= CIHX_TOC_OFFSET + 4 && &bytes[CIHX_TOC_OFFSET..CIHX_TOC_OFFSET + 4] == b"CIHX"
     {
         return parse_cihx_xml(cihx_xml_block(bytes)?);
     }
     let text = std::str::from_utf8(bytes)
-        .map_err(|_| {
-            "not a Photron header: neither a CIHX container (no 'CIHX' table of contents at 0x100) \
-             nor UTF-8 text"
-                .to_string()
+        .map_err(|_| HeaderError::NotAHeader {
+            format: PHOTRON,
+            reason: "neither a CIHX container (no 'CIHX' table of contents at 0x100) nor UTF-8 \
+                     text"
+                .into(),
         })?
         .trim_start_matches('\u{feff}');
     let head = text.trim_start();
@@ -60,57 +67,78 @@ pub fn parse_header(bytes: &[u8]) -> Result<VideoMetadata, String> {
     }
 }
 
+/// The format named by [`HeaderError::NotAHeader`] for Photron headers.
+const PHOTRON: &str = "Photron";
+
 /// The XML block of a `.cihx` container (see the module documentation for the layout).
-pub fn cihx_xml_block(bytes: &[u8]) -> Result<&str, String> {
+///
+/// # Errors
+/// [`HeaderError::Truncated`] when the table of contents ends early,
+/// [`HeaderError::BlockPastEnd`] when the XML block lies beyond the end of `bytes`,
+/// [`HeaderError::NotUtf8`] for a block that is not text, [`HeaderError::NoXmlBlock`] when the table
+/// lists no XML block.
+pub fn cihx_xml_block(bytes: &[u8]) -> Result<&str, HeaderError> {
     let u32_at = |o: usize| -> Option<u32> {
         Some(u32::from_le_bytes(bytes.get(o..o + 4)?.try_into().ok()?))
     };
     let u64_at = |o: usize| -> Option<u64> {
         Some(u64::from_le_bytes(bytes.get(o..o + 8)?.try_into().ok()?))
     };
-    let truncated = || "CIHX table of contents is truncated".to_string();
-    let count = u32_at(CIHX_TOC_OFFSET + 8).ok_or_else(truncated)? as usize;
+    let truncated = |need: usize| HeaderError::Truncated {
+        part: "CIHX table of contents",
+        len: bytes.len() as u64,
+        need: need as u64,
+    };
     let first = CIHX_TOC_OFFSET + 12;
+    let count = u32_at(CIHX_TOC_OFFSET + 8).ok_or_else(|| truncated(first))? as usize;
     for i in 0..count {
         let e = first + i * CIHX_ENTRY_SIZE;
         if e + CIHX_ENTRY_SIZE > bytes.len() {
-            return Err(truncated());
+            return Err(truncated(e + CIHX_ENTRY_SIZE));
         }
-        let kind = u32_at(e).ok_or_else(truncated)?;
+        let entry = |o: usize| truncated(e + o);
+        let kind = u32_at(e).ok_or_else(|| entry(4))?;
         if kind != CIHX_KIND_XML {
             continue;
         }
-        let offset = u64_at(e + 8).ok_or_else(truncated)?;
-        let size = u64_at(e + 16).ok_or_else(truncated)?;
+        let offset = u64_at(e + 8).ok_or_else(|| entry(16))?;
+        let size = u64_at(e + 16).ok_or_else(|| entry(24))?;
         let end = offset
             .checked_add(size)
             .filter(|&x| x <= bytes.len() as u64);
         let Some(end) = end else {
-            return Err(format!(
-                "CIHX XML block at offset {offset}, size {size} runs past the end of the file \
-                 ({} bytes)",
-                bytes.len()
-            ));
+            return Err(HeaderError::BlockPastEnd {
+                offset,
+                size,
+                file_len: bytes.len() as u64,
+            });
         };
         let block = &bytes[offset as usize..end as usize];
-        let text =
-            std::str::from_utf8(block).map_err(|e| format!("CIHX XML block is not UTF-8 ({e})"))?;
+        let text = std::str::from_utf8(block).map_err(|e| HeaderError::NotUtf8 {
+            part: "CIHX XML block",
+            detail: e.to_string(),
+        })?;
         return Ok(text.trim_start_matches('\u{feff}').trim_end_matches('\0'));
     }
-    Err(format!(
-        "CIHX table of contents lists {count} blocks and none is the XML header (kind 0)"
-    ))
+    Err(HeaderError::NoXmlBlock {
+        blocks: count as u64,
+    })
 }
 
 /// Parses the `<cih>` XML document.
-pub fn parse_cihx_xml(xml: &str) -> Result<VideoMetadata, String> {
-    let doc = roxmltree::Document::parse(xml).map_err(|e| format!("CIHX XML is malformed: {e}"))?;
+///
+/// # Errors
+/// [`HeaderError::MalformedXml`] for a document that does not parse or whose root is not `<cih>`;
+/// otherwise as [`parse_cih_text`], naming the XML elements (`width`, `totalFrame`, `recordRate`).
+pub fn parse_cihx_xml(xml: &str) -> Result<VideoMetadata, HeaderError> {
+    let doc = roxmltree::Document::parse(xml).map_err(|e| HeaderError::MalformedXml {
+        detail: e.to_string(),
+    })?;
     let root = doc.root_element();
     if root.tag_name().name() != "cih" {
-        return Err(format!(
-            "CIHX XML root is <{}>, expected <cih>",
-            root.tag_name().name()
-        ));
+        return Err(HeaderError::MalformedXml {
+            detail: format!("the root is <{}>, expected <cih>", root.tag_name().name()),
+        });
     }
     let get = |path: &str| -> Option<String> {
         let mut node = root;
@@ -148,13 +176,18 @@ pub fn parse_cihx_xml(xml: &str) -> Result<VideoMetadata, String> {
         fps: get("recordInfo/recordRate"),
         start_frame: get("frameInfo/startFrame"),
         file_format: get("imageFileInfo/fileFormat"),
-        names: [
-            "width",
-            "height",
-            "totalFrame",
-            "colorInfo/bit",
-            "recordRate",
-        ],
+        names: Names {
+            width: "width",
+            height: "height",
+            frames: "totalFrame",
+            bits: "colorInfo/bit",
+            color_type: "colorInfo/type",
+            effective_depth: "effectiveBit/depth",
+            effective_side: "effectiveBit/side",
+            fps: "recordRate",
+            start_frame: "startFrame",
+            file_format: "fileFormat",
+        },
     };
     let mut m = fields.into_metadata()?;
     m.exposure_s = exposure;
@@ -166,7 +199,15 @@ pub fn parse_cihx_xml(xml: &str) -> Result<VideoMetadata, String> {
 }
 
 /// Parses the text form (`Key : Value` lines).
-pub fn parse_cih_text(text: &str) -> Result<VideoMetadata, String> {
+///
+/// # Errors
+/// [`HeaderError::NotAHeader`] for a text without a `Key : Value` line;
+/// [`HeaderError::MissingField`] naming the first of `Image Width`, `Image Height`, `Total Frame`,
+/// `Color Bit` that is absent; [`HeaderError::BadValue`] naming the field, its value and its valid
+/// range; [`HeaderError::UnsupportedBitDepth`], [`HeaderError::UnsupportedColour`] and
+/// [`HeaderError::Unsupported`] (a file format other than MRAW) for frames the reader does not
+/// decode.
+pub fn parse_cih_text(text: &str) -> Result<VideoMetadata, HeaderError> {
     let mut pairs: Vec<(&str, &str)> = Vec::new();
     for line in text.lines() {
         let line = line.trim_end_matches('\r');
@@ -178,7 +219,10 @@ pub fn parse_cih_text(text: &str) -> Result<VideoMetadata, String> {
         }
     }
     if pairs.is_empty() {
-        return Err("not a Photron header: no 'Key : Value' lines (and not a CIHX file)".into());
+        return Err(HeaderError::NotAHeader {
+            format: PHOTRON,
+            reason: "no 'Key : Value' lines (and not a CIHX file)".into(),
+        });
     }
     let get = |key: &str| -> Option<String> {
         pairs
@@ -194,24 +238,30 @@ pub fn parse_cih_text(text: &str) -> Result<VideoMetadata, String> {
         Some(s) => Some(parse_positive("Pixel Size(m)", &s)?),
         None => None,
     };
+    let names = Names {
+        width: "Image Width",
+        height: "Image Height",
+        frames: "Total Frame",
+        bits: "Color Bit",
+        color_type: "Color Type",
+        effective_depth: "EffectiveBit Depth",
+        effective_side: "EffectiveBit Side",
+        fps: "Record Rate(fps)",
+        start_frame: "Start Frame",
+        file_format: "File Format",
+    };
     let fields = Fields {
-        width: get("Image Width"),
-        height: get("Image Height"),
-        frames: get("Total Frame"),
-        bits: get("Color Bit"),
-        color_type: get("Color Type"),
-        effective_depth: get("EffectiveBit Depth"),
-        effective_side: get("EffectiveBit Side"),
-        fps: get("Record Rate(fps)"),
-        start_frame: get("Start Frame"),
-        file_format: get("File Format"),
-        names: [
-            "Image Width",
-            "Image Height",
-            "Total Frame",
-            "Color Bit",
-            "Record Rate(fps)",
-        ],
+        width: get(names.width),
+        height: get(names.height),
+        frames: get(names.frames),
+        bits: get(names.bits),
+        color_type: get(names.color_type),
+        effective_depth: get(names.effective_depth),
+        effective_side: get(names.effective_side),
+        fps: get(names.fps),
+        start_frame: get(names.start_frame),
+        file_format: get(names.file_format),
+        names,
     };
     let mut m = fields.into_metadata()?;
     m.exposure_s = exposure;
@@ -329,6 +379,20 @@ pub fn format_cihx_xml(meta: &VideoMetadata) -> String {
     s
 }
 
+/// The header's names of the fields common to both forms, for the errors.
+struct Names {
+    width: &'static str,
+    height: &'static str,
+    frames: &'static str,
+    bits: &'static str,
+    color_type: &'static str,
+    effective_depth: &'static str,
+    effective_side: &'static str,
+    fps: &'static str,
+    start_frame: &'static str,
+    file_format: &'static str,
+}
+
 /// The raw text of the fields common to both header forms.
 struct Fields {
     width: Option<String>,
@@ -341,56 +405,72 @@ struct Fields {
     fps: Option<String>,
     start_frame: Option<String>,
     file_format: Option<String>,
-    /// The header's names of width, height, frames, bits and rate, for messages.
-    names: [&'static str; 5],
+    names: Names,
 }
 
 impl Fields {
-    fn into_metadata(self) -> Result<VideoMetadata, String> {
-        let [wn, hn, nn, bn, fn_] = self.names;
-        let need = |v: Option<String>, name: &str| v.ok_or_else(|| format!("header has no {name}"));
-        let width = parse_count(wn, &need(self.width, wn)?)?;
-        let height = parse_count(hn, &need(self.height, hn)?)?;
-        for (name, v) in [(wn, width), (hn, height)] {
+    fn into_metadata(self) -> Result<VideoMetadata, HeaderError> {
+        let n = &self.names;
+        let need =
+            |v: Option<String>, field: &'static str| v.ok_or(HeaderError::MissingField { field });
+        let width = parse_count(n.width, &need(self.width, n.width)?)?;
+        let height = parse_count(n.height, &need(self.height, n.height)?)?;
+        for (field, v) in [(n.width, width), (n.height, height)] {
             if v == 0 || v > MAX_SIDE {
-                return Err(format!("{name} = {v}: must be in 1..={MAX_SIDE}"));
+                return Err(HeaderError::BadValue {
+                    field,
+                    value: v.to_string(),
+                    expected: format!("1..={MAX_SIDE}"),
+                });
             }
         }
-        let frames = parse_count(nn, &need(self.frames, nn)?)?;
+        let frames = parse_count(n.frames, &need(self.frames, n.frames)?)?;
         if frames == 0 {
-            return Err(format!("{nn} = 0: the recording has no frames"));
+            return Err(HeaderError::BadValue {
+                field: n.frames,
+                value: "0".into(),
+                expected: "at least 1 (the recording has no frames)".into(),
+            });
         }
         if let Some(ff) = &self.file_format
             && !ff.eq_ignore_ascii_case("mraw")
         {
-            return Err(format!(
-                "unsupported file format '{ff}': only MRAW frames are read (export TIFF \
-                 recordings as multi-page TIFF)"
-            ));
+            return Err(HeaderError::Unsupported {
+                field: n.file_format,
+                value: ff.clone(),
+                supported: "only MRAW frames are read (export TIFF recordings as multi-page \
+                            TIFF)",
+            });
         }
         if let Some(ct) = &self.color_type {
             // "Raw" is what newer monochrome cameras write: one sample per pixel, read as is.
             if !(ct.eq_ignore_ascii_case("mono") || ct.eq_ignore_ascii_case("raw")) {
-                return Err(format!(
-                    "unsupported colour recording (colour type '{ct}'): only monochrome MRAW is read"
-                ));
+                return Err(HeaderError::UnsupportedColour {
+                    field: n.color_type,
+                    value: ct.clone(),
+                });
             }
         }
-        let bits = parse_count(bn, &need(self.bits, bn)?)?;
-        if !u32::try_from(bits).is_ok_and(|b| VideoFormat::Mraw.bit_depths().contains(&b)) {
-            return Err(format!(
-                "unsupported {bn} = {bits}: only 8, 12 (packed) and 16 bits per pixel are read \
-                 (24 or more bits is a colour recording)"
-            ));
-        }
-        let bits = bits as u32;
+        let bits = parse_count(n.bits, &need(self.bits, n.bits)?)?;
+        let Some(bits) = u32::try_from(bits)
+            .ok()
+            .filter(|b| VideoFormat::Mraw.bit_depths().contains(b))
+        else {
+            return Err(HeaderError::UnsupportedBitDepth {
+                field: n.bits,
+                bits: bits as u64,
+                format: VideoFormat::Mraw,
+            });
+        };
         let effective_bit_depth = match self.effective_depth {
             Some(s) if !s.is_empty() => {
-                let e = parse_count("EffectiveBit Depth", &s)?;
+                let e = parse_count(n.effective_depth, &s)?;
                 if e == 0 || e > bits as usize {
-                    return Err(format!(
-                        "EffectiveBit Depth = {e}: must be in 1..={bits} for {bits}-bit pixels"
-                    ));
+                    return Err(HeaderError::BadValue {
+                        field: n.effective_depth,
+                        value: e.to_string(),
+                        expected: format!("1..={bits} for {bits}-bit pixels"),
+                    });
                 }
                 e as u32
             }
@@ -401,19 +481,23 @@ impl Fields {
             Some(s) if s.eq_ignore_ascii_case("lower") => BitSide::Lower,
             Some(s) if s.eq_ignore_ascii_case("higher") => BitSide::Higher,
             Some(s) => {
-                return Err(format!(
-                    "EffectiveBit Side = '{s}': expected Lower or Higher"
-                ));
+                return Err(HeaderError::BadValue {
+                    field: n.effective_side,
+                    value: s.to_string(),
+                    expected: "Lower or Higher".into(),
+                });
             }
         };
         let fps = match self.fps {
-            Some(s) if !s.is_empty() => Some(parse_positive(fn_, &s)?),
+            Some(s) if !s.is_empty() => Some(parse_positive(n.fps, &s)?),
             _ => None,
         };
         let start_frame = match self.start_frame {
-            Some(s) if !s.is_empty() => s
-                .parse::<i64>()
-                .map_err(|_| format!("start frame '{s}' is not an integer"))?,
+            Some(s) if !s.is_empty() => s.parse::<i64>().map_err(|_| HeaderError::BadValue {
+                field: n.start_frame,
+                value: s.clone(),
+                expected: "an integer".into(),
+            })?,
             _ => 0,
         };
         let mut m = VideoMetadata::new(VideoFormat::Mraw, width, height, frames, bits);
@@ -426,28 +510,42 @@ impl Fields {
     }
 }
 
-fn parse_count(name: &str, s: &str) -> Result<usize, String> {
+fn parse_count(field: &'static str, s: &str) -> Result<usize, HeaderError> {
     s.trim()
         .parse::<usize>()
-        .map_err(|_| format!("{name} = '{s}' is not a non-negative integer"))
+        .map_err(|_| HeaderError::BadValue {
+            field,
+            value: s.to_string(),
+            expected: "a non-negative integer".into(),
+        })
 }
 
-fn parse_positive(name: &str, s: &str) -> Result<f64, String> {
+fn parse_positive(field: &'static str, s: &str) -> Result<f64, HeaderError> {
     match s.trim().parse::<f64>() {
         Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        _ => Err(format!("{name} = '{s}': must be a finite number > 0")),
+        _ => Err(HeaderError::BadValue {
+            field,
+            value: s.to_string(),
+            expected: "a finite number > 0".into(),
+        }),
     }
 }
 
 /// `Shutter Speed(s)` of a text header: `1/5000` (a fraction of a second) or a number of seconds.
-fn parse_shutter(s: &str) -> Result<f64, String> {
+fn parse_shutter(s: &str) -> Result<f64, HeaderError> {
+    let field = "Shutter Speed(s)";
     match s.split_once('/') {
         Some((a, b)) => {
-            let a = parse_positive("Shutter Speed(s)", a)?;
-            let b = parse_positive("Shutter Speed(s)", b)?;
+            let bad = |_| HeaderError::BadValue {
+                field,
+                value: s.to_string(),
+                expected: "a number of seconds > 0 or a fraction 1/N".into(),
+            };
+            let a = parse_positive(field, a).map_err(bad)?;
+            let b = parse_positive(field, b).map_err(bad)?;
             Ok(a / b)
         }
-        None => parse_positive("Shutter Speed(s)", s),
+        None => parse_positive(field, s),
     }
 }
 
@@ -618,16 +716,167 @@ mod tests {
         assert_eq!(m.pixel_size_m, None);
     }
 
+    /// A valid text header with the line starting with `key` left out, or its value replaced.
+    fn text_with(key: &str, value: Option<&str>) -> String {
+        let mut m = VideoMetadata::new(VideoFormat::Mraw, 8, 4, 2, 12);
+        m.fps = Some(25_000.0);
+        m.exposure_s = Some(4e-5);
+        format_cih_text(&m)
+            .lines()
+            .filter_map(|l| match (l.starts_with(&format!("{key} : ")), value) {
+                (false, _) => Some(l.to_string()),
+                (true, None) => None,
+                (true, Some(v)) => Some(format!("{key} : {v}")),
+            })
+            .map(|l| l + "\n")
+            .collect()
+    }
+
+    #[test]
+    fn errors_are_variants_naming_the_field() {
+        // The unchanged header parses: the variants below come from the one change each makes.
+        assert!(parse_header(text_with("Date", None).as_bytes()).is_ok());
+        // A missing field of each kind that the reader cannot do without.
+        for key in ["Image Width", "Image Height", "Total Frame", "Color Bit"] {
+            let e = parse_header(text_with(key, None).as_bytes()).unwrap_err();
+            assert_eq!(e, HeaderError::MissingField { field: key }, "{key}");
+        }
+        // Without its frame rate, the text header still parses (the rate is then given by --fps);
+        // with a bad one, the error names the field and the value.
+        let m = parse_header(text_with("Record Rate(fps)", None).as_bytes()).unwrap();
+        assert_eq!(m.fps, None);
+        for bad in ["0", "-25000", "fast", "inf"] {
+            match parse_header(text_with("Record Rate(fps)", Some(bad)).as_bytes()) {
+                Err(HeaderError::BadValue { field, value, .. }) => {
+                    assert_eq!((field, value.as_str()), ("Record Rate(fps)", bad));
+                }
+                other => panic!("{bad}: {other:?}"),
+            }
+        }
+        match parse_header(text_with("Image Width", Some("0")).as_bytes()) {
+            Err(HeaderError::BadValue {
+                field, expected, ..
+            }) => {
+                assert_eq!(field, "Image Width");
+                assert!(expected.contains(&MAX_SIDE.to_string()), "{expected}");
+            }
+            other => panic!("{other:?}"),
+        }
+        match parse_header(text_with("Total Frame", Some("0")).as_bytes()) {
+            Err(HeaderError::BadValue { field, .. }) => assert_eq!(field, "Total Frame"),
+            other => panic!("{other:?}"),
+        }
+        // More effective bits than stored bits.
+        match parse_header(text_with("EffectiveBit Depth", Some("14")).as_bytes()) {
+            Err(HeaderError::BadValue { field, value, .. }) => {
+                assert_eq!((field, value.as_str()), ("EffectiveBit Depth", "14"));
+            }
+            other => panic!("{other:?}"),
+        }
+        match parse_header(text_with("Shutter Speed(s)", Some("1/0")).as_bytes()) {
+            Err(HeaderError::BadValue { field, .. }) => assert_eq!(field, "Shutter Speed(s)"),
+            other => panic!("{other:?}"),
+        }
+    }
+
     #[test]
     fn colour_and_odd_depths_are_refused_clearly() {
-        let base = "Image Width : 8\nImage Height : 8\nTotal Frame : 1\nFile Format : MRaw\n";
-        let e = parse_header(format!("{base}Color Type : Color\nColor Bit : 24\n").as_bytes())
-            .unwrap_err();
-        assert!(e.contains("unsupported colour"), "{e}");
-        let e = parse_header(format!("{base}Color Bit : 10\n").as_bytes()).unwrap_err();
-        assert!(e.contains("unsupported Color Bit = 10"), "{e}");
+        let e = parse_header(text_with("Color Type", Some("Color")).as_bytes()).unwrap_err();
+        assert_eq!(
+            e,
+            HeaderError::UnsupportedColour {
+                field: "Color Type",
+                value: "Color".into()
+            }
+        );
+        assert!(e.to_string().contains("unsupported colour"), "{e}");
+        for bits in [10u64, 24] {
+            let text = text_with("Color Bit", Some(&bits.to_string()))
+                .replace("EffectiveBit Depth : 12\n", "");
+            let e = parse_header(text.as_bytes()).unwrap_err();
+            assert_eq!(
+                e,
+                HeaderError::UnsupportedBitDepth {
+                    field: "Color Bit",
+                    bits,
+                    format: VideoFormat::Mraw
+                }
+            );
+            assert!(
+                e.to_string().contains(&format!("Color Bit = {bits}")),
+                "{e}"
+            );
+        }
+        let e = parse_header(text_with("File Format", Some("TIFF")).as_bytes()).unwrap_err();
+        assert!(
+            matches!(e, HeaderError::Unsupported { field: "File Format", ref value, .. } if value == "TIFF"),
+            "{e:?}"
+        );
         let e = parse_header(b"Image Width : 8\n").unwrap_err();
-        assert!(e.contains("no Image Height"), "{e}");
+        assert_eq!(
+            e,
+            HeaderError::MissingField {
+                field: "Image Height"
+            }
+        );
+        assert!(e.to_string().contains("no Image Height"), "{e}");
+    }
+
+    #[test]
+    fn not_a_header_malformed_xml_and_broken_containers() {
+        assert!(matches!(
+            parse_header(&[0xff, 0xfe, 0x00, 0x80]),
+            Err(HeaderError::NotAHeader {
+                format: "Photron",
+                ..
+            })
+        ));
+        assert!(matches!(
+            parse_header(b"no key value lines here\n"),
+            Err(HeaderError::NotAHeader { .. })
+        ));
+        assert!(matches!(
+            parse_header(b"<cih><imageDataInfo>"),
+            Err(HeaderError::MalformedXml { .. })
+        ));
+        assert!(matches!(
+            parse_header(b"<other/>"),
+            Err(HeaderError::MalformedXml { .. })
+        ));
+        // The XML names its own elements.
+        let m = VideoMetadata::new(VideoFormat::Mraw, 8, 4, 2, 8);
+        let xml = format_cihx_xml(&m).replace("<totalFrame>2</totalFrame>", "");
+        assert_eq!(
+            parse_header(xml.as_bytes()).unwrap_err(),
+            HeaderError::MissingField {
+                field: "totalFrame"
+            }
+        );
+        // A container: cut inside its table, its XML block moved past the end, no XML block.
+        let good = container(&format_cihx_xml(&m));
+        assert!(parse_header(&good).is_ok());
+        let cut = &good[..CIHX_TOC_OFFSET + 12 + CIHX_ENTRY_SIZE + 4];
+        match parse_header(cut) {
+            Err(HeaderError::Truncated { len, need, .. }) => {
+                assert_eq!(len, cut.len() as u64);
+                assert!(need > len);
+            }
+            other => panic!("{other:?}"),
+        }
+        let xml_entry = CIHX_TOC_OFFSET + 12 + CIHX_ENTRY_SIZE;
+        let mut past = good.clone();
+        past[xml_entry + 8..xml_entry + 16].copy_from_slice(&(good.len() as u64).to_le_bytes());
+        assert!(matches!(
+            parse_header(&past),
+            Err(HeaderError::BlockPastEnd { offset, file_len, .. })
+                if offset == good.len() as u64 && file_len == good.len() as u64
+        ));
+        let mut none = good.clone();
+        none[xml_entry..xml_entry + 4].copy_from_slice(&4u32.to_le_bytes());
+        assert_eq!(
+            parse_header(&none).unwrap_err(),
+            HeaderError::NoXmlBlock { blocks: 2 }
+        );
     }
 
     #[test]

@@ -4,6 +4,8 @@
 //! time, never the whole recording.
 //!
 //! - [`cih`]: the Photron headers (`.cih` text, `.cihx` container or plain XML) → [`VideoMetadata`].
+//! - [`HeaderError`]: what is wrong with a Photron or `.seq` header, with variants a caller can
+//!   match (a missing field, a bad value, an unsupported depth or colour, a truncated header).
 //! - [`mraw`]: the raw frames (8-bit, 16-bit little-endian, 12-bit packed) and an MRAW + CIH writer.
 //! - [`tiff`]: multi-page 8/16-bit grey TIFF, reader and writer.
 //! - [`seq`]: Norpix StreamPix sequences (uncompressed 8/16-bit monochrome), reader and writer.
@@ -18,6 +20,7 @@
 pub mod cih;
 pub mod export;
 pub mod ffmpeg;
+mod header_error;
 pub mod mraw;
 pub mod seq;
 pub mod sequence;
@@ -25,6 +28,7 @@ pub mod tiff;
 pub mod write;
 
 use crate::error::IoError;
+pub use header_error::HeaderError;
 use std::path::Path;
 pub use vibrissa::track::Frame;
 

@@ -32,7 +32,7 @@
 //! all be equal, or step at another rate than `FrameRate`: they are reported, noted, and
 //! [`VideoMetadata::time_s`] keeps counting from `FrameRate` (or `--fps`).
 
-use super::{Frame, FrameSource, VideoFormat, VideoMetadata, format_error};
+use super::{Frame, FrameSource, HeaderError, VideoFormat, VideoMetadata, format_error};
 use crate::error::IoError;
 use std::fs::File;
 use std::io::{Read, Seek, SeekFrom, Write};
@@ -140,20 +140,33 @@ fn image_format_name(format: u32) -> &'static str {
     }
 }
 
-/// Parses and checks the first [`HEADER_FIELDS_BYTES`] of a sequence; the error says what is wrong,
-/// in words. Only uncompressed monochrome images of 8 or 16 bits are accepted.
-pub fn parse_header(bytes: &[u8]) -> Result<SeqHeader, String> {
+/// The format named by [`HeaderError::NotAHeader`] for sequences.
+const STREAMPIX: &str = "StreamPix sequence";
+
+/// Parses and checks the first [`HEADER_FIELDS_BYTES`] of a sequence. Only uncompressed monochrome
+/// images of 8 or 16 bits are accepted.
+///
+/// # Errors
+/// [`HeaderError::Truncated`] for fewer than [`HEADER_FIELDS_BYTES`] bytes;
+/// [`HeaderError::NotAHeader`] without the magic; [`HeaderError::UnsupportedColour`] for a colour
+/// `ImageFormat` and [`HeaderError::Unsupported`] for another monochrome layout or compressed
+/// frames; [`HeaderError::UnsupportedBitDepth`] for an `ImageBitDepth` other than 8 or 16;
+/// [`HeaderError::BadValue`] naming `ImageBitDepthReal`, `ImageWidth`/`ImageHeight`,
+/// `ImageSizeBytes` or `TrueImageSize` when they contradict each other.
+pub fn parse_header(bytes: &[u8]) -> Result<SeqHeader, HeaderError> {
     if bytes.len() < HEADER_FIELDS_BYTES {
-        return Err(format!(
-            "not a StreamPix sequence: {} bytes, shorter than its {HEADER_FIELDS_BYTES}-byte header",
-            bytes.len()
-        ));
+        return Err(HeaderError::Truncated {
+            part: "StreamPix sequence header",
+            len: bytes.len() as u64,
+            need: HEADER_FIELDS_BYTES as u64,
+        });
     }
     let magic = u32_at(bytes, 0);
     if magic != MAGIC {
-        return Err(format!(
-            "not a StreamPix sequence: it starts with 0x{magic:08X}, not the magic 0x0000FEED"
-        ));
+        return Err(HeaderError::NotAHeader {
+            format: STREAMPIX,
+            reason: format!("it starts with 0x{magic:08X}, not the magic 0x{MAGIC:08X}"),
+        });
     }
     let h = SeqHeader {
         version: i32_at(bytes, 28),
@@ -173,46 +186,71 @@ pub fn parse_header(bytes: &[u8]) -> Result<SeqHeader, String> {
         description: description(&bytes[36..548], i32_at(bytes, 592)),
     };
     if h.image_format != IMAGE_FORMAT_MONO {
-        return Err(format!(
-            "ImageFormat {} ({}) is not read: only uncompressed monochrome images (ImageFormat 100)",
-            h.image_format,
-            image_format_name(h.image_format)
-        ));
+        let name = image_format_name(h.image_format);
+        let value = format!("{} ({name})", h.image_format);
+        return Err(if name.ends_with("colour") {
+            HeaderError::UnsupportedColour {
+                field: "ImageFormat",
+                value,
+            }
+        } else {
+            HeaderError::Unsupported {
+                field: "ImageFormat",
+                value,
+                supported: "only uncompressed monochrome images (ImageFormat 100) are read",
+            }
+        });
     }
     if h.compression_format != 0 {
-        return Err(format!(
-            "CompressionFormat {} (compressed frames) is not read: only uncompressed sequences",
-            h.compression_format
-        ));
+        return Err(HeaderError::Unsupported {
+            field: "CompressionFormat",
+            value: format!("{} (compressed frames)", h.compression_format),
+            supported: "only uncompressed sequences (CompressionFormat 0) are read",
+        });
     }
     if !VideoFormat::Seq.bit_depths().contains(&h.bit_depth) {
-        return Err(format!(
-            "ImageBitDepth {} is not read: 8 or 16 bits per sample",
-            h.bit_depth
-        ));
+        return Err(HeaderError::UnsupportedBitDepth {
+            field: "ImageBitDepth",
+            bits: h.bit_depth as u64,
+            format: VideoFormat::Seq,
+        });
     }
     if h.bit_depth_real > h.bit_depth {
-        return Err(format!(
-            "ImageBitDepthReal {} exceeds ImageBitDepth {}",
-            h.bit_depth_real, h.bit_depth
-        ));
+        return Err(HeaderError::BadValue {
+            field: "ImageBitDepthReal",
+            value: h.bit_depth_real.to_string(),
+            expected: format!("at most ImageBitDepth ({})", h.bit_depth),
+        });
     }
-    if h.width == 0 || h.height == 0 {
-        return Err(format!("empty images ({}×{})", h.width, h.height));
+    for (field, v) in [("ImageWidth", h.width), ("ImageHeight", h.height)] {
+        if v == 0 {
+            return Err(HeaderError::BadValue {
+                field,
+                value: "0".into(),
+                expected: format!("at least 1 (the images are {}×{})", h.width, h.height),
+            });
+        }
     }
     let expected = h.width as u64 * h.height as u64 * (h.bit_depth as u64 / 8);
     if h.image_size_bytes as u64 != expected {
-        return Err(format!(
-            "ImageSizeBytes {} does not match {}×{} pixels at {} bits ({expected} bytes)",
-            h.image_size_bytes, h.width, h.height, h.bit_depth
-        ));
+        return Err(HeaderError::BadValue {
+            field: "ImageSizeBytes",
+            value: h.image_size_bytes.to_string(),
+            expected: format!(
+                "{expected}, the bytes of {}×{} pixels at {} bits",
+                h.width, h.height, h.bit_depth
+            ),
+        });
     }
     if (h.true_image_size as u64) < expected + h.timestamp_bytes() {
-        return Err(format!(
-            "TrueImageSize {} is smaller than an image and its time stamp ({} bytes)",
-            h.true_image_size,
-            expected + h.timestamp_bytes()
-        ));
+        return Err(HeaderError::BadValue {
+            field: "TrueImageSize",
+            value: h.true_image_size.to_string(),
+            expected: format!(
+                "at least {}, the bytes of an image and its time stamp",
+                expected + h.timestamp_bytes()
+            ),
+        });
     }
     Ok(h)
 }
@@ -275,7 +313,10 @@ impl SeqReader {
             .take(HEADER_FIELDS_BYTES as u64)
             .read_to_end(&mut head)
             .map_err(|e| IoError::os(path, e))?;
-        let header = parse_header(&head).map_err(|d| format_error(path, d))?;
+        let header = parse_header(&head).map_err(|source| IoError::Header {
+            path: path.to_path_buf(),
+            source,
+        })?;
         let slots = header.slots_in(len);
         let mut notes = Vec::new();
         let frames = match header.allocated_frames as u64 {
@@ -602,6 +643,93 @@ pub fn write_seq(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The header [`write_seq`] writes for 2 frames of 8×4 16-bit pixels, with `patch(bytes)` applied.
+    fn header_with(patch: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
+        let mut m = VideoMetadata::new(VideoFormat::Seq, 8, 4, 2, 16);
+        m.fps = Some(1000.0);
+        let mut h = format_header(&m, 2);
+        patch(&mut h);
+        h
+    }
+
+    fn put(h: &mut [u8], at: usize, v: u32) {
+        h[at..at + 4].copy_from_slice(&v.to_le_bytes());
+    }
+
+    #[test]
+    fn header_errors_are_variants_naming_the_field() {
+        let h = parse_header(&header_with(|_| {})).unwrap();
+        assert_eq!((h.width, h.height, h.bit_depth), (8, 4, 16));
+        let short = header_with(|h| h.truncate(HEADER_FIELDS_BYTES - 1));
+        assert_eq!(
+            parse_header(&short).unwrap_err(),
+            HeaderError::Truncated {
+                part: "StreamPix sequence header",
+                len: HEADER_FIELDS_BYTES as u64 - 1,
+                need: HEADER_FIELDS_BYTES as u64
+            }
+        );
+        assert!(matches!(
+            parse_header(&header_with(|h| put(h, 0, 0xBEEF))),
+            Err(HeaderError::NotAHeader {
+                format: "StreamPix sequence",
+                ..
+            })
+        ));
+        // 400 is RGB colour, 101 a monochrome Bayer mosaic (not colour, but not read either).
+        assert!(matches!(
+            parse_header(&header_with(|h| put(h, 568, 400))),
+            Err(HeaderError::UnsupportedColour {
+                field: "ImageFormat",
+                ..
+            })
+        ));
+        assert!(matches!(
+            parse_header(&header_with(|h| put(h, 568, 101))),
+            Err(HeaderError::Unsupported {
+                field: "ImageFormat",
+                ..
+            })
+        ));
+        assert!(matches!(
+            parse_header(&header_with(|h| put(h, 620, 1))),
+            Err(HeaderError::Unsupported {
+                field: "CompressionFormat",
+                ..
+            })
+        ));
+        assert_eq!(
+            parse_header(&header_with(|h| put(h, 556, 12))).unwrap_err(),
+            HeaderError::UnsupportedBitDepth {
+                field: "ImageBitDepth",
+                bits: 12,
+                format: VideoFormat::Seq
+            }
+        );
+        let field_of = |e: HeaderError| match e {
+            HeaderError::BadValue { field, value, .. } => (field, value),
+            other => panic!("{other:?}"),
+        };
+        let bad =
+            |patch: fn(&mut Vec<u8>)| field_of(parse_header(&header_with(patch)).unwrap_err());
+        assert_eq!(
+            bad(|h| put(h, 560, 17)),
+            ("ImageBitDepthReal", "17".to_string())
+        );
+        assert_eq!(bad(|h| put(h, 552, 0)), ("ImageHeight", "0".to_string()));
+        // 8·4 pixels of 2 bytes are 64 bytes.
+        assert_eq!(
+            bad(|h| put(h, 564, 63)),
+            ("ImageSizeBytes", "63".to_string())
+        );
+        // An image and its 8-byte time stamp (version 5) need 72 bytes.
+        assert_eq!(
+            bad(|h| put(h, 580, 71)),
+            ("TrueImageSize", "71".to_string())
+        );
+        assert!(parse_header(&header_with(|h| put(h, 580, 72))).is_ok());
+    }
 
     #[test]
     fn civil_time_of_known_instants() {
