@@ -13,8 +13,10 @@ from . import _core
 
 __all__ = ["Report", "reproduce", "FIGURES"]
 
-#: The figure names ``only`` takes, in the paper's order.
-FIGURES = ("table2", "fig4d", "fig5e", "fig6ab", "fig6cd", "fig7", "fig8", "fig9", "fig10")
+#: The figure names ``only`` takes, in the paper's order, then ``validity`` (beyond the paper: where
+#: the linear model holds, against the large-deflection elastica).
+FIGURES = ("table2", "fig4d", "fig5e", "fig6ab", "fig6cd", "fig7", "fig8", "fig9", "fig10",
+           "validity")
 
 
 @dataclass(frozen=True)
@@ -30,7 +32,7 @@ class Report:
 def reproduce(out_dir: Union[str, os.PathLike] = "report", *, only: Optional[Sequence[str]] = None,
               quick: bool = False) -> Report:
     """Regenerates the paper's figures (all, or the names in ``only``: table2, fig4d, fig5e,
-    fig6ab, fig6cd, fig7, fig8, fig9, fig10) into ``out_dir``; ``quick`` uses coarse sweeps and
+    fig6ab, fig6cd, fig7, fig8, fig9, fig10, validity) into ``out_dir``; ``quick`` uses coarse sweeps and
     fewer modes (the report says so). The same files, byte for byte, as ``vibrissa reproduce``.
 
     >>> import tempfile, vibrissa

@@ -5,7 +5,7 @@ mod common;
 use common::{temp_dir, vibrissa};
 use std::path::Path;
 
-const PANELS: [&str; 20] = [
+const PANELS: [&str; 22] = [
     "table2-fixed",
     "table2-rotating",
     "fig4d",
@@ -26,10 +26,12 @@ const PANELS: [&str; 20] = [
     "fig9-2-zoom",
     "fig10a",
     "fig10b",
+    "validity-artificial",
+    "validity-rat-c1",
 ];
 
 /// The data files beside the figures, with a column each must have.
-const DATA: [(&str, &str); 14] = [
+const DATA: [(&str, &str); 18] = [
     ("table2", "rate_fixed_rat_c1_Nm_per_m"),
     ("fig4d", "master_curve"),
     ("fig4d-points", "ordinate_artificial"),
@@ -44,6 +46,10 @@ const DATA: [(&str, &str); 14] = [
     ("fig9-2", "torque_over_sigma_w"),
     ("fig10", "tau_filtered_s"),
     ("fig10", "tau_total_s"),
+    ("validity-artificial", "torque_ratio"),
+    ("validity-rat-c1", "rotation_rad"),
+    ("validity-artificial-thresholds", "rotation_5pct_rad"),
+    ("validity-rat-c1-thresholds", "slip_rad"),
 ];
 
 const MAP_KEYS: [&str; 8] = [
@@ -57,7 +63,7 @@ const MAP_KEYS: [&str; 8] = [
     "tau_filtered_iqr_s",
 ];
 
-const KEYS: [&str; 19] = [
+const KEYS: [&str; 22] = [
     "tau_t_mdot_plus_s",
     "tau_t_mdot_minus_s",
     "delta_mdot_per_velocity_N",
@@ -77,6 +83,9 @@ const KEYS: [&str; 19] = [
     "detected_fraction_filtered",
     "tau_median_filtered_over_total",
     "tau_iqr_filtered_over_total",
+    "linear_5pct_rotation_h1_rad",
+    "linear_5pct_rotation_h2_rad",
+    "linear_5pct_rotation_h3_rad",
 ];
 
 /// Reads a report CSV: the header's column names and the rows, every field a number (NaN allowed).
@@ -267,4 +276,79 @@ fn only_writes_the_named_figures_and_rejects_unknown_names() {
     ])
     .usage_error();
     assert!(err.contains("fig8b") && err.contains("nope"), "{err}");
+}
+
+#[test]
+fn only_validity_writes_the_linear_models_range_as_the_library_computes_it() {
+    use vibrissa::elastica::{ElasticaOptions, linear_validity};
+    use vibrissa::reproduce::Parameters;
+    let dir = temp_dir();
+    let out = dir.path().join("v");
+    vibrissa(&[
+        "reproduce",
+        "--out",
+        out.to_str().unwrap(),
+        "--quick",
+        "--only",
+        "validity",
+    ])
+    .ok();
+    assert!(!out.join("fig4d.png").exists());
+    // Plumbing: the files hold what the library's linear_validity gives for the report's grid.
+    let p = Parameters::quick();
+    let (a, b, n) = p.validity_rotations;
+    let rotations = vibrissa::numeric::grid::linspace(a, b, n);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let presets = summary["validity"]["presets"].as_array().unwrap();
+    for (k, (name, w)) in [
+        ("artificial", vibrissa::Whisker::artificial()),
+        ("rat-c1", vibrissa::Whisker::rat_c1()),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        check_png(&out.join(format!("validity-{name}.png")));
+        check_svg(&out.join(format!("validity-{name}.svg")));
+        let lib =
+            linear_validity(&w, &p.validity_d, &rotations, &ElasticaOptions::default()).unwrap();
+        let same = |x: f64, y: Option<f64>| match y {
+            Some(y) => (x / y - 1.0).abs() < 1e-12,
+            None => x.is_nan(),
+        };
+        let (header, rows) = read_csv(&out.join(format!("validity-{name}-thresholds.csv")));
+        assert_eq!(rows.len(), lib.rows.len());
+        let col = |c: &str| header.iter().position(|h| h == c).unwrap();
+        for (r, l) in rows.iter().zip(&lib.rows) {
+            assert!(same(r[col("d_over_L")], Some(l.d_over_l)));
+            assert!(same(r[col("rotation_5pct_rad")], l.rotation_at_error[0]));
+            assert!(same(r[col("rotation_10pct_rad")], l.rotation_at_error[1]));
+            assert!(same(r[col("error_5pct")], l.error_sign[0]));
+            assert!(same(r[col("slip_rad")], l.slip.map(|s| s.0)));
+        }
+        let (_, cells) = read_csv(&out.join(format!("validity-{name}.csv")));
+        assert_eq!(cells.len(), lib.ratio.len());
+        for (c, &q) in cells.iter().zip(&lib.ratio) {
+            assert!(q.is_nan() && c[2].is_nan() || (c[2] / q - 1.0).abs() < 1e-12);
+        }
+        let json = &presets[k];
+        assert_eq!(json["whisker"], name);
+        let first = &json["thresholds"]["rows"][0];
+        assert!(same(
+            first["rotation_5pct_rad"].as_f64().unwrap(),
+            lib.rows[0].rotation_at_error[0]
+        ));
+    }
+    // The rows beside the paper's numbers: no paper value, an inequality as the tolerance.
+    let rows = summary["rows"].as_array().unwrap();
+    for h in ["h1", "h2", "h3"] {
+        let key = format!("linear_5pct_rotation_{h}_rad");
+        let r = rows.iter().find(|r| r["key"] == key.as_str()).unwrap();
+        assert!(
+            r["paper"].is_null() && r["tolerance_kind"] == "above",
+            "{r}"
+        );
+    }
+    let diff = &summary["validity"]["preset_difference"];
+    assert!(diff["ratio_max_relative"].as_f64().is_some(), "{diff}");
 }

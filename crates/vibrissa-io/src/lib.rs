@@ -8,7 +8,8 @@
 //! every output written atomically (a temporary file in the same folder, then a
 //! rename), so that an interrupted run never leaves a half-written file.
 //! The reproduction report (HTML with embedded figures, markdown) is [`report`]; the report of
-//! `vibrissa reproduce` (figures, data, pages, summary) is written by [`reproduction`].
+//! `vibrissa reproduce` (figures, data, pages, summary) is written by [`reproduction`]; the linear
+//! model's range (the elastica against Table 2) as tables and JSON by [`validity`].
 #![deny(missing_docs)]
 
 pub mod atomic;
@@ -26,6 +27,7 @@ pub mod reproduction;
 pub mod table;
 pub mod traced;
 pub mod tracked;
+pub mod validity;
 pub mod video;
 pub mod whisk;
 pub mod whisker_toml;

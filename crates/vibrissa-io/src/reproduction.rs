@@ -1,13 +1,15 @@
 //! The reproduction report of `vibrissa reproduce` (and of the Python `vibrissa.reproduce`): the
 //! model side of the paper (Table 2, Fig. 4D–7, 9, 10A–B and its headline numbers) from the built-in
-//! presets, as figures (PNG and SVG) with their data beside them (CSV, SI units in the column
-//! names), `index.html`, `report.md` and `summary.json`, all written by [`write_reproduction`].
+//! presets, and beyond the paper the linear model's range against the elastica (`validity`), as
+//! figures (PNG and SVG) with their data beside them (CSV, SI units in the column names),
+//! `index.html`, `report.md` and `summary.json`, all written by [`write_reproduction`].
 
 use crate::plot::{Heatmap, LinePlot, Series, save_heatmap, save_line_plot};
 use crate::report::{Panel, Report, Row, Section, write_report};
 use crate::{IoError, Table, write_bytes_atomic, write_table};
 use serde_json::json;
 use std::path::{Path, PathBuf};
+use vibrissa::Whisker;
 use vibrissa::reproduce::fig8::ApproachRun;
 use vibrissa::reproduce::{self, Comparison, Figure, Parameters, Tolerance};
 
@@ -130,7 +132,14 @@ pub fn write_reproduction(
     let index = out.join("index.html");
     w.files.push(index.clone());
     w.files.push(out.join("report.md"));
-    let summary = summary(&comparisons, &p, figures, quick, data.fig10.as_ref());
+    let summary = summary(
+        &comparisons,
+        &p,
+        figures,
+        quick,
+        data.fig10.as_ref(),
+        data.validity.as_ref(),
+    );
     let path = out.join("summary.json");
     let json = serde_json::to_string_pretty(&summary).map_err(|e| IoError::Format {
         path: path.clone(),
@@ -531,6 +540,10 @@ fn figure_section(
         Figure::Fig10 => {
             let m = data.fig10.as_ref().ok_or_else(|| missing(fig))?;
             fig10_section(w, p, m, &mut s)?;
+        }
+        Figure::Validity => {
+            let v = data.validity.as_ref().ok_or_else(|| missing(fig))?;
+            validity_section(w, p, v, &mut s)?;
         }
     }
     Ok(s)
@@ -939,6 +952,158 @@ fn fig10_section(
     Ok(())
 }
 
+/// Beyond the paper: M_elastica/M_linear over (d/L, φ) for each preset, white past the slip, with
+/// the 5 % and 10 % error curves and the slip curve over it; the map and the thresholds as CSV.
+fn validity_section(
+    w: &mut Writer,
+    p: &Parameters,
+    v: &reproduce::Validity,
+    s: &mut Section,
+) -> Result<(), ReproductionError> {
+    use vibrissa::elastica::ERROR_LEVELS;
+    let pct = |level: f64| level * 100.0;
+    s.title = "Beyond the paper: where the linear model holds".into();
+    let (d0, d1) = (
+        p.validity_d.first().copied().unwrap_or(f64::NAN),
+        p.validity_d.last().copied().unwrap_or(f64::NAN),
+    );
+    let (r0, r1, nr) = p.validity_rotations;
+    s.paragraphs.push(format!(
+        "The ratio of the base torque of the planar elastica (large deflections, the contact sliding \
+         along the deformed whisker; docs/model.md §10) to Table 2's rotating-whisker law M_linear = \
+         (3Eπb⁴/4)(1/d − α/b)·φ, for the straight cone of uniform modulus rotating against a \
+         frictionless pole at distance d on its rest line, over {} distances d/L = {d0}–{d1} and {nr} \
+         rotations φ = {r0}–{r1} rad past the first touch. White: past the slip, where the equilibrium \
+         branch folds and the whisker snaps past the pole. Lines: the rotations at which \
+         |M_elastica/M_linear − 1| reaches {:.0} % and {:.0} %, and the slip. The paper has no such figure: \
+         its model is the linear one throughout; there is no paper value to compare with.",
+        p.validity_d.len(),
+        pct(ERROR_LEVELS[0]),
+        pct(ERROR_LEVELS[1]),
+    ));
+    // Whether the two presets give the same map, measured, not assumed.
+    let pd = &v.presets;
+    let cells: usize = v.maps.iter().map(|m| m.map.ratio.len()).min().unwrap_or(0);
+    s.paragraphs.push(if pd.mismatched == 0 && pd.ratio <= 1e-6 && pd.thresholds <= 1e-6 {
+        format!(
+            "The two presets give the same map: over the {cells} cells their ratios differ by at most \
+             {:.1e} (relative), their 5 %, 10 % and slip rotations by at most {:.1e}. For a straight \
+             cone of uniform modulus the ratio can depend only on d/L and s_tip (E and b scale out, \
+             EI ∝ s⁴ is self-similar), and the presets have s_tip = {} (artificial) and {} (rat C1); \
+             the panels are drawn for both.",
+            pd.ratio,
+            pd.thresholds,
+            Whisker::artificial().s_tip(),
+            Whisker::rat_c1().s_tip()
+        )
+    } else {
+        format!(
+            "The two presets give different maps: their ratios differ by up to {:.1e} (relative), \
+             their 5 %, 10 % and slip rotations by up to {:.1e}, and {} cells or thresholds exist in \
+             one map only.",
+            pd.ratio, pd.thresholds, pd.mismatched
+        )
+    });
+    let deg = |x: Option<f64>| {
+        x.map_or("not reached before the slip".to_string(), |x| {
+            format!("{x:.3} rad ({:.1}°)", x.to_degrees())
+        })
+    };
+    let contacts: Vec<String> = v
+        .contacts
+        .rows
+        .iter()
+        .zip(["H1", "H2", "H3"])
+        .map(|(r, h)| {
+            format!(
+                "{h} (d/L = {:.3}): 5 % at {}, 10 % at {}, slip at {}",
+                r.d_over_l,
+                deg(r.rotation_at_error[0]),
+                deg(r.rotation_at_error[1]),
+                deg(r.slip.map(|s| s.0))
+            )
+        })
+        .collect();
+    s.paragraphs.push(format!(
+        "At the distances of the paper's whisking contacts (rat C1, Fig. 8A), where a contact can go on \
+         rotating up to 2φ0 = {:.3} rad ({:.0}°) past its touch: {}.",
+        2.0 * p.whisking.amplitude,
+        2.0 * p.whisking.amplitude.to_degrees(),
+        contacts.join("; ")
+    ));
+    // One colour range for both panels, resolving the errors up to twice the larger level (the
+    // ratio falls far lower near the slip: those cells take the end colour).
+    let floor = 1.0 - 2.0 * ERROR_LEVELS[1];
+    let range = Some((floor, 1.0));
+    for m in &v.maps {
+        let map = &m.map;
+        let (nd, nphi) = (map.d_over_l.len(), map.rotations.len());
+        // x = d/L, y = φ: z[iφ·nd + id]; the map is d-major (id·nφ + iφ).
+        let mut z = vec![f64::NAN; nd * nphi];
+        for (k, &r) in map.ratio.iter().enumerate() {
+            z[(k % nphi) * nd + k / nphi] = r;
+        }
+        let curve = |f: &dyn Fn(&vibrissa::elastica::ValidityRow) -> Option<f64>| -> Vec<f64> {
+            map.rows.iter().map(|r| f(r).unwrap_or(f64::NAN)).collect()
+        };
+        let mut h = Heatmap::new(
+            &format!("Linear model's range, {}: M_elastica / M_linear", m.whisker),
+            "pole distance d/L (1)",
+            "rotation past the first touch φ (rad)",
+            "M_elastica / M_linear (1)",
+            map.d_over_l.clone(),
+            map.rotations.clone(),
+            z,
+        );
+        h.z_range = range;
+        h.overlay = vec![
+            Series::line(
+                &format!("{:.0} % error", pct(ERROR_LEVELS[0])),
+                map.d_over_l.clone(),
+                curve(&|r| r.rotation_at_error[0]),
+            ),
+            Series::line(
+                &format!("{:.0} % error", pct(ERROR_LEVELS[1])),
+                map.d_over_l.clone(),
+                curve(&|r| r.rotation_at_error[1]),
+            ),
+            Series::line(
+                "slip (fold)",
+                map.d_over_l.clone(),
+                curve(&|r| r.slip.map(|s| s.0)),
+            ),
+        ];
+        let name = format!("validity-{}", m.whisker);
+        s.panels.push(w.save_map(
+            &name,
+            &format!(
+                "{}: M_elastica/M_linear over d/L × φ (colours saturate below {floor:.1}), white past \
+                 the slip; lines at {:.0} % and {:.0} % error and at the slip",
+                m.whisker,
+                pct(ERROR_LEVELS[0]),
+                pct(ERROR_LEVELS[1])
+            ),
+            &h,
+        )?);
+    }
+    for m in &v.maps {
+        let name = format!("validity-{}", m.whisker);
+        w.data(s, &name, &crate::validity::map_table(&m.map))?;
+        w.data(
+            s,
+            &format!("{name}-thresholds"),
+            &crate::validity::thresholds_table(&m.map),
+        )?;
+    }
+    s.paragraphs.push(
+        "In the data, NaN marks a cell past the slip (torque_ratio) and a level not reached before \
+         the slip (the threshold tables); summary.json holds the thresholds with the slip's reason \
+         (fold or tip)."
+            .into(),
+    );
+    Ok(())
+}
+
 /// A value in a readable unit for the table.
 fn show(x: f64, unit: &str) -> String {
     match unit {
@@ -1007,6 +1172,7 @@ fn summary(
     figs: &[Figure],
     quick: bool,
     map: Option<&reproduce::Fig10>,
+    validity: Option<&reproduce::Validity>,
 ) -> serde_json::Value {
     let values: serde_json::Map<String, serde_json::Value> = rows
         .iter()
@@ -1038,6 +1204,18 @@ fn summary(
             "tau_total_iqr_s": num(map.total.iqr_s),
             "tau_filtered_median_s": num(map.filtered.median_s),
             "tau_filtered_iqr_s": num(map.filtered.iqr_s),
+        })),
+        "validity": validity.map(|v| json!({
+            "presets": v.maps.iter().map(|m| json!({
+                "whisker": m.whisker,
+                "thresholds": crate::validity::thresholds_json(&m.map),
+            })).collect::<Vec<_>>(),
+            "contacts_rat_c1": crate::validity::thresholds_json(&v.contacts),
+            "preset_difference": {
+                "ratio_max_relative": num(v.presets.ratio),
+                "thresholds_max_relative": num(v.presets.thresholds),
+                "mismatched": v.presets.mismatched,
+            },
         })),
         "parameters": p.describe().into_iter().map(|(k, v)| json!({"name": k, "value": v})).collect::<Vec<_>>(),
     })

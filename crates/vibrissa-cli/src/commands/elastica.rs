@@ -10,11 +10,11 @@ use serde_json::{Value, json};
 use std::path::PathBuf;
 use vibrissa::Whisker;
 use vibrissa::elastica::{
-    ERROR_LEVELS, ElasticaOptions, LinearValidity, Phase, Pose, RestShape, Rod, RotationPath,
-    SlipReason, linear_validity,
+    ElasticaOptions, LinearValidity, Phase, Pose, RestShape, Rod, RotationPath, linear_validity,
 };
 use vibrissa::fem::Modulus;
 use vibrissa_io::plot::{LinePlot, Series, save_line_plot};
+use vibrissa_io::validity::{map_table, slip_reason_name, thresholds_json};
 use vibrissa_io::{Table, write_table};
 
 /// Flags of `vibrissa elastica`.
@@ -177,14 +177,6 @@ fn phase_name(p: Phase) -> &'static str {
     }
 }
 
-fn reason_name(r: SlipReason) -> &'static str {
-    match r {
-        SlipReason::Fold => "fold",
-        SlipReason::Tip => "tip",
-        SlipReason::Release => "release",
-    }
-}
-
 /// The per-angle quantities of a pose: angle, torque, F_x, F_y, contact force, arc, s (NaN when
 /// not in contact), and slipped.
 fn pose_values(p: &Pose) -> ([f64; 7], bool) {
@@ -221,7 +213,7 @@ fn summary(path: &RotationPath, range: bool) -> (Value, String) {
         "first_touch_arc_m": num(path.first_touch_arc),
         "slip": path.slip.map_or(Value::Null, |s| json!({
             "angle_rad": num(s.angle),
-            "reason": reason_name(s.reason),
+            "reason": slip_reason_name(s.reason),
             "torque_Nm": num(s.torque),
             "contact_arc_m": num(s.contact.arc),
             "contact_s": num(s.contact.s),
@@ -258,7 +250,7 @@ fn summary(path: &RotationPath, range: bool) -> (Value, String) {
         Some(s) => text.push_str(&format!(
             "slip at {:.6} rad ({}), contact arc {:.6e} m, torque {:.6e} N m\n",
             s.angle,
-            reason_name(s.reason),
+            slip_reason_name(s.reason),
             s.contact.arc,
             s.torque
         )),
@@ -341,44 +333,13 @@ fn run_validity(
     let d: Vec<f64> = MAP_D.iter().copied().filter(|x| *x < hi).collect();
     let rotations: Vec<f64> = (1..=MAP_ROTATIONS).map(|k| k as f64 * MAP_STEP).collect();
     let map = linear_validity(w, &d, &rotations, options)?;
-    write_table(out, &validity_table(&map))?;
+    write_table(out, &map_table(&map))?;
     let (v, text) = validity_summary(&map);
     emit(a.json, &v, &text)
 }
 
-fn validity_table(map: &LinearValidity) -> Table {
-    let (mut dd, mut rr, mut q) = (Vec::new(), Vec::new(), Vec::new());
-    for (i, &d) in map.d_over_l.iter().enumerate() {
-        for (j, &r) in map.rotations.iter().enumerate() {
-            dd.push(d);
-            rr.push(r);
-            q.push(map.ratio[i * map.rotations.len() + j]);
-        }
-    }
-    Table::new()
-        .with("d_over_L", dd)
-        .with("rotation_rad", rr)
-        .with("torque_ratio", q)
-}
-
 fn validity_summary(map: &LinearValidity) -> (Value, String) {
-    let opt = |x: Option<f64>| x.map_or(Value::Null, num);
-    let rows: Vec<Value> = map
-        .rows
-        .iter()
-        .map(|r| {
-            json!({
-                "d_over_L": num(r.d_over_l),
-                "rotation_5pct_rad": opt(r.rotation_at_error[0]),
-                "rotation_10pct_rad": opt(r.rotation_at_error[1]),
-                "error_5pct": opt(r.error_sign[0]),
-                "error_10pct": opt(r.error_sign[1]),
-                "slip_rad": opt(r.slip.map(|s| s.0)),
-                "slip_reason": r.slip.map_or(Value::Null, |s| reason_name(s.1).into()),
-            })
-        })
-        .collect();
-    let v = json!({ "error_levels": ERROR_LEVELS, "rows": rows });
+    let v = thresholds_json(map);
     let cell = |x: Option<f64>| x.map_or("-".to_string(), |x| format!("{x:.4}"));
     let mut text = String::from("d/L    rotation at 5 % (rad)  at 10 % (rad)  slip (rad)\n");
     for r in &map.rows {
@@ -390,7 +351,7 @@ fn validity_summary(map: &LinearValidity) -> (Value, String) {
             r.slip.map_or("-".to_string(), |s| format!(
                 "{:.4} ({})",
                 s.0,
-                reason_name(s.1)
+                slip_reason_name(s.1)
             ))
         ));
     }

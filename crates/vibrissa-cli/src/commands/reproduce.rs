@@ -1,6 +1,7 @@
-//! `vibrissa reproduce`: the model side of the paper (Table 2, Fig. 4D–7, 9, 10A–B and its headline
-//! numbers) from the built-in presets, as figures (PNG and SVG) with their data beside them (CSV, SI
-//! units in the column names), `index.html`, `report.md` and `summary.json`. The report is written by
+//! `vibrissa reproduce`: the model side of the paper (Table 2, Fig. 4D–10A–B and its headline
+//! numbers) and, beyond it, the linear model's range against the elastica (`validity`), from the
+//! built-in presets, as figures (PNG and SVG) with their data beside them (CSV, SI units in the
+//! column names), `index.html`, `report.md` and `summary.json`. The report is written by
 //! `vibrissa_io::reproduction`; this command parses the flags and shows the progress.
 
 use crate::cli_error::usage;
@@ -17,8 +18,8 @@ pub struct Args {
     /// Folder of the report (created if missing).
     #[arg(long, default_value = "report", value_name = "DIR")]
     out: PathBuf,
-    /// Only these figures, a comma list of table2, fig4d, fig5e, fig6ab, fig6cd, fig7, fig9, fig10
-    /// (default: all).
+    /// Only these figures, a comma list of table2, fig4d, fig5e, fig6ab, fig6cd, fig7, fig8, fig9,
+    /// fig10, validity (default: all).
     #[arg(long, value_name = "LIST")]
     only: Option<String>,
     /// Coarse sweeps and fewer modes (a few seconds in a debug build).

@@ -1,7 +1,8 @@
 //! The model side of the paper, figure by figure, from the built-in presets (Table 1): the data of
 //! Table 2, Fig. 4D, 5E, 6A–D, 7, 9 and 10A–B, and the paper's headline numbers beside ours
 //! ([`comparisons`]). Fig. 9 and 10 come from the modal whisking-with-contact engine through the
-//! detection map ([`crate::map`]); Fig. 8B–D from the time-domain simulator ([`fig8`]).
+//! detection map ([`crate::map`]); Fig. 8B–D from the time-domain simulator ([`fig8`]). Beyond the
+//! paper, [`validity`] maps where its linear model holds, against the large-deflection elastica.
 //!
 //! Every number is computed here from the whisker model (no value is copied from the paper except the
 //! paper's own values in [`Comparison::paper`], which are what we compare against). The module returns
@@ -20,6 +21,7 @@ mod detection;
 pub mod fig8;
 mod shocks;
 mod statics_figures;
+mod validity;
 
 use crate::dynamics::shock::{Shock, ShockKind};
 use crate::dynamics::wavefront::camera_front_track;
@@ -39,6 +41,7 @@ pub use shocks::{
     ContactSweep, Front, ShockTrace, VelocitySweep, fig5e, fig6ab, fig6cd, fig7, shock_trace,
 };
 pub use statics_figures::{MasterCurve, MasterPoints, StaticsCurves, fig4d, table2};
+pub use validity::{PresetDifference, Validity, ValidityMap, validity};
 
 /// The figures this module reproduces, by the names the CLI takes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -61,11 +64,14 @@ pub enum Figure {
     Fig9,
     /// Fig. 10A–B: the detection-time maps τ_M and τ_M̃ over ε × φ_c/φ0.
     Fig10,
+    /// Beyond the paper: M_elastica/M_linear over (d/L, φ past the touch), both presets, with the
+    /// rotations of 5 % and 10 % error and the slip.
+    Validity,
 }
 
 impl Figure {
-    /// Every figure, in the paper's order.
-    pub const ALL: [Figure; 9] = [
+    /// Every figure, in the paper's order, then the linear model's range.
+    pub const ALL: [Figure; 10] = [
         Figure::Table2,
         Figure::Fig4d,
         Figure::Fig5e,
@@ -75,6 +81,7 @@ impl Figure {
         Figure::Fig8,
         Figure::Fig9,
         Figure::Fig10,
+        Figure::Validity,
     ];
 
     /// The name the CLI takes (`table2`, `fig4d`, …).
@@ -89,6 +96,7 @@ impl Figure {
             Figure::Fig8 => "fig8",
             Figure::Fig9 => "fig9",
             Figure::Fig10 => "fig10",
+            Figure::Validity => "validity",
         }
     }
 
@@ -156,6 +164,10 @@ pub struct Parameters {
     pub fig9_phases: [f64; 2],
     /// The simulated approach runs of Fig. 8B–D.
     pub fig8: fig8::Fig8Parameters,
+    /// Pole distances d/L of the linear model's range (each in [0.02, 1 − s_tip)).
+    pub validity_d: Vec<f64>,
+    /// Rotations past the first touch of the linear model's range (rad): (start, end, count).
+    pub validity_rotations: (f64, f64, usize),
 }
 
 impl Parameters {
@@ -188,6 +200,8 @@ impl Parameters {
             fig9_distance: crate::conditions::APPROACH_DISTANCES_M[1],
             fig9_phases: [0.8, -0.5],
             fig8: fig8::Fig8Parameters::paper(),
+            validity_d: linspace(0.05, 0.9, 18),
+            validity_rotations: (0.02, 1.6, 80),
         }
     }
 
@@ -207,6 +221,8 @@ impl Parameters {
             map_contacts: (0.15, 0.9, 8),
             map_phases: (-0.9, 0.9, 8),
             fig8: fig8::Fig8Parameters::quick(),
+            validity_d: linspace(0.1, 0.9, 5),
+            validity_rotations: (0.05, 1.6, 32),
             ..Parameters::full()
         }
     }
@@ -328,6 +344,19 @@ impl Parameters {
                 ),
             ),
             (
+                "linear model's range (elastica)".into(),
+                format!(
+                    "both presets, straight uniform cone, pole on the rest whisker's line; d/L = {}–{} \
+                     ({} values) × φ = {}–{} rad past the touch ({} values); errors of 5 % and 10 %",
+                    self.validity_d.first().copied().unwrap_or(f64::NAN),
+                    self.validity_d.last().copied().unwrap_or(f64::NAN),
+                    self.validity_d.len(),
+                    self.validity_rotations.0,
+                    self.validity_rotations.1,
+                    self.validity_rotations.2
+                ),
+            ),
+            (
                 "f0 contacts (H1–H3)".into(),
                 format!(
                     "d = {} cm, rat C1, first clamped–pinned mode",
@@ -357,6 +386,7 @@ mod tests {
         }
         assert_eq!(Figure::from_name(" FIG7 "), Some(Figure::Fig7));
         assert_eq!(Figure::from_name("fig8"), Some(Figure::Fig8));
+        assert_eq!(Figure::from_name("Validity"), Some(Figure::Validity));
         assert_eq!(Figure::from_name("fig11"), None);
     }
 
