@@ -84,6 +84,14 @@ impl Comparison {
     }
 }
 
+/// The keys of the rows of the linear model's range at H1–H3 (beyond the paper: it states no
+/// number for them; their bound is the largest rotation past a touch in its whisking, 2φ0).
+pub const LINEAR_RANGE_KEYS: [&str; 3] = [
+    "linear_5pct_rotation_h1_rad",
+    "linear_5pct_rotation_h2_rad",
+    "linear_5pct_rotation_h3_rad",
+];
+
 /// The figures' data that the paper's numbers are read from, each computed once (by
 /// [`Computed::of`]): the rows of [`comparisons_of`] that need a figure are there only when it is.
 #[derive(Debug, Clone, Default)]
@@ -108,12 +116,23 @@ impl Computed {
     /// A library error of a computation.
     pub fn of(p: &Parameters, figures: &[Figure]) -> Result<Self> {
         let has = |f: Figure| figures.contains(&f);
+        // The linear model's range beside the paper's figures, on rayon's pool (each is computed
+        // on its own, so the result does not depend on the threads).
+        let (range, paper) = rayon::join(
+            || has(Figure::Validity).then(|| validity(p)).transpose(),
+            || -> Result<Computed> {
+                Ok(Computed {
+                    fig5e: has(Figure::Fig5e).then(|| fig5e(p)).transpose()?,
+                    fig6cd: has(Figure::Fig6cd).then(|| fig6cd(p)).transpose()?,
+                    fig8: has(Figure::Fig8).then(|| fig8::fig8(&p.fig8)).transpose()?,
+                    fig10: has(Figure::Fig10).then(|| fig10(p)).transpose()?,
+                    validity: None,
+                })
+            },
+        );
         Ok(Computed {
-            fig5e: has(Figure::Fig5e).then(|| fig5e(p)).transpose()?,
-            fig6cd: has(Figure::Fig6cd).then(|| fig6cd(p)).transpose()?,
-            fig8: has(Figure::Fig8).then(|| fig8::fig8(&p.fig8)).transpose()?,
-            fig10: has(Figure::Fig10).then(|| fig10(p)).transpose()?,
-            validity: has(Figure::Validity).then(|| validity(p)).transpose()?,
+            validity: range?,
+            ..paper?
         })
     }
 }
@@ -358,11 +377,13 @@ pub fn comparisons_of(p: &Parameters, data: &Computed) -> Result<Vec<Comparison>
         // No number in the paper: it applies Table 2's small-deflection law to whisking at ±φ0, where
         // a contact can go on rotating up to 2φ0 past its first touch.
         let bound = 2.0 * p.whisking.amplitude;
-        for ((r, h), key) in v.contacts.rows.iter().zip(["H1", "H2", "H3"]).zip([
-            "linear_5pct_rotation_h1_rad",
-            "linear_5pct_rotation_h2_rad",
-            "linear_5pct_rotation_h3_rad",
-        ]) {
+        for ((r, h), key) in v
+            .contacts
+            .rows
+            .iter()
+            .zip(["H1", "H2", "H3"])
+            .zip(LINEAR_RANGE_KEYS)
+        {
             // Always reached before the slip on the presets (docs/model.md §10.1); a row without
             // it would have no value to show, and is left out.
             let Some(phi) = r.rotation_at_error[0] else {
