@@ -63,7 +63,7 @@ const MAP_KEYS: [&str; 8] = [
     "tau_filtered_iqr_s",
 ];
 
-const KEYS: [&str; 22] = [
+const KEYS: [&str; 19] = [
     "tau_t_mdot_plus_s",
     "tau_t_mdot_minus_s",
     "delta_mdot_per_velocity_N",
@@ -83,9 +83,6 @@ const KEYS: [&str; 22] = [
     "detected_fraction_filtered",
     "tau_median_filtered_over_total",
     "tau_iqr_filtered_over_total",
-    "linear_5pct_rotation_h1_rad",
-    "linear_5pct_rotation_h2_rad",
-    "linear_5pct_rotation_h3_rad",
 ];
 
 /// Reads a report CSV: the header's column names and the rows, every field a number (NaN allowed).
@@ -338,16 +335,6 @@ fn only_validity_writes_the_linear_models_range_as_the_library_computes_it() {
             first["rotation_5pct_rad"].as_f64().unwrap(),
             lib.rows[0].rotation_at_error[0]
         ));
-    }
-    // The rows beside the paper's numbers: no paper value, an inequality as the tolerance.
-    let rows = summary["rows"].as_array().unwrap();
-    for h in ["h1", "h2", "h3"] {
-        let key = format!("linear_5pct_rotation_{h}_rad");
-        let r = rows.iter().find(|r| r["key"] == key.as_str()).unwrap();
-        assert!(
-            r["paper"].is_null() && r["tolerance_kind"] == "above",
-            "{r}"
-        );
     }
     let diff = &summary["validity"]["preset_difference"];
     assert!(diff["ratio_max_relative"].as_f64().is_some(), "{diff}");

@@ -106,19 +106,6 @@ pub fn write_reproduction(
         (true, _) => " Both t(Ṁ+) and t(Ṁ−) match the paper's τ within its error bar.".to_string(),
     };
     let disagree = comparisons.iter().filter(|c| !c.agrees()).count();
-    // The linear model's range is our check of the paper's assumption, not one of its numbers.
-    let range_disagree = comparisons
-        .iter()
-        .filter(|c| !c.agrees() && reproduce::LINEAR_RANGE_KEYS.contains(&c.key))
-        .count();
-    let range_text = if range_disagree > 0 {
-        format!(
-            " {range_disagree} of those are the linear model's range at H1–H3, for which the paper \
-             gives no number (see \"Beyond the paper\")."
-        )
-    } else {
-        String::new()
-    };
     let report = Report {
         title: "vibrissa: reproduction of Claverie et al. 2017 (model side)".into(),
         intro: vec![
@@ -127,7 +114,7 @@ pub fn write_reproduction(
              verdict of whether we agree within the paper's error bar. Where we do not, the table says so."
                 .into(),
             format!(
-                "{} of {} rows do not agree.{range_text}{tau_text} Run: {}.",
+                "{} of {} rows do not agree.{tau_text} Run: {}.",
                 disagree,
                 comparisons.len(),
                 if quick {

@@ -84,14 +84,6 @@ impl Comparison {
     }
 }
 
-/// The keys of the rows of the linear model's range at H1–H3 (beyond the paper: it states no
-/// number for them; their bound is the largest rotation past a touch in its whisking, 2φ0).
-pub const LINEAR_RANGE_KEYS: [&str; 3] = [
-    "linear_5pct_rotation_h1_rad",
-    "linear_5pct_rotation_h2_rad",
-    "linear_5pct_rotation_h3_rad",
-];
-
 /// The figures' data that the paper's numbers are read from, each computed once (by
 /// [`Computed::of`]): the rows of [`comparisons_of`] that need a figure are there only when it is.
 #[derive(Debug, Clone, Default)]
@@ -372,44 +364,6 @@ pub fn comparisons_of(p: &Parameters, data: &Computed) -> Result<Vec<Comparison>
                 map.total.iqr_s * 1e3
             ),
         });
-    }
-    if let Some(v) = &data.validity {
-        // No number in the paper: it applies Table 2's small-deflection law to whisking at ±φ0, where
-        // a contact can go on rotating up to 2φ0 past its first touch.
-        let bound = 2.0 * p.whisking.amplitude;
-        for ((r, h), key) in v
-            .contacts
-            .rows
-            .iter()
-            .zip(["H1", "H2", "H3"])
-            .zip(LINEAR_RANGE_KEYS)
-        {
-            // Always reached before the slip on the presets (docs/model.md §10.1); a row without
-            // it would have no value to show, and is left out.
-            let Some(phi) = r.rotation_at_error[0] else {
-                continue;
-            };
-            rows.push(Comparison {
-                key,
-                quantity: format!(
-                    "rotation past the touch where Table 2's torque is 5 % off, rat C1 at {h} (d/L = {:.3})",
-                    r.d_over_l
-                ),
-                unit: "rad",
-                paper: None,
-                tolerance: Tolerance::Above(bound),
-                ours: phi,
-                note: format!(
-                    "no number in the paper, which uses the small-deflection law (§2.3, Table 2) for \
-                     whisking at φ0 = {:.0}° (§2.1.3): the bound is 2φ0 = {:.3} rad, the largest rotation \
-                     past a touch; ours: the planar elastica of the straight cone against a \
-                     frictionless pole at d (docs/model.md §10.1), error {:+.1} % there",
-                    p.whisking.amplitude.to_degrees(),
-                    bound,
-                    r.error_sign[0].unwrap_or(f64::NAN) * 100.0
-                ),
-            });
-        }
     }
     if let Some(r) = rows.iter().find(|r| !r.ours.is_finite()) {
         return Err(Error::Numerical {

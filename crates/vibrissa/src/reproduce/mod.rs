@@ -35,9 +35,7 @@ use crate::signal::central_difference;
 use crate::signal::shock_metrics::{ShockMetrics, ShockWindow, shock_metrics};
 use crate::statics;
 use crate::whisker::Whisker;
-pub use comparisons::{
-    Comparison, Computed, LINEAR_RANGE_KEYS, Tolerance, comparisons, comparisons_of,
-};
+pub use comparisons::{Comparison, Computed, Tolerance, comparisons, comparisons_of};
 pub use detection::{Fig9, Fig10, NormalizedContact, fig9, fig9_contact, fig10, map_config};
 pub use shocks::{
     ContactSweep, Front, ShockTrace, VelocitySweep, fig5e, fig6ab, fig6cd, fig7, shock_trace,
