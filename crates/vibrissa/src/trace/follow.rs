@@ -3,10 +3,19 @@
 //! recent trace's), correct it across the line to the ridge (Newton on n·∇I = 0, `ridge`), and accept
 //! it only if it is a line point that continues the curve: the right polarity and enough strength, a
 //! Hessian normal within a few degrees of the predicted one, a line rather than a junction (|λ₂| small
-//! beside |λ₁|), and an offset of a fraction of a pixel from the prediction. A point that fails is
-//! bridged along the prediction (a crossing whisker, a gap of contrast); when the ridge comes back
-//! within `max_gap_px` the bridge is redrawn as the cubic Hermite curve between the two good points
-//! and their tangents, else the trace ends at the last good point.
+//! beside |λ₁|), an offset of a fraction of a pixel from the prediction, and no other line beside it.
+//!
+//! Crossings: the blurred profile of another whisker pulls the ridge toward it from ~7 px away
+//! (measured: 0.2 px at 4.6 px, 1.5 px at the junction, before the other checks refuse anything), so
+//! the trace watches the smoothed levels 3σ + 1 px to either side of the line, which on a lone line
+//! follow the smooth background; when one of them leaves its running value by more than
+//! `max_asymmetry` of the contrast (another line ~9 px away), the trace coasts on the tangent and
+//! curvature of a parabola fitted to its last `fit_span_px`. The line is taken back after
+//! `recover_steps` line points in a row, alone, within `recover_reach_px` of the coasted curve and
+//! turning by at most `max_recover_turn_deg` from it (direction continuity: a whisker does not turn at
+//! a crossing); the bridge is then redrawn as the cubic Hermite curve between the two good points and
+//! their tangents. A gap longer than `max_gap_px` ends the trace at the last good point, unless the
+//! line was there all along beside a neighbour (running parallel): then it is measured beside it.
 
 use super::TraceOptions;
 use super::ridge::{Jet, Kernel};
@@ -24,6 +33,31 @@ pub struct Curve {
     pub theta: Vec<f64>,
     /// Points drawn across a gap rather than measured.
     pub bridged: usize,
+}
+
+/// The tangent angle and curvature at point `g` of a parabola fitted by least squares to the
+/// points `g − span ..= g`, in the frame of the tangent at `g` (u = a + b·s + c·s² across it:
+/// θ = θ_g + atan b, κ = 2c / (1 + b²)^{3/2}, counter-clockwise positive on the screen).
+fn end_fit(c: &Curve, g: usize, span: usize) -> Option<(f64, f64)> {
+    if span < 4 || g < span {
+        return None;
+    }
+    let phi = c.theta[g];
+    let (cp, sp) = (phi.cos(), phi.sin());
+    let (mut m, mut r) = ([[0.0; 3]; 3], [0.0; 3]);
+    for i in g - span..=g {
+        let (dx, dy) = (c.x[i] - c.x[g], -(c.y[i] - c.y[g]));
+        let (s, u) = (dx * cp + dy * sp, -dx * sp + dy * cp);
+        let p = [1.0, s, s * s];
+        for j in 0..3 {
+            for k in 0..3 {
+                m[j][k] += p[j] * p[k];
+            }
+            r[j] += p[j] * u;
+        }
+    }
+    let [_, b, q] = crate::numeric::linear::solve3(m, r)?;
+    Some((phi + b.atan(), 2.0 * q / (1.0 + b * b).powf(1.5)))
 }
 
 fn unit(theta: f64) -> (f64, f64) {
@@ -147,11 +181,19 @@ impl Follower<'_> {
         let mut kappa = 0.0f64;
         // The bridge in progress: index of the last good point, points since.
         let mut gap_from: Option<usize> = None;
-        let mut recovered = 0usize;
+        let mut pending: Vec<(f64, f64)> = Vec::new();
+        // A neighbour has lain beside the line for longer than a gap: its pull is tolerated (the
+        // points are measured, slightly biased) until the line stands alone again.
+        let mut tolerate = false;
+        // Running levels on the line and beside it while it stands alone.
+        let mut sides: Option<[f64; 3]> = None;
+        // Enough trace behind to coast on before a neighbour may stop the measurement.
+        let settle = 2 * opt.chord_steps;
         let max_steps = (opt.max_length_px / h).ceil() as usize;
         let (mut px, mut py) = (bx, by);
-        for i in 0..max_steps {
-            // The turn expected over this step.
+        for _ in 0..max_steps {
+            // The turn expected over this step (from the previous frame's curve at this arc).
+            let i = c.x.len() - 1;
             let turn = match prev {
                 Some(p) if i + 1 < p.theta.len() => {
                     let t = p.theta[i + 1] - p.theta[i];
@@ -169,18 +211,44 @@ impl Follower<'_> {
                 opt.max_offset_px
             };
             let step = self.correct(qx, qy, pred_theta, reach, true);
-            let good = match step {
-                Step::Line(_, _, s) => s >= opt.min_strength * reference,
+            // Another whisker near the line (a crossing ahead, a neighbour alongside) pulls the
+            // ridge toward it long before the junction: coast along the prediction instead. It is
+            // seen first in the levels beside the line, which on a lone line follow the smooth
+            // background: a side level that moves by more than `max_asymmetry` of the contrast
+            // from its running value is another line's blurred profile reaching it.
+            let levels = self.levels(qx, qy, pred_theta);
+            let crowded = match (levels, sides) {
+                (Some([_, l, r]), Some([bo, bl, br])) if c.x.len() > settle => {
+                    let contrast = -self.sign * (bo - 0.5 * (bl + br));
+                    let limit = opt.max_asymmetry * contrast.max(0.0);
+                    (l - bl).abs() > limit || (r - br).abs() > limit
+                }
                 _ => false,
             };
-            if let (true, Step::Line(x, y, s)) = (good, step) {
+            if !crowded {
+                tolerate = false;
+            }
+            let good = match step {
+                Step::Line(_, _, s) => s >= opt.min_strength * reference && (!crowded || tolerate),
+                _ => false,
+            };
+            if good
+                && !crowded
+                && let Some(v) = levels
+            {
+                // Running levels of the lone line: the mean of the first points, then a
+                // following average over about twenty steps (slow beside a neighbour's approach,
+                // quick beside the background's gradient and vignette).
+                let gain = 1.0 / (c.x.len().min(20) as f64);
+                let old = sides.unwrap_or(v);
+                sides = Some(std::array::from_fn(|k| old[k] + gain * (v[k] - old[k])));
+            }
+            if let (true, Step::Line(x, y, s), None) = (good, step, gap_from) {
                 c.x.push(x);
                 c.y.push(y);
-                if gap_from.is_none() {
-                    strengths.push(s);
-                    if strengths.len() <= 5 {
-                        reference = strengths.iter().sum::<f64>() / strengths.len() as f64;
-                    }
+                strengths.push(s);
+                if strengths.len() <= 5 {
+                    reference = strengths.iter().sum::<f64>() / strengths.len() as f64;
                 }
                 px = x;
                 py = y;
@@ -188,10 +256,16 @@ impl Follower<'_> {
                 if matches!(step, Step::Edge) && gap_from.is_none() {
                     break;
                 }
+                // Across a gap the trace coasts along the prediction; the line points found
+                // meanwhile wait in `pending` until enough of them agree with it.
                 c.x.push(qx);
                 c.y.push(qy);
                 px = qx;
                 py = qy;
+                match (good, step) {
+                    (true, Step::Line(x, y, _)) => pending.push((x, y)),
+                    _ => pending.clear(),
+                }
             }
             let n = c.x.len() - 1;
             // Tangent: the chord over the last m good steps, advanced to its end by the curvature.
@@ -210,27 +284,74 @@ impl Follower<'_> {
                 theta = pred_theta;
             }
             c.theta.push(theta);
-            match (good, gap_from) {
-                (false, None) => {
+            match gap_from {
+                None if !good => {
                     gap_from = Some(n - 1);
-                    recovered = 0;
+                    pending.clear();
+                    // Coast on the tangent and curvature of a parabola fitted to the last
+                    // `fit_span_px` of the trace (the chords' estimate is too noisy to coast on
+                    // for tens of pixels), re-predicting this step from the last good point.
+                    let span = (opt.fit_span_px / h).round() as usize;
+                    if let Some((t, k)) = end_fit(&c, n - 1, span) {
+                        kappa = k.clamp(-opt.max_curvature_per_px, opt.max_curvature_per_px);
+                        let turn = match prev {
+                            Some(p) if n < p.theta.len() => {
+                                let t = p.theta[n] - p.theta[n - 1];
+                                t.sin().atan2(t.cos())
+                            }
+                            _ => kappa * h,
+                        };
+                        let (tx, ty) = unit(t + 0.5 * turn);
+                        let (gx, gy) = (c.x[n - 1], c.y[n - 1]);
+                        (px, py) = (gx + h * tx, gy + h * ty);
+                        (c.x[n], c.y[n]) = (px, py);
+                        theta = t + turn;
+                        c.theta[n - 1] = t;
+                        c.theta[n] = theta;
+                    }
                 }
-                (false, Some(_)) => recovered = 0,
-                (true, Some(g)) => {
-                    recovered += 1;
-                    if recovered >= opt.recover_steps {
-                        // Redraw the bridge between the good point g and the first good point after.
-                        let b = n + 1 - recovered;
+                Some(g) if pending.len() >= opt.recover_steps => {
+                    // The line is back if its direction continues the coasting one (a whisker
+                    // does not turn at a crossing; a merged or other line does): the chord of the
+                    // points found, taken back to the first of them, b, by the curvature.
+                    let k = pending.len();
+                    let b = n + 1 - k;
+                    let ((fx, fy), (lx, ly)) = (pending[0], pending[k - 1]);
+                    let ch = (-(ly - fy)).atan2(lx - fx);
+                    let ch = c.theta[b] + (ch - c.theta[b]).sin().atan2((ch - c.theta[b]).cos());
+                    let half = 0.5 * (k - 1) as f64 * h;
+                    let at_b = ch - kappa * half;
+                    if (at_b - c.theta[b]).abs() <= opt.max_recover_turn_deg.to_radians() {
+                        for (j, &(x, y)) in pending.iter().enumerate() {
+                            c.x[b + j] = x;
+                            c.y[b + j] = y;
+                            c.theta[b + j] = at_b + kappa * j as f64 * h;
+                        }
+                        (px, py, theta) = (lx, ly, c.theta[n]);
                         self.hermite(&mut c, g, b);
                         c.bridged += b - g - 1;
                         gap_from = None;
+                        pending.clear();
+                    } else {
+                        pending.remove(0);
                     }
                 }
-                (true, None) => {}
+                _ => {}
             }
             if let Some(g) = gap_from
                 && (n - g) as f64 * h > opt.max_gap_px
             {
+                if crowded && matches!(step, Step::Line(..)) {
+                    // A neighbour alongside rather than a crossing: measure beside it, from the
+                    // last good point.
+                    c.x.truncate(g + 1);
+                    c.y.truncate(g + 1);
+                    c.theta.truncate(g + 1);
+                    (px, py, theta) = (c.x[g], c.y[g], c.theta[g]);
+                    gap_from = None;
+                    tolerate = true;
+                    continue;
+                }
                 c.x.truncate(g + 1);
                 c.y.truncate(g + 1);
                 c.theta.truncate(g + 1);
@@ -248,6 +369,17 @@ impl Follower<'_> {
             self.extend_to_end(&mut c);
         }
         Some(c)
+    }
+
+    /// The smoothed levels on the line at (x, y) and 3σ + 1 px to its left and right across the
+    /// normal of `theta`.
+    fn levels(&mut self, x: f64, y: f64, theta: f64) -> Option<[f64; 3]> {
+        let (nx, ny) = normal(theta);
+        let d = 3.0 * self.kernel.sigma() + 1.0;
+        let on = self.jet(x, y)?.i;
+        let left = self.jet(x + d * nx, y + d * ny)?.i;
+        let right = self.jet(x - d * nx, y - d * ny)?.i;
+        Some([on, left, right])
     }
 
     /// The contrast of the line at (x, y) across the normal of `theta`: the smoothed level on it

@@ -81,16 +81,25 @@ pub struct TraceOptions {
     pub max_offset_px: f64,
     /// Largest correction at the base point, from the given base (pixels); default 3.
     pub base_reach_px: f64,
-    /// Largest correction when the ridge comes back after a gap (pixels); default 1.5.
+    /// Largest correction when the ridge comes back after a gap (pixels); default 0.75.
     pub recover_reach_px: f64,
     /// Largest angle between the Hessian's normal and the predicted normal (degrees); default 10.
     pub max_normal_deg: f64,
     /// Largest |λ₂|/|λ₁| of a line point (a junction or crossing is above); default 0.5.
     pub max_anisotropy: f64,
-    /// Longest gap bridged along the prediction (pixels of arc); default 40.
+    /// Largest difference of the levels on the two sides of the line, as a fraction of its
+    /// contrast, before a neighbour is taken to pull the ridge and the trace coasts; default 0.15.
+    pub max_asymmetry: f64,
+    /// Longest gap bridged along the prediction (pixels of arc); default 60.
     pub max_gap_px: f64,
-    /// Good steps needed after a gap before it is bridged; default 3.
+    /// Arc of the trace before a gap whose fitted parabola gives the direction and curvature to
+    /// coast on (pixels); default 30.
+    pub fit_span_px: f64,
+    /// Good steps needed after a gap before it is bridged; default 6.
     pub recover_steps: usize,
+    /// Largest difference between the direction of the line found after a gap and the direction
+    /// coasted along (degrees); default 2.
+    pub max_recover_turn_deg: f64,
     /// Steps of the chord that gives the tangent; default 8.
     pub chord_steps: usize,
     /// Largest curvature expected (1/px); default 0.1.
@@ -117,11 +126,14 @@ impl Default for TraceOptions {
             min_contrast: 10.0,
             max_offset_px: 0.2,
             base_reach_px: 3.0,
-            recover_reach_px: 1.5,
+            recover_reach_px: 0.75,
             max_normal_deg: 10.0,
             max_anisotropy: 0.5,
-            max_gap_px: 40.0,
-            recover_steps: 3,
+            max_asymmetry: 0.15,
+            max_gap_px: 60.0,
+            fit_span_px: 30.0,
+            recover_steps: 6,
+            max_recover_turn_deg: 2.0,
             chord_steps: 8,
             max_curvature_per_px: 0.1,
             max_length_px: 10_000.0,
@@ -154,6 +166,9 @@ impl TraceOptions {
         pos("max normal angle", self.max_normal_deg, 90.0)?;
         pos("max anisotropy", self.max_anisotropy, 1.0)?;
         pos("max gap", self.max_gap_px, 1000.0)?;
+        pos("max asymmetry", self.max_asymmetry, 10.0)?;
+        pos("max recover turn", self.max_recover_turn_deg, 90.0)?;
+        pos("fit span", self.fit_span_px, 1000.0)?;
         pos("max curvature", self.max_curvature_per_px, 10.0)?;
         pos("max length", self.max_length_px, 1e6)?;
         if !(self.min_strength.is_finite() && (0.0..1.0).contains(&self.min_strength)) {

@@ -141,21 +141,18 @@ fn curved_whiskers_at_any_angle_both_polarities() {
     }
 }
 
-#[test]
-#[ignore = "fails: at a 40° crossing the trace is pulled up to 1.5 px toward the other whisker and \
-            ends there (issue 13, part 5 not met yet)"]
-fn a_crossing_whisker_is_never_taken() {
-    // Two whiskers crossing at 40° (and a third running near them): each trace stays on its own
-    // whisker through the crossing, to its tip, and the bridged stretch is reported.
-    let shapes = vec![
-        shape(15.0, 60.0, -15.0, 150.0, 0.002),
-        shape(15.0, 120.0, 25.0, 150.0, -0.002),
-        shape(15.0, 150.0, 5.0, 120.0, 0.001),
-    ];
+/// Each trace against its own true centre line, over `frames` frames of both polarities: RMS and
+/// worst normal distance, and the fraction of the length traced, per whisker and frame.
+fn crossing_errors(
+    shapes: &[WhiskerShape],
+    width: usize,
+    frames: u64,
+) -> Vec<(bool, u64, usize, f64, f64, f64, f64)> {
+    let mut rows = Vec::new();
     for dark in [false, true] {
         let (out, r) = run(
-            scene(dark, shapes.clone(), 190, 170),
-            3,
+            scene(dark, shapes.to_vec(), width, 170),
+            frames,
             TraceOptions::default(),
         );
         for (j, frame) in out.iter().enumerate() {
@@ -166,10 +163,57 @@ fn a_crossing_whisker_is_never_taken() {
                     "dark {dark} frame {j} whisker {k}: rms {rms:.4} worst {worst:.3} length {frac:.3} bridged {}",
                     t.bridged_px
                 );
-                assert!(worst < 1.0, "whisker {k} left its line by {worst} px");
-                assert!(frac >= 0.95, "whisker {k}: length fraction {frac}");
+                rows.push((dark, j as u64, k, rms, worst, frac, t.bridged_px));
             }
         }
+    }
+    rows
+}
+
+#[test]
+fn a_crossing_whisker_is_never_taken() {
+    // Two whiskers crossing at 37° in their middle (and a third running near them): each trace
+    // stays on its own whisker through the crossing, to its tip, within the accuracy of a lone
+    // whisker, and the stretch bridged across the crossing is reported.
+    let shapes = vec![
+        shape(15.0, 60.0, -15.0, 170.0, 0.0005),
+        shape(15.0, 120.0, 25.0, 170.0, -0.0005),
+        shape(15.0, 150.0, 5.0, 120.0, 0.001),
+    ];
+    for (_, _, k, rms, worst, frac, bridged) in crossing_errors(&shapes, 200, 3) {
+        assert!(worst < 0.1, "whisker {k} left its line by {worst} px");
+        assert!(rms <= 0.05, "whisker {k}: rms {rms}");
+        assert!(
+            (0.95..=1.03).contains(&frac),
+            "whisker {k}: length fraction {frac}"
+        );
+        // The crossing is bridged (≈ 2 × 9 px / sin 37° of arc), the lone whisker is not.
+        if k < 2 {
+            assert!(
+                (15.0..45.0).contains(&bridged),
+                "whisker {k}: bridged {bridged}"
+            );
+        } else {
+            assert_eq!(bridged, 0.0);
+        }
+    }
+}
+
+#[test]
+#[ignore = "fails: two tips that meet at 6° and end together (arc 150 of both) are one line in the \
+            image; in 4 of 6 frames one trace runs on along the other's tip (up to 6 px off, 4 % \
+            too long)"]
+fn whiskers_whose_tips_merge_are_not_swapped() {
+    // Two whiskers 40° apart at the base, bending toward each other until they meet at their tips
+    // nearly tangentially: each trace may stop before the merge, but never runs onto the other.
+    let shapes = vec![
+        shape(15.0, 60.0, -15.0, 150.0, 0.002),
+        shape(15.0, 120.0, 25.0, 150.0, -0.002),
+        shape(15.0, 150.0, 5.0, 120.0, 0.001),
+    ];
+    for (_, _, k, _, worst, frac, _) in crossing_errors(&shapes, 190, 3) {
+        assert!(worst < 0.1, "whisker {k} left its line by {worst} px");
+        assert!(frac <= 1.03, "whisker {k}: length fraction {frac}");
     }
 }
 
