@@ -7,15 +7,16 @@
 //!
 //! Crossings: the blurred profile of another whisker pulls the ridge toward it from ~7 px away
 //! (measured: 0.2 px at 4.6 px, 1.5 px at the junction, before the other checks refuse anything), so
-//! the trace watches the smoothed levels 3σ + 1 px to either side of the line, which on a lone line
-//! follow the smooth background; when one of them leaves its running value by more than
-//! `max_asymmetry` of the contrast (another line ~9 px away), the trace coasts on the tangent and
-//! curvature of a parabola fitted to its last `fit_span_px`. The line is taken back after
+//! the trace watches the smoothed levels beside the line (3σ + 1, 5σ + 1 and 7σ + 1 px to each side:
+//! on a background that varies linearly across the line the middle one is the mean of the others,
+//! a neighbour's profile bends them, `crowded`). When a neighbour is seen, the trace coasts on the
+//! tangent and curvature of a parabola fitted to its last `fit_span_px`. The line is taken back after
 //! `recover_steps` line points in a row, alone, within `recover_reach_px` of the coasted curve and
 //! turning by at most `max_recover_turn_deg` from it (direction continuity: a whisker does not turn at
 //! a crossing); the bridge is then redrawn as the cubic Hermite curve between the two good points and
-//! their tangents. A gap longer than `max_gap_px` ends the trace at the last good point, unless the
-//! line was there all along beside a neighbour (running parallel): then it is measured beside it.
+//! their tangents. A gap longer than `max_gap_px` ends the trace at the last good point, unless a
+//! neighbour was seen in it (a dense pad, a whisker running alongside): then the stretch is traced
+//! again from the last good point, with the neighbour's pull.
 
 use super::TraceOptions;
 use super::ridge::{Jet, Kernel};
@@ -185,8 +186,8 @@ impl Follower<'_> {
         // A neighbour has lain beside the line for longer than a gap: its pull is tolerated (the
         // points are measured, slightly biased) until the line stands alone again.
         let mut tolerate = false;
-        // Running levels on the line and beside it while it stands alone.
-        let mut sides: Option<[f64; 3]> = None;
+        // A neighbour was seen during the gap in progress.
+        let mut gap_crowded = false;
         // Enough trace behind to coast on before a neighbour may stop the measurement.
         let settle = 2 * opt.chord_steps;
         let max_steps = (opt.max_length_px / h).ceil() as usize;
@@ -212,19 +213,9 @@ impl Follower<'_> {
             };
             let step = self.correct(qx, qy, pred_theta, reach, true);
             // Another whisker near the line (a crossing ahead, a neighbour alongside) pulls the
-            // ridge toward it long before the junction: coast along the prediction instead. It is
-            // seen first in the levels beside the line, which on a lone line follow the smooth
-            // background: a side level that moves by more than `max_asymmetry` of the contrast
-            // from its running value is another line's blurred profile reaching it.
-            let levels = self.levels(qx, qy, pred_theta);
-            let crowded = match (levels, sides) {
-                (Some([_, l, r]), Some([bo, bl, br])) if c.x.len() > settle => {
-                    let contrast = -self.sign * (bo - 0.5 * (bl + br));
-                    let limit = opt.max_asymmetry * contrast.max(0.0);
-                    (l - bl).abs() > limit || (r - br).abs() > limit
-                }
-                _ => false,
-            };
+            // ridge toward it long before the junction: coast along the prediction instead.
+            let crowded = c.x.len() > settle && self.crowded(qx, qy, pred_theta);
+            gap_crowded = (gap_crowded && gap_from.is_some()) || crowded;
             if !crowded {
                 tolerate = false;
             }
@@ -232,17 +223,6 @@ impl Follower<'_> {
                 Step::Line(_, _, s) => s >= opt.min_strength * reference && (!crowded || tolerate),
                 _ => false,
             };
-            if good
-                && !crowded
-                && let Some(v) = levels
-            {
-                // Running levels of the lone line: the mean of the first points, then a
-                // following average over about twenty steps (slow beside a neighbour's approach,
-                // quick beside the background's gradient and vignette).
-                let gain = 1.0 / (c.x.len().min(20) as f64);
-                let old = sides.unwrap_or(v);
-                sides = Some(std::array::from_fn(|k| old[k] + gain * (v[k] - old[k])));
-            }
             if let (true, Step::Line(x, y, s), None) = (good, step, gap_from) {
                 c.x.push(x);
                 c.y.push(y);
@@ -341,9 +321,9 @@ impl Follower<'_> {
             if let Some(g) = gap_from
                 && (n - g) as f64 * h > opt.max_gap_px
             {
-                if crowded && matches!(step, Step::Line(..)) {
-                    // A neighbour alongside rather than a crossing: measure beside it, from the
-                    // last good point.
+                if gap_crowded {
+                    // A neighbour alongside (a dense pad) rather than a crossing: measure beside
+                    // it, from the last good point, with its pull.
                     c.x.truncate(g + 1);
                     c.y.truncate(g + 1);
                     c.theta.truncate(g + 1);
@@ -371,15 +351,36 @@ impl Follower<'_> {
         Some(c)
     }
 
-    /// The smoothed levels on the line at (x, y) and 3σ + 1 px to its left and right across the
-    /// normal of `theta`.
-    fn levels(&mut self, x: f64, y: f64, theta: f64) -> Option<[f64; 3]> {
+    /// Whether another line lies beside the predicted point (x, y). Across the normal of `theta`,
+    /// on each side, the smoothed levels at d₁ = 3σ + 1, d₂ = 5σ + 1 and d₃ = 7σ + 1 px, out of the
+    /// line's own blurred profile: on any background that varies linearly across the line (a
+    /// gradient, the edge of a vignette or of the face seen from afar) the middle one is the mean of
+    /// the other two, while a neighbour's blurred profile 2–15 px away bends them. Crowded when
+    /// |I(d₂) − ½(I(d₁) + I(d₃))| exceeds `max_asymmetry` of the line's contrast over I(±d₁).
+    fn crowded(&mut self, x: f64, y: f64, theta: f64) -> bool {
         let (nx, ny) = normal(theta);
-        let d = 3.0 * self.kernel.sigma() + 1.0;
-        let on = self.jet(x, y)?.i;
-        let left = self.jet(x + d * nx, y + d * ny)?.i;
-        let right = self.jet(x - d * nx, y - d * ny)?.i;
-        Some([on, left, right])
+        let s = self.kernel.sigma();
+        let Some(on) = self.jet(x, y) else {
+            return false;
+        };
+        let mut level = |d: f64| self.jet(x + d * nx, y + d * ny).map(|j| j.i);
+        let mut bumps = [0.0; 2];
+        let mut near = [0.0; 2];
+        for (k, side) in [1.0, -1.0].into_iter().enumerate() {
+            let (Some(l1), Some(l2), Some(l3)) = (
+                level(side * (3.0 * s + 1.0)),
+                level(side * (5.0 * s + 1.0)),
+                level(side * (7.0 * s + 1.0)),
+            ) else {
+                return false;
+            };
+            bumps[k] = l2 - 0.5 * (l1 + l3);
+            near[k] = l1;
+        }
+        let contrast = (-self.sign * (on.i - 0.5 * (near[0] + near[1]))).max(0.0);
+        bumps
+            .iter()
+            .any(|b| b.abs() > self.opt.max_asymmetry * contrast)
     }
 
     /// The contrast of the line at (x, y) across the normal of `theta`: the smoothed level on it
