@@ -188,6 +188,8 @@ impl Follower<'_> {
         let mut tolerate = false;
         // A neighbour was seen during the gap in progress.
         let mut gap_crowded = false;
+        // The last good point from which a crowded gap was traced again (once each).
+        let mut retraced: Option<usize> = None;
         // Enough trace behind to coast on before a neighbour may stop the measurement.
         let settle = 2 * opt.chord_steps;
         let max_steps = (opt.max_length_px / h).ceil() as usize;
@@ -321,7 +323,8 @@ impl Follower<'_> {
             if let Some(g) = gap_from
                 && (n - g) as f64 * h > opt.max_gap_px
             {
-                if gap_crowded {
+                if gap_crowded && retraced != Some(g) {
+                    retraced = Some(g);
                     // A neighbour alongside (a dense pad) rather than a crossing: measure beside
                     // it, from the last good point, with its pull.
                     c.x.truncate(g + 1);
@@ -377,10 +380,12 @@ impl Follower<'_> {
             bumps[k] = l2 - 0.5 * (l1 + l3);
             near[k] = l1;
         }
-        let contrast = (-self.sign * (on.i - 0.5 * (near[0] + near[1]))).max(0.0);
-        bumps
-            .iter()
-            .any(|b| b.abs() > self.opt.max_asymmetry * contrast)
+        // Past the tip (no contrast left) there is nothing to protect: not crowded.
+        let contrast = -self.sign * (on.i - 0.5 * (near[0] + near[1]));
+        contrast >= 0.5 * self.opt.min_contrast
+            && bumps
+                .iter()
+                .any(|b| b.abs() > self.opt.max_asymmetry * contrast)
     }
 
     /// The contrast of the line at (x, y) across the normal of `theta`: the smoothed level on it
