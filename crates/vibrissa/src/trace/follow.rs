@@ -3,10 +3,20 @@
 //! recent trace's), correct it across the line to the ridge (Newton on n·∇I = 0, `ridge`), and accept
 //! it only if it is a line point that continues the curve: the right polarity and enough strength, a
 //! Hessian normal within a few degrees of the predicted one, a line rather than a junction (|λ₂| small
-//! beside |λ₁|), and an offset of a fraction of a pixel from the prediction. A point that fails is
-//! bridged along the prediction (a crossing whisker, a gap of contrast); when the ridge comes back
-//! within `max_gap_px` the bridge is redrawn as the cubic Hermite curve between the two good points
-//! and their tangents, else the trace ends at the last good point.
+//! beside |λ₁|), an offset of a fraction of a pixel from the prediction, and no other line beside it.
+//!
+//! Crossings: the blurred profile of another whisker pulls the ridge toward it from ~7 px away
+//! (measured: 0.2 px at 4.6 px, 1.5 px at the junction, before the other checks refuse anything), so
+//! the trace watches the smoothed levels beside the line (3σ + 1, 5σ + 1 and 7σ + 1 px to each side:
+//! on a background that varies linearly across the line the middle one is the mean of the others,
+//! a neighbour's profile bends them, `crowded`). When a neighbour is seen, the trace coasts on the
+//! tangent and curvature of a parabola fitted to its last `fit_span_px`. The line is taken back after
+//! `recover_steps` line points in a row, alone, within `recover_reach_px` of the coasted curve and
+//! turning by at most `max_recover_turn_deg` from it (direction continuity: a whisker does not turn at
+//! a crossing); the bridge is then redrawn as the cubic Hermite curve between the two good points and
+//! their tangents. A gap longer than `max_gap_px` ends the trace at the last good point, unless a
+//! neighbour was seen in it (a dense pad, a whisker running alongside): then the stretch is traced
+//! again from the last good point, with the neighbour's pull.
 
 use super::TraceOptions;
 use super::ridge::{Jet, Kernel};
@@ -24,6 +34,31 @@ pub struct Curve {
     pub theta: Vec<f64>,
     /// Points drawn across a gap rather than measured.
     pub bridged: usize,
+}
+
+/// The tangent angle and curvature at point `g` of a parabola fitted by least squares to the
+/// points `g − span ..= g`, in the frame of the tangent at `g` (u = a + b·s + c·s² across it:
+/// θ = θ_g + atan b, κ = 2c / (1 + b²)^{3/2}, counter-clockwise positive on the screen).
+fn end_fit(c: &Curve, g: usize, span: usize) -> Option<(f64, f64)> {
+    if span < 4 || g < span {
+        return None;
+    }
+    let phi = c.theta[g];
+    let (cp, sp) = (phi.cos(), phi.sin());
+    let (mut m, mut r) = ([[0.0; 3]; 3], [0.0; 3]);
+    for i in g - span..=g {
+        let (dx, dy) = (c.x[i] - c.x[g], -(c.y[i] - c.y[g]));
+        let (s, u) = (dx * cp + dy * sp, -dx * sp + dy * cp);
+        let p = [1.0, s, s * s];
+        for j in 0..3 {
+            for k in 0..3 {
+                m[j][k] += p[j] * p[k];
+            }
+            r[j] += p[j] * u;
+        }
+    }
+    let [_, b, q] = crate::numeric::linear::solve3(m, r)?;
+    Some((phi + b.atan(), 2.0 * q / (1.0 + b * b).powf(1.5)))
 }
 
 fn unit(theta: f64) -> (f64, f64) {
@@ -147,11 +182,21 @@ impl Follower<'_> {
         let mut kappa = 0.0f64;
         // The bridge in progress: index of the last good point, points since.
         let mut gap_from: Option<usize> = None;
-        let mut recovered = 0usize;
+        let mut pending: Vec<(f64, f64)> = Vec::new();
+        // A neighbour has lain beside the line for longer than a gap: its pull is tolerated (the
+        // points are measured, slightly biased) until the line stands alone again.
+        let mut tolerate = false;
+        // A neighbour was seen during the gap in progress.
+        let mut gap_crowded = false;
+        // The last good point from which a crowded gap was traced again (once each).
+        let mut retraced: Option<usize> = None;
+        // Enough trace behind to coast on before a neighbour may stop the measurement.
+        let settle = 2 * opt.chord_steps;
         let max_steps = (opt.max_length_px / h).ceil() as usize;
         let (mut px, mut py) = (bx, by);
-        for i in 0..max_steps {
-            // The turn expected over this step.
+        for _ in 0..max_steps {
+            // The turn expected over this step (from the previous frame's curve at this arc).
+            let i = c.x.len() - 1;
             let turn = match prev {
                 Some(p) if i + 1 < p.theta.len() => {
                     let t = p.theta[i + 1] - p.theta[i];
@@ -169,18 +214,23 @@ impl Follower<'_> {
                 opt.max_offset_px
             };
             let step = self.correct(qx, qy, pred_theta, reach, true);
+            // Another whisker near the line (a crossing ahead, a neighbour alongside) pulls the
+            // ridge toward it long before the junction: coast along the prediction instead.
+            let crowded = c.x.len() > settle && self.crowded(qx, qy, pred_theta);
+            gap_crowded = (gap_crowded && gap_from.is_some()) || crowded;
+            if !crowded {
+                tolerate = false;
+            }
             let good = match step {
-                Step::Line(_, _, s) => s >= opt.min_strength * reference,
+                Step::Line(_, _, s) => s >= opt.min_strength * reference && (!crowded || tolerate),
                 _ => false,
             };
-            if let (true, Step::Line(x, y, s)) = (good, step) {
+            if let (true, Step::Line(x, y, s), None) = (good, step, gap_from) {
                 c.x.push(x);
                 c.y.push(y);
-                if gap_from.is_none() {
-                    strengths.push(s);
-                    if strengths.len() <= 5 {
-                        reference = strengths.iter().sum::<f64>() / strengths.len() as f64;
-                    }
+                strengths.push(s);
+                if strengths.len() <= 5 {
+                    reference = strengths.iter().sum::<f64>() / strengths.len() as f64;
                 }
                 px = x;
                 py = y;
@@ -188,10 +238,16 @@ impl Follower<'_> {
                 if matches!(step, Step::Edge) && gap_from.is_none() {
                     break;
                 }
+                // Across a gap the trace coasts along the prediction; the line points found
+                // meanwhile wait in `pending` until enough of them agree with it.
                 c.x.push(qx);
                 c.y.push(qy);
                 px = qx;
                 py = qy;
+                match (good, step) {
+                    (true, Step::Line(x, y, _)) => pending.push((x, y)),
+                    _ => pending.clear(),
+                }
             }
             let n = c.x.len() - 1;
             // Tangent: the chord over the last m good steps, advanced to its end by the curvature.
@@ -210,27 +266,75 @@ impl Follower<'_> {
                 theta = pred_theta;
             }
             c.theta.push(theta);
-            match (good, gap_from) {
-                (false, None) => {
+            match gap_from {
+                None if !good => {
                     gap_from = Some(n - 1);
-                    recovered = 0;
+                    pending.clear();
+                    // Coast on the tangent and curvature of a parabola fitted to the last
+                    // `fit_span_px` of the trace (the chords' estimate is too noisy to coast on
+                    // for tens of pixels), re-predicting this step from the last good point.
+                    let span = (opt.fit_span_px / h).round() as usize;
+                    if let Some((t, k)) = end_fit(&c, n - 1, span) {
+                        kappa = k.clamp(-opt.max_curvature_per_px, opt.max_curvature_per_px);
+                        let turn = match prev {
+                            Some(p) if n < p.theta.len() => {
+                                let t = p.theta[n] - p.theta[n - 1];
+                                t.sin().atan2(t.cos())
+                            }
+                            _ => kappa * h,
+                        };
+                        let (tx, ty) = unit(t + 0.5 * turn);
+                        let (gx, gy) = (c.x[n - 1], c.y[n - 1]);
+                        (px, py) = (gx + h * tx, gy + h * ty);
+                        (c.x[n], c.y[n]) = (px, py);
+                        theta = t + turn;
+                        c.theta[n - 1] = t;
+                        c.theta[n] = theta;
+                    }
                 }
-                (false, Some(_)) => recovered = 0,
-                (true, Some(g)) => {
-                    recovered += 1;
-                    if recovered >= opt.recover_steps {
-                        // Redraw the bridge between the good point g and the first good point after.
-                        let b = n + 1 - recovered;
+                Some(g) if pending.len() >= opt.recover_steps => {
+                    // The line is back if its direction continues the coasting one (a whisker
+                    // does not turn at a crossing; a merged or other line does): the chord of the
+                    // points found, taken back to the first of them, b, by the curvature.
+                    let k = pending.len();
+                    let b = n + 1 - k;
+                    let ((fx, fy), (lx, ly)) = (pending[0], pending[k - 1]);
+                    let ch = (-(ly - fy)).atan2(lx - fx);
+                    let ch = c.theta[b] + (ch - c.theta[b]).sin().atan2((ch - c.theta[b]).cos());
+                    let half = 0.5 * (k - 1) as f64 * h;
+                    let at_b = ch - kappa * half;
+                    if (at_b - c.theta[b]).abs() <= opt.max_recover_turn_deg.to_radians() {
+                        for (j, &(x, y)) in pending.iter().enumerate() {
+                            c.x[b + j] = x;
+                            c.y[b + j] = y;
+                            c.theta[b + j] = at_b + kappa * j as f64 * h;
+                        }
+                        (px, py, theta) = (lx, ly, c.theta[n]);
                         self.hermite(&mut c, g, b);
                         c.bridged += b - g - 1;
                         gap_from = None;
+                        pending.clear();
+                    } else {
+                        pending.remove(0);
                     }
                 }
-                (true, None) => {}
+                _ => {}
             }
             if let Some(g) = gap_from
                 && (n - g) as f64 * h > opt.max_gap_px
             {
+                if gap_crowded && retraced != Some(g) {
+                    retraced = Some(g);
+                    // A neighbour alongside (a dense pad) rather than a crossing: measure beside
+                    // it, from the last good point, with its pull.
+                    c.x.truncate(g + 1);
+                    c.y.truncate(g + 1);
+                    c.theta.truncate(g + 1);
+                    (px, py, theta) = (c.x[g], c.y[g], c.theta[g]);
+                    gap_from = None;
+                    tolerate = true;
+                    continue;
+                }
                 c.x.truncate(g + 1);
                 c.y.truncate(g + 1);
                 c.theta.truncate(g + 1);
@@ -248,6 +352,40 @@ impl Follower<'_> {
             self.extend_to_end(&mut c);
         }
         Some(c)
+    }
+
+    /// Whether another line lies beside the predicted point (x, y). Across the normal of `theta`,
+    /// on each side, the smoothed levels at d₁ = 3σ + 1, d₂ = 5σ + 1 and d₃ = 7σ + 1 px, out of the
+    /// line's own blurred profile: on any background that varies linearly across the line (a
+    /// gradient, the edge of a vignette or of the face seen from afar) the middle one is the mean of
+    /// the other two, while a neighbour's blurred profile 2–15 px away bends them. Crowded when
+    /// |I(d₂) − ½(I(d₁) + I(d₃))| exceeds `max_asymmetry` of the line's contrast over I(±d₁).
+    fn crowded(&mut self, x: f64, y: f64, theta: f64) -> bool {
+        let (nx, ny) = normal(theta);
+        let s = self.kernel.sigma();
+        let Some(on) = self.jet(x, y) else {
+            return false;
+        };
+        let mut level = |d: f64| self.jet(x + d * nx, y + d * ny).map(|j| j.i);
+        let mut bumps = [0.0; 2];
+        let mut near = [0.0; 2];
+        for (k, side) in [1.0, -1.0].into_iter().enumerate() {
+            let (Some(l1), Some(l2), Some(l3)) = (
+                level(side * (3.0 * s + 1.0)),
+                level(side * (5.0 * s + 1.0)),
+                level(side * (7.0 * s + 1.0)),
+            ) else {
+                return false;
+            };
+            bumps[k] = l2 - 0.5 * (l1 + l3);
+            near[k] = l1;
+        }
+        // Past the tip (no contrast left) there is nothing to protect: not crowded.
+        let contrast = -self.sign * (on.i - 0.5 * (near[0] + near[1]));
+        contrast >= 0.5 * self.opt.min_contrast
+            && bumps
+                .iter()
+                .any(|b| b.abs() > self.opt.max_asymmetry * contrast)
     }
 
     /// The contrast of the line at (x, y) across the normal of `theta`: the smoothed level on it
