@@ -1,7 +1,7 @@
 //! The error of `trace` against the rendered truth as the sensor noise grows, both polarities (issue
 //! 13, part 5): the table of docs/video.md. Heavy (renders and traces 2 × 6 × 8 frames of 320×240),
 //! so ignored by default:
-//! `cargo test -p vibrissa --release --test trace_noise -- --ignored --nocapture`.
+//! `cargo test --workspace --release --test trace_noise -- --ignored --nocapture`.
 
 use vibrissa::render::{Camera, CurvatureLaw, PadRenderer, PadScene, PadWhisker, WhiskerShape};
 use vibrissa::trace::{Seed, TraceOptions, Tracer};
