@@ -218,24 +218,24 @@ pub fn parse_frame_range(text: &str, n: usize) -> anyhow::Result<Range<usize>> {
 /// Frames read and processed at once: memory holds this many frames, whatever the recording's length.
 pub const FRAME_BATCH: usize = 64;
 
+/// Frame ranges longer than this have their progress shown (shorter ones end too soon to need it).
+pub const LONG_RUN_FRAMES: usize = 4 * FRAME_BATCH;
+
 /// Reads frames `range` of `src` in batches of [`FRAME_BATCH`] and hands each batch to
-/// `batch(first_index, frames)` (which may process it in parallel). A progress bar on stderr (when
-/// it is a terminal) counts the frames of long recordings. The first error of `batch` stops the
-/// reading and is returned.
+/// `batch(first_index, frames)` (which may process it in parallel). The frames of long recordings
+/// are counted on stderr as `what` ("vibrissa track"): a bar on a terminal, plain lines elsewhere
+/// ([`crate::progress`]). The first error of `batch` stops the reading and is returned.
 pub fn for_each_batch(
+    what: &str,
     src: &mut dyn FrameSource,
     range: Range<usize>,
     mut batch: impl FnMut(usize, &[vibrissa::track::Frame]) -> anyhow::Result<()>,
 ) -> anyhow::Result<()> {
-    use std::io::IsTerminal;
-    let bar = if std::io::stderr().is_terminal() && range.len() > 4 * FRAME_BATCH {
-        indicatif::ProgressBar::new(range.len() as u64)
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} frames, {eta} left")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    let bar = crate::progress::Progress::new(
+        what,
+        range.len() as u64,
+        "frames",
+        range.len() > LONG_RUN_FRAMES,
     );
     let mut frames = Vec::with_capacity(FRAME_BATCH);
     let mut first = range.start;
@@ -264,7 +264,7 @@ pub fn for_each_batch(
     if !frames.is_empty() {
         flush(&mut frames)?;
     }
-    bar.finish_and_clear();
+    bar.finish();
     Ok(())
 }
 

@@ -7,6 +7,7 @@ mod args;
 mod cli_error;
 mod commands;
 mod output;
+mod progress;
 mod trace_arg;
 mod units;
 mod whisker_arg;
@@ -18,6 +19,11 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(name = "vibrissa", version, about, long_about = None, propagate_version = true)]
 struct Cli {
+    /// No progress report on stderr (the bar on a terminal, elsewhere a plain line at each tenth
+    /// of a long run, at most one every 10 s or VIBRISSA_PROGRESS_SECONDS), and no "wrote" line;
+    /// warnings, notes and errors are still printed.
+    #[arg(long, short = 'q', global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -89,7 +95,7 @@ fn numbers_may_be_negative(cmd: clap::Command) -> clap::Command {
 fn main() -> ExitCode {
     let matches = numbers_may_be_negative(Cli::command()).get_matches();
     let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
-    let result = match &cli.command {
+    let result = progress::init(cli.quiet).and_then(|()| match &cli.command {
         Command::Whisker(a) => commands::whisker::run(a),
         Command::Statics(a) => commands::statics::run(a),
         Command::Elastica(a) => commands::elastica::run(a),
@@ -108,7 +114,7 @@ fn main() -> ExitCode {
         Command::Render(a) => commands::render::run(a),
         Command::Torque(a) => commands::torque::run(a),
         Command::Reproduce(a) => commands::reproduce::run(a),
-    };
+    });
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

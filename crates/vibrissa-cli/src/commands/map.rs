@@ -16,7 +16,6 @@ use crate::output::{emit, num};
 use crate::whisker_arg::WhiskerArgs;
 use anyhow::Context;
 use serde_json::json;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use vibrissa::dynamics::whisking::Whisking;
 use vibrissa::map::fem::FemDetectionMap;
@@ -242,21 +241,13 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
 
     if !todo.is_empty() {
         let checkpoint = map_table::Checkpoint::open(&partial, &current)?;
-        let bar = if std::io::stderr().is_terminal() {
-            indicatif::ProgressBar::new(todo.len() as u64)
-        } else {
-            indicatif::ProgressBar::hidden()
-        };
-        bar.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cells, {eta} left")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
+        let bar = crate::progress::Progress::new("vibrissa map", todo.len() as u64, "cells", true);
         let on_done = |r: &CellResult| {
             checkpoint.append(r);
             bar.inc(1);
         };
         let results = map.compute(&todo, &on_done)?;
-        bar.finish_and_clear();
+        bar.finish();
         checkpoint.finish()?;
         for r in results {
             done.insert(

@@ -57,7 +57,7 @@ fn selected(only: Option<&str>) -> anyhow::Result<Vec<Figure>> {
 }
 
 fn progress_bar() -> ProgressBar {
-    if !std::io::stderr().is_terminal() {
+    if !std::io::stderr().is_terminal() || crate::progress::quiet() {
         return ProgressBar::hidden();
     }
     let bar = ProgressBar::new(0);

@@ -298,7 +298,7 @@ fn trace_range(
     range: std::ops::Range<usize>,
     mut each: impl FnMut(usize, Vec<Traced>),
 ) -> anyhow::Result<()> {
-    crate::args::for_each_batch(src, range, |first, frames| {
+    crate::args::for_each_batch("vibrissa trace", src, range, |first, frames| {
         for (k, row) in tracer.trace_batch(frames)?.into_iter().enumerate() {
             each(first + k, row);
         }

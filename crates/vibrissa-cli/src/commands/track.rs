@@ -310,7 +310,9 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     };
     let out = request
         .run::<anyhow::Error>(meta.width, meta.height, n_frames, &mut |r, sink| {
-            crate::args::for_each_batch(src.as_mut(), r, |first, frames| sink(first, frames))
+            crate::args::for_each_batch("vibrissa track", src.as_mut(), r, |first, frames| {
+                sink(first, frames)
+            })
         })
         .map_err(|e| {
             if is_whisking && e.downcast_ref::<vibrissa::Error>().is_some() {

@@ -3,9 +3,10 @@
 
 use crate::args::{VideoArg, parse_frame_range};
 use crate::output::{emit, num};
+use crate::progress::Progress;
 use serde_json::json;
 use std::path::PathBuf;
-use vibrissa_io::video::{self, BitSide, FpsSource};
+use vibrissa_io::video::{self, BitSide, FpsSource, FrameSource};
 
 /// Flags of `vibrissa video`.
 #[derive(clap::Args)]
@@ -140,12 +141,26 @@ fn export(a: &ExportArgs) -> anyhow::Result<()> {
         Some(t) => parse_frame_range(t, n)?,
         None => 0..n,
     };
-    let shape = video::export::export_npy(src.as_mut(), range.clone(), &a.out)?;
+    let progress = Progress::new(
+        "vibrissa video export",
+        range.len() as u64,
+        "frames",
+        range.len() > crate::args::LONG_RUN_FRAMES,
+    );
+    let mut counted = Counted {
+        src: src.as_mut(),
+        progress: &progress,
+    };
+    let shape = video::export::export_npy(&mut counted, range.clone(), &a.out)?;
+    progress.finish();
     let dtype = if src.metadata().bit_depth > 8 {
         "uint16"
     } else {
         "uint8"
     };
+    if crate::progress::quiet() {
+        return Ok(());
+    }
     eprintln!(
         "wrote {} ({dtype}, {} x {} x {}: frames {}..{})",
         a.out.display(),
@@ -156,4 +171,33 @@ fn export(a: &ExportArgs) -> anyhow::Result<()> {
         range.end
     );
     Ok(())
+}
+
+/// A recording whose frames read are counted by a progress report.
+#[derive(Debug)]
+struct Counted<'a> {
+    src: &'a mut dyn FrameSource,
+    progress: &'a Progress,
+}
+
+impl FrameSource for Counted<'_> {
+    fn metadata(&self) -> &video::VideoMetadata {
+        self.src.metadata()
+    }
+    fn path(&self) -> &std::path::Path {
+        self.src.path()
+    }
+    fn seek(&mut self, index: usize) -> Result<(), vibrissa_io::IoError> {
+        self.src.seek(index)
+    }
+    fn read_frame(
+        &mut self,
+        frame: &mut vibrissa::track::Frame,
+    ) -> Result<bool, vibrissa_io::IoError> {
+        let read = self.src.read_frame(frame)?;
+        if read {
+            self.progress.inc(1);
+        }
+        Ok(read)
+    }
 }
