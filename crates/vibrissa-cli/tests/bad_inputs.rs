@@ -571,6 +571,56 @@ fn with_path(args: &[&str], path: &str) -> Vec<String> {
     args.iter().map(|a| a.replace("{}", path)).collect()
 }
 
+/// The user the unreadable-file cases run as when the tests run as root: `nobody`.
+const NOBODY: &str = "65534";
+
+/// How to run the program without the privilege to read the chmod-000 file `locked`: as it is when
+/// the tests cannot read it themselves (not root), else as the user nobody through
+/// `setpriv --reuid=65534 --regid=65534 --clear-groups` (util-linux) when that runs here and
+/// cannot read it either; `None` when neither (the cases are then skipped, saying so on stderr).
+fn unprivileged(locked: &Path) -> Option<Vec<String>> {
+    if std::fs::read(locked).is_err() {
+        return Some(Vec::new());
+    }
+    let prefix: Vec<String> = [
+        "setpriv",
+        &format!("--reuid={NOBODY}"),
+        &format!("--regid={NOBODY}"),
+        "--clear-groups",
+        "--",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let runs = |program: &str, arg: &Path| {
+        std::process::Command::new(&prefix[0])
+            .args(&prefix[1..])
+            .arg(program)
+            .arg(arg)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success())
+    };
+    // The program runs as nobody, and nobody cannot read the file (cat fails on it).
+    let program = env!("CARGO_BIN_EXE_vibrissa");
+    (runs(program, Path::new("--version")) && !runs("cat", locked)).then_some(prefix)
+}
+
+/// Makes `dir` and everything in it readable by every user (and `work` writable), so that a
+/// command run as another user reaches the inputs; `locked` is then made unreadable (chmod 000).
+fn open_to_all(dir: &Path, work: &Path, locked: &Path) {
+    use std::os::unix::fs::PermissionsExt;
+    let set = |p: &Path, mode| std::fs::set_permissions(p, std::fs::Permissions::from_mode(mode));
+    set(dir, 0o755).unwrap();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        set(&p, if p.is_dir() { 0o755 } else { 0o644 }).unwrap();
+    }
+    set(work, 0o777).unwrap();
+    set(locked, 0o000).unwrap();
+}
+
 #[test]
 fn missing_empty_folder_and_unreadable_inputs_are_refused() {
     let (dir, work) = setup();
@@ -578,18 +628,22 @@ fn missing_empty_folder_and_unreadable_inputs_are_refused() {
     std::fs::create_dir(dir.path().join("folder")).unwrap();
     let locked = dir.path().join("locked");
     std::fs::write(&locked, std::fs::read(dir.path().join("sig.csv")).unwrap()).unwrap();
-    use std::os::unix::fs::PermissionsExt;
-    std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o000)).unwrap();
-    // chmod 000 does not stop root (CAP_DAC_OVERRIDE): then the unreadable case cannot be made.
-    let can_lock = std::fs::read(&locked).is_err();
-    if !can_lock {
-        eprintln!(
+    open_to_all(dir.path(), &work, &locked);
+    // chmod 000 does not stop root (CAP_DAC_OVERRIDE): as root the unreadable case runs as nobody.
+    let unprivileged = unprivileged(&locked);
+    match &unprivileged {
+        None => eprintln!(
             "skipped the unreadable-file cases: this test runs with the privilege to read a \
-             chmod-000 file (root)"
-        );
+             chmod-000 file (root), and `setpriv --reuid={NOBODY}` cannot run the program here"
+        ),
+        Some(p) if !p.is_empty() => eprintln!(
+            "the unreadable-file cases run as the user {NOBODY} (the test runs as root): {}",
+            p.join(" ")
+        ),
+        Some(_) => {}
     }
     let mut kinds = vec!["../missing.csv", "../empty", "../folder"];
-    if can_lock {
+    if unprivileged.is_some() {
         kinds.push("../locked");
     }
     let mut tried = 0;
@@ -597,12 +651,23 @@ fn missing_empty_folder_and_unreadable_inputs_are_refused() {
         for path in &kinds {
             let args = with_path(args, path);
             let args: Vec<&str> = args.iter().map(String::as_str).collect();
-            let err = refusal(&work, &args);
+            let err = match (&unprivileged, *path) {
+                (Some(prefix), "../locked") if !prefix.is_empty() => {
+                    refusal_as(prefix, &work, &args)
+                }
+                _ => refusal(&work, &args),
+            };
             let file = path.trim_start_matches("../");
             assert!(
                 err.contains(file),
                 "{args:?}: the message does not name {file}: {err}"
             );
+            if *path == "../locked" {
+                assert!(
+                    err.to_lowercase().contains("permission denied"),
+                    "{args:?}: the message does not say why: {err}"
+                );
+            }
             assert!(
                 std::fs::read_dir(&work).unwrap().next().is_none(),
                 "{args:?}: left a file"
@@ -611,7 +676,29 @@ fn missing_empty_folder_and_unreadable_inputs_are_refused() {
         }
     }
     eprintln!("{tried} bad input paths refused");
-    assert!(tried >= 60);
+    assert!(tried >= if unprivileged.is_some() { 80 } else { 60 });
+}
+
+/// [`refusal`] with the program run through `prefix` (`setpriv … --`).
+#[track_caller]
+fn refusal_as(prefix: &[String], work: &Path, args: &[&str]) -> String {
+    let out = std::process::Command::new(&prefix[0])
+        .args(&prefix[1..])
+        .arg(env!("CARGO_BIN_EXE_vibrissa"))
+        .args(args)
+        .current_dir(work)
+        .env("RUST_BACKTRACE", "0")
+        .output()
+        .unwrap();
+    let (code, stderr) = (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    );
+    assert!(
+        code == 2 && !stderr.contains("panicked") && !stderr.trim().is_empty(),
+        "{args:?} as {NOBODY}: exit {code}, stderr: {stderr}"
+    );
+    stderr
 }
 
 /// Commands writing one file, `{}` standing for its path.
