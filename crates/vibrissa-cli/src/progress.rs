@@ -1,7 +1,8 @@
 //! Progress of long work on stderr: a bar redrawn in place on a terminal; elsewhere (a log file of
 //! `nohup` or of a cluster's job, a pipe) a plain line now and then, without escape codes: at each
 //! tenth of the work, but no two lines closer than [`DEFAULT_LINE_SECONDS`] (whichever is rarer),
-//! so that a run of an hour writes about ten lines and a run of a few seconds none. The global
+//! so that a run of an hour writes about ten lines and a run of a few seconds none; a report that
+//! has begun ends with its 100 % line. The global
 //! `--quiet` silences both; [`ENV_LINE_SECONDS`] sets the least time between two lines.
 
 use std::io::{IsTerminal, Write};
@@ -145,16 +146,24 @@ impl Progress {
         }
     }
 
-    /// Ends the report (clears the bar).
+    /// Ends the report: clears the bar; after plain lines, prints the last one (100 %) if the
+    /// least time between lines held it back, so that a log shows the work's end.
     pub fn finish(&self) {
-        if let Shown::Bar(bar) = &self.shown {
-            bar.finish_and_clear();
+        match &self.shown {
+            Shown::Hidden => {}
+            Shown::Bar(bar) => bar.finish_and_clear(),
+            Shown::Lines(lines) => {
+                let l = lines.lock().unwrap_or_else(|e| e.into_inner());
+                if l.tenths > 0 && l.tenths < 10 && l.done == l.total {
+                    let _ = writeln!(std::io::stderr(), "{}", l.line(Instant::now()));
+                }
+            }
         }
     }
 }
 
 impl Lines {
-    /// `vibrissa track: 30 % (9830 of 32768 frames), 2 min 10 s elapsed, about 5 min 3 s left`.
+    /// `vibrissa track: 30 % (9831 of 32768 frames), 2 min 10 s elapsed, about 5 min 3 s left`.
     fn line(&self, now: Instant) -> String {
         let elapsed = now.duration_since(self.start);
         let mut text = format!(

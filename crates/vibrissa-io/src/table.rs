@@ -110,7 +110,8 @@ pub struct NamedArray {
     pub data: Vec<f64>,
 }
 
-/// Writes `arrays` as an uncompressed `.npz` archive (one `.npy` per array), atomically.
+/// Writes `arrays` as an uncompressed `.npz` archive (one `.npy` per array), atomically. The arrays
+/// are written from their own values, straight into the file: no copy of them is made in memory.
 pub fn write_npz(path: &Path, arrays: &[NamedArray]) -> Result<(), IoError> {
     if extension(path).as_deref() != Some("npz") {
         return Err(IoError::Extension {
@@ -120,29 +121,28 @@ pub fn write_npz(path: &Path, arrays: &[NamedArray]) -> Result<(), IoError> {
     }
     let mut built = Vec::with_capacity(arrays.len());
     for a in arrays {
-        let arr = ndarray::ArrayD::from_shape_vec(ndarray::IxDyn(&a.shape), a.data.clone())
-            .map_err(|_| IoError::Format {
-                path: path.to_path_buf(),
-                detail: format!(
-                    "array {} has {} values, not the {} of shape {:?}",
-                    a.name,
-                    a.data.len(),
-                    a.shape.iter().product::<usize>(),
-                    a.shape
-                ),
+        let arr =
+            ndarray::ArrayViewD::from_shape(ndarray::IxDyn(&a.shape), &a.data).map_err(|_| {
+                IoError::Format {
+                    path: path.to_path_buf(),
+                    detail: format!(
+                        "array {} has {} values, not the {} of shape {:?}",
+                        a.name,
+                        a.data.len(),
+                        a.shape.iter().product::<usize>(),
+                        a.shape
+                    ),
+                }
             })?;
         built.push((a.name.as_str(), arr));
     }
-    write_atomic(path, |w| {
-        let mut buf = std::io::Cursor::new(Vec::new());
-        {
-            let mut npz = ndarray_npy::NpzWriter::new(&mut buf);
-            for (name, arr) in &built {
-                npz.add_array(*name, arr).map_err(std::io::Error::other)?;
-            }
-            npz.finish().map_err(std::io::Error::other)?;
+    crate::atomic::write_atomic_seekable(path, |w| {
+        let mut npz = ndarray_npy::NpzWriter::new(w);
+        for (name, arr) in &built {
+            npz.add_array(*name, arr).map_err(std::io::Error::other)?;
         }
-        w.write_all(buf.get_ref())
+        npz.finish().map_err(std::io::Error::other)?;
+        Ok(())
     })
 }
 

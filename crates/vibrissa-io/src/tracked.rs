@@ -18,8 +18,9 @@ use crate::table::{NamedArray, npz_array, read_npz};
 use std::path::Path;
 use vibrissa::track::{Axis, TrackedProfiles, direction_of_vector, direction_vector};
 
-/// The arrays of the schema for `t`, in the order `vibrissa track` writes them.
-pub fn tracked_arrays(t: &TrackedProfiles) -> Vec<NamedArray> {
+/// The arrays of the schema for `t`, in the order `vibrissa track` writes them; `t`'s values move
+/// into them (the positions of a long recording are its largest output: they are not copied).
+pub fn tracked_arrays(t: TrackedProfiles) -> Vec<NamedArray> {
     let (line_name, pos_name) = match t.axis {
         Axis::X => ("x_px", "y_px"),
         Axis::Y => ("y_px", "x_px"),
@@ -36,8 +37,8 @@ pub fn tracked_arrays(t: &TrackedProfiles) -> Vec<NamedArray> {
             vec![lines],
             t.lines.clone().map(|l| l as f64).collect(),
         ),
-        arr(pos_name, vec![rows, lines], t.positions.clone()),
-        arr("frame", vec![rows], t.frames.clone()),
+        arr(pos_name, vec![rows, lines], t.positions),
+        arr("frame", vec![rows], t.frames),
     ];
     if let Some(b) = t.base {
         out.push(arr("base_px", vec![2], b.to_vec()));
@@ -48,8 +49,8 @@ pub fn tracked_arrays(t: &TrackedProfiles) -> Vec<NamedArray> {
     if let Some(p) = t.pixel_size_m {
         out.push(arr("pixel_size_m", vec![1], vec![p]));
     }
-    if let Some(ts) = &t.time_s {
-        out.push(arr("time_s", vec![rows], ts.clone()));
+    if let Some(ts) = t.time_s {
+        out.push(arr("time_s", vec![rows], ts));
     }
     out
 }
@@ -178,7 +179,7 @@ mod tests {
     #[test]
     fn the_schema_round_trips_through_its_arrays() {
         let t = sample();
-        let back = tracked_from_arrays(&tracked_arrays(&t), Path::new("t.npz")).unwrap();
+        let back = tracked_from_arrays(&tracked_arrays(t.clone()), Path::new("t.npz")).unwrap();
         assert_eq!(back.lines, t.lines);
         assert_eq!(back.axis, t.axis);
         assert_eq!(back.frames, t.frames);
@@ -194,7 +195,7 @@ mod tests {
     fn a_direction_across_the_lines_is_refused() {
         let mut t = sample();
         t.direction = Some(Direction::parse("+x").unwrap());
-        let e = tracked_from_arrays(&tracked_arrays(&t), Path::new("t.npz")).unwrap_err();
+        let e = tracked_from_arrays(&tracked_arrays(t.clone()), Path::new("t.npz")).unwrap_err();
         assert!(e.to_string().contains("direction along x_px"), "{e}");
     }
 }

@@ -343,7 +343,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         shape,
         data,
     };
-    let mut arrays = vibrissa_io::tracked::tracked_arrays(&TrackedProfiles {
+    let mut arrays = vibrissa_io::tracked::tracked_arrays(TrackedProfiles {
         lines: out.lines.clone(),
         axis: direction.axis,
         positions: out.positions,
