@@ -239,6 +239,10 @@ fn tracking_and_tracing_4_and_32_gib_recordings_hold_a_batch_of_frames_not_the_f
                 let m = run_measured(dir, &args(input, frames));
                 assert_eq!(m.code, 0, "{format:?} {command} {frames}: {}", m.stderr);
                 assert!(
+                    m.peak > 0,
+                    "{format:?} {command} {frames}: no poll saw the process"
+                );
+                assert!(
                     m.peak < BOUND,
                     "{format:?} {command} {frames}: peak {} MiB",
                     mib(m.peak)
@@ -274,25 +278,62 @@ fn tracking_and_tracing_4_and_32_gib_recordings_hold_a_batch_of_frames_not_the_f
     }
 }
 
+/// Runs `vibrissa ARGS` in `dir` under GNU time (`/usr/bin/time -f %M`), which reads the peak
+/// resident memory from the kernel when the process ends (a run too short for polling to see):
+/// exit status, stderr without time's line, and the peak (bytes); `None` without /usr/bin/time.
+fn run_timed(dir: &Path, args: &[&str]) -> Option<(i32, String, u64)> {
+    let time = Path::new("/usr/bin/time");
+    if !time.exists() {
+        return None;
+    }
+    let out = Command::new(time)
+        .current_dir(dir)
+        .args(["-f", "maxrss_kib=%M", env!("CARGO_BIN_EXE_vibrissa")])
+        .args(args)
+        .stdout(Stdio::null())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    let (text, last) = stderr
+        .trim_end()
+        .rsplit_once('\n')
+        .unwrap_or(("", stderr.trim_end()));
+    let kib: u64 = last.strip_prefix("maxrss_kib=")?.parse().ok()?;
+    Some((
+        out.status.code().unwrap_or(-1),
+        text.to_string(),
+        kib * 1024,
+    ))
+}
+
 #[test]
 fn a_header_claiming_more_frames_than_the_file_holds_is_refused_before_reading() {
     for format in [Format::Mraw, Format::Seq] {
         let dir = temp_dir();
         recording(dir.path(), format, BIG + 1, BIG);
-        let m = run_measured(dir.path(), &track_args(format.input(), ""));
-        assert_eq!(m.code, 2, "{format:?}: {}", m.stderr);
+        let args = track_args(format.input(), "");
+        let (code, stderr, peak) = run_timed(dir.path(), &args).unwrap_or_else(|| {
+            eprintln!("no /usr/bin/time: the refusal's peak memory is not measured");
+            let m = run_measured(dir.path(), &args);
+            (m.code, m.stderr, 0)
+        });
+        assert_eq!(code, 2, "{format:?}: {stderr}");
         assert!(
-            m.stderr.contains(&format!("{} frames", BIG + 1)) && m.stderr.contains("truncated"),
-            "{format:?}: {}",
-            m.stderr
+            stderr.contains(&format!("{} frames", BIG + 1)) && stderr.contains("truncated"),
+            "{format:?}: {stderr}"
         );
-        assert!(!m.stderr.contains("panicked"));
+        assert!(!stderr.contains("panicked"));
         assert!(!dir.path().join("p.npz").exists());
         // Before any work: less memory than one batch of frames (64 MiB) would take.
         assert!(
-            m.peak < 32 << 20,
+            peak < 32 << 20,
             "{format:?}: peak {} MiB for a refused header",
-            mib(m.peak)
+            mib(peak)
+        );
+        eprintln!(
+            "{format:?}: a header claiming {} frames over a file of {BIG}: refused at {} MiB",
+            BIG + 1,
+            mib(peak)
         );
     }
     // The same for a Photron header claiming fewer (a file with frames the header does not
@@ -357,6 +398,10 @@ fn tracking_a_video_through_ffmpeg_streams_it() {
             ],
         );
         assert_eq!(m.code, 0, "{input}: {}", m.stderr);
+        assert!(
+            m.peak > 0 && m.child_peak > 0,
+            "{input}: no poll saw the processes"
+        );
         m
     };
     let (a, b) = (track("short.avi"), track("long.avi"));
