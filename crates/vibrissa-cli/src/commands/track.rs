@@ -310,7 +310,9 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     };
     let out = request
         .run::<anyhow::Error>(meta.width, meta.height, n_frames, &mut |r, sink| {
-            crate::args::for_each_batch(src.as_mut(), r, |first, frames| sink(first, frames))
+            crate::args::for_each_batch("vibrissa track", src.as_mut(), r, |first, frames| {
+                sink(first, frames)
+            })
         })
         .map_err(|e| {
             if is_whisking && e.downcast_ref::<vibrissa::Error>().is_some() {
@@ -341,7 +343,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         shape,
         data,
     };
-    let mut arrays = vibrissa_io::tracked::tracked_arrays(&TrackedProfiles {
+    let mut arrays = vibrissa_io::tracked::tracked_arrays(TrackedProfiles {
         lines: out.lines.clone(),
         axis: direction.axis,
         positions: out.positions,
