@@ -265,3 +265,56 @@ fn bad_input_is_refused() {
     )
     .usage_error();
 }
+
+#[test]
+fn crossing_and_base_flags_out_of_range_name_the_flag() {
+    let dir = temp_dir();
+    std::fs::write(dir.path().join("pad.toml"), SCENE).unwrap();
+    vibrissa_in(
+        dir.path(),
+        &["render", "--pad", "pad.toml", "--out", "p.tif"],
+    )
+    .ok();
+    for (flag, bad) in [
+        ("--base-follow", "-1"),
+        ("--base-reach", "0"),
+        ("--max-asymmetry", "nan"),
+        ("--max-gap", "0"),
+        ("--fit-span", "2000"),
+        ("--recover-steps", "0"),
+        ("--max-recover-turn", "91"),
+        ("--recover-reach", "11"),
+    ] {
+        let e = vibrissa_in(
+            dir.path(),
+            &[
+                "trace", "p.tif", "--base", "14,50", flag, bad, "-o", "t.npz",
+            ],
+        )
+        .usage_error();
+        assert!(
+            e.contains(flag) && e.contains("must be in"),
+            "{flag} {bad}: {e}"
+        );
+    }
+    // In range, they are taken (and the default is the same as not giving them).
+    let r = |extra: &[&str], out: &str| {
+        let mut args = vec!["trace", "p.tif", "--base", "14,50", "-o", out];
+        args.extend_from_slice(extra);
+        vibrissa_in(dir.path(), &args).ok();
+        std::fs::read(dir.path().join(out)).unwrap()
+    };
+    let plain = r(&[], "a.npz");
+    let same = r(
+        &[
+            "--max-gap",
+            "60",
+            "--base-follow",
+            "0",
+            "--recover-steps",
+            "6",
+        ],
+        "b.npz",
+    );
+    assert!(plain == same, "the defaults given explicitly changed the NPZ");
+}

@@ -87,6 +87,40 @@ pub struct Args {
     /// Least contrast of a whisker at its base (stored units). Default: 4 % of the full scale.
     #[arg(long, value_parser = crate::units::number)]
     min_contrast: Option<f64>,
+    /// How far a whisker's base may move from --base over the recording (pixels, 0 to 1000): each
+    /// frame's base is sought from the previous frame's, along the normal of the whisker at its base
+    /// in the first frame, so that the trace keeps up with a pad that drifts (15 on real recordings
+    /// whose face moves); 0 keeps the given base.
+    #[arg(long, value_name = "PX", default_value_t = 0.0, value_parser = crate::units::number)]
+    base_follow: f64,
+    /// How far from the base given (or last found) the base point is sought across the whisker
+    /// (pixels, in (0, 50]).
+    #[arg(long, value_name = "PX", default_value_t = 3.0, value_parser = crate::units::number)]
+    base_reach: f64,
+    /// Crossings: a neighbour is seen, and the trace coasts, when the levels beside the line bend by
+    /// more than this fraction of the line's contrast (in (0, 10]); lower coasts more readily.
+    #[arg(long, value_name = "F", default_value_t = 0.15, value_parser = crate::units::number)]
+    max_asymmetry: f64,
+    /// Crossings: the longest stretch coasted across before the trace ends or, beside a neighbour
+    /// all along, is traced with the neighbour's pull (pixels of arc, in (0, 1000]).
+    #[arg(long, value_name = "PX", default_value_t = 60.0, value_parser = crate::units::number)]
+    max_gap: f64,
+    /// Crossings: the arc before a gap whose fitted parabola gives the direction and curvature to
+    /// coast on (pixels, in (0, 1000]).
+    #[arg(long, value_name = "PX", default_value_t = 30.0, value_parser = crate::units::number)]
+    fit_span: f64,
+    /// Crossings: line points in a row, alone and on the coasted curve, needed to take the line back
+    /// after a gap (1 to 1000).
+    #[arg(long, value_name = "N", default_value_t = 6)]
+    recover_steps: usize,
+    /// Crossings: the largest turn between the line found after a gap and the coasted direction
+    /// (degrees, in (0, 90]).
+    #[arg(long, value_name = "DEG", default_value_t = 2.0, value_parser = crate::units::number)]
+    max_recover_turn: f64,
+    /// Crossings: the largest distance across from the coasted curve of a line point that may take
+    /// the line back (pixels, in (0, 10]).
+    #[arg(long, value_name = "PX", default_value_t = 0.75, value_parser = crate::units::number)]
+    recover_reach: f64,
     /// Region searched, X0,Y0,X1,Y1 (pixels, X1 and Y1 excluded). Default: the whole frame.
     #[arg(long, value_name = "X0,Y0,X1,Y1")]
     roi: Option<String>,
@@ -107,7 +141,7 @@ pub struct Args {
     reference: Option<String>,
     /// Instead of a video: the segments that Janelia whisk traced (a bwhiskbin1 .whiskers file),
     /// each whisker named by --base or --label.
-    #[arg(long, value_name = "FILE.whiskers", conflicts_with_all = ["from_dlc", "direction", "polarity", "sigma", "min_contrast", "roi"])]
+    #[arg(long, value_name = "FILE.whiskers", conflicts_with_all = ["from_dlc", "direction", "polarity", "sigma", "min_contrast", "roi", "base_follow", "max_gap"])]
     from_whisk: Option<PathBuf>,
     /// whisk's measurements of the segments (measv3 .measurements file), for --label.
     #[arg(long, value_name = "FILE.measurements", requires = "from_whisk")]
@@ -149,6 +183,11 @@ pub struct Args {
     /// Also write the per-frame table (length, angle, curvature per whisker) as CSV.
     #[arg(long, value_name = "FILE.csv")]
     csv: Option<PathBuf>,
+    /// Plot the time series against the frame number (PNG or SVG by the extension): the base
+    /// angle of every whisker at FILE, the curvature at FILE-curvature.png and the traced length
+    /// at FILE-length.png; lost frames are gaps in the lines.
+    #[arg(long, value_name = "FILE.png")]
+    series: Option<PathBuf>,
     /// Draw the traced curves on these frames (indices, comma-separated: 0,10,20), one colour PNG
     /// each (whisker 0 red, 1 green, 2 blue, 3 yellow, 4 magenta, 5 cyan), named by --plot-to.
     #[arg(long, value_name = "F1,F2,...", value_delimiter = ',', conflicts_with_all = ["from_whisk", "from_dlc"])]
@@ -200,6 +239,19 @@ fn curvature_at(text: &str, window: f64) -> anyhow::Result<CurvatureAt> {
             arc_px: s,
             window_px: window,
         })
+    }
+}
+
+/// `--flag V` within (lo, hi] (or [lo, hi] with `closed`), else a usage error naming the flag.
+fn in_range(flag: &str, v: f64, lo: f64, hi: f64, closed: bool) -> anyhow::Result<f64> {
+    let ok = v.is_finite() && v <= hi && (v > lo || (closed && v == lo));
+    if ok {
+        Ok(v)
+    } else {
+        let open = if closed { '[' } else { '(' };
+        Err(usage(format!(
+            "invalid --{flag} {v}: must be in {open}{lo}, {hi}]"
+        )))
     }
 }
 
@@ -474,6 +526,15 @@ fn from_video(a: &Args, video: &std::path::Path) -> anyhow::Result<Measured> {
             PolarityArg::Bright => Some(Polarity::Bright),
         },
         min_contrast: a.min_contrast.unwrap_or(0.04 * meta.max_value() as f64),
+        base_follow_px: in_range("base-follow", a.base_follow, 0.0, 1000.0, true)?,
+        base_reach_px: in_range("base-reach", a.base_reach, 0.0, 50.0, false)?,
+        max_asymmetry: in_range("max-asymmetry", a.max_asymmetry, 0.0, 10.0, false)?,
+        max_gap_px: in_range("max-gap", a.max_gap, 0.0, 1000.0, false)?,
+        fit_span_px: in_range("fit-span", a.fit_span, 0.0, 1000.0, false)?,
+        recover_steps: in_range("recover-steps", a.recover_steps as f64, 0.0, 1000.0, false)?
+            as usize,
+        max_recover_turn_deg: in_range("max-recover-turn", a.max_recover_turn, 0.0, 90.0, false)?,
+        recover_reach_px: in_range("recover-reach", a.recover_reach, 0.0, 10.0, false)?,
         spacing_px: m.spacing_px,
         curvature_at: m.curvature_at,
         roi: a
@@ -549,7 +610,7 @@ fn from_video(a: &Args, video: &std::path::Path) -> anyhow::Result<Measured> {
 }
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
-    crate::args::check_outputs(&[Some(a.out.as_path()), a.csv.as_deref()])?;
+    crate::args::check_outputs(&[Some(a.out.as_path()), a.csv.as_deref(), a.series.as_deref()])?;
     let m = if let Some(path) = &a.from_whisk {
         trackers::from_whisk(a, path)?
     } else if let Some(path) = &a.from_dlc {
@@ -562,6 +623,38 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         from_video(a, video)?
     };
     write(a, m)
+}
+
+/// `--series`: angle, curvature and length of every whisker against the frame number, three plots.
+fn plot_series(path: &std::path::Path, frame: &[f64], c: &TracedCurves) -> anyhow::Result<()> {
+    use vibrissa_io::plot::{LinePlot, Series, save_line_plot};
+    let nf = frame.len();
+    let quantities: [(&str, &str, &[f64], Option<&str>); 3] = [
+        ("Base angle", "base angle (deg)", &c.angle_deg, None),
+        (
+            "Curvature",
+            "curvature (1/px)",
+            &c.curvature_per_px,
+            Some("curvature"),
+        ),
+        ("Traced length", "length (px)", &c.length_px, Some("length")),
+    ];
+    for (title, label, values, suffix) in quantities {
+        let mut p = LinePlot::new(title, "frame", label);
+        for k in 0..c.whiskers {
+            p.series.push(Series::line(
+                &format!("whisker {k}"),
+                frame.to_vec(),
+                values[k * nf..(k + 1) * nf].to_vec(),
+            ));
+        }
+        let out = match suffix {
+            Some(s) => crate::args::sibling(path, s),
+            None => path.to_path_buf(),
+        };
+        save_line_plot(&out, &p)?;
+    }
+    Ok(())
 }
 
 /// The NPZ, the table and the summary of measured curves (the same for every source).
@@ -602,6 +695,9 @@ fn write(a: &Args, m: Measured) -> anyhow::Result<()> {
             }
         }
         write_table(path, &table)?;
+    }
+    if let Some(path) = &a.series {
+        plot_series(path, &m.frame, &curves)?;
     }
 
     let lost_frames: Vec<usize> = (0..nw)

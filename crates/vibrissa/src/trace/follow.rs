@@ -88,11 +88,27 @@ pub(crate) struct Follower<'a> {
     pub opt: &'a TraceOptions,
     /// −1 for a bright whisker (a maximum across it: nᵀHn < 0), +1 for a dark one.
     pub sign: f64,
+    /// The last jet evaluated and where (the predicted point is evaluated by the correction and
+    /// again by the neighbour check).
+    pub memo: Option<(f64, f64, Option<Jet>)>,
 }
 
 impl Follower<'_> {
     fn jet(&mut self, x: f64, y: f64) -> Option<Jet> {
-        self.kernel.jet(self.frame, self.roi, x, y)
+        if let Some((mx, my, j)) = self.memo
+            && mx == x
+            && my == y
+        {
+            return j;
+        }
+        let j = self.kernel.jet(self.frame, self.roi, x, y);
+        self.memo = Some((x, y, j));
+        j
+    }
+
+    /// The smoothed level at (x, y) (the `i` of its jet).
+    fn level(&mut self, x: f64, y: f64) -> Option<f64> {
+        self.kernel.level(self.frame, self.roi, x, y)
     }
 
     /// Newton across the line from (x, y) along the normal of `theta`, within `reach` px.
@@ -158,7 +174,13 @@ impl Follower<'_> {
 
     /// Follows the whisker from (x0, y0) leaving at `theta0`; `prev` is the previous frame's curve.
     /// None when no line point is found at the base.
-    pub fn follow(&mut self, x0: f64, y0: f64, theta0: f64, prev: Option<&Curve>) -> Option<Curve> {
+    pub(crate) fn follow(
+        &mut self,
+        x0: f64,
+        y0: f64,
+        theta0: f64,
+        prev: Option<&Curve>,
+    ) -> Option<Curve> {
         let opt = self.opt;
         let h = opt.step_px;
         let (bx, by, s0) = match self.correct(x0, y0, theta0, opt.base_reach_px, false) {
@@ -213,10 +235,11 @@ impl Follower<'_> {
             } else {
                 opt.max_offset_px
             };
-            let step = self.correct(qx, qy, pred_theta, reach, true);
             // Another whisker near the line (a crossing ahead, a neighbour alongside) pulls the
-            // ridge toward it long before the junction: coast along the prediction instead.
+            // ridge toward it long before the junction: coast along the prediction instead. (Before
+            // the correction, which starts from the jet at the same point, kept in `memo`.)
             let crowded = c.x.len() > settle && self.crowded(qx, qy, pred_theta);
+            let step = self.correct(qx, qy, pred_theta, reach, true);
             gap_crowded = (gap_crowded && gap_from.is_some()) || crowded;
             if !crowded {
                 tolerate = false;
@@ -366,7 +389,7 @@ impl Follower<'_> {
         let Some(on) = self.jet(x, y) else {
             return false;
         };
-        let mut level = |d: f64| self.jet(x + d * nx, y + d * ny).map(|j| j.i);
+        let mut level = |d: f64| self.level(x + d * nx, y + d * ny);
         let mut bumps = [0.0; 2];
         let mut near = [0.0; 2];
         for (k, side) in [1.0, -1.0].into_iter().enumerate() {
@@ -393,9 +416,9 @@ impl Follower<'_> {
     fn contrast(&mut self, x: f64, y: f64, theta: f64) -> Option<f64> {
         let (nx, ny) = normal(theta);
         let d = 3.0 * self.kernel.sigma() + 1.0;
-        let on = self.jet(x, y)?.i;
-        let left = self.jet(x + d * nx, y + d * ny)?.i;
-        let right = self.jet(x - d * nx, y - d * ny)?.i;
+        let on = self.level(x, y)?;
+        let left = self.level(x + d * nx, y + d * ny)?;
+        let right = self.level(x - d * nx, y - d * ny)?;
         Some(-self.sign * (on - 0.5 * (left + right)))
     }
 

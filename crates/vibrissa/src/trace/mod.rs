@@ -48,7 +48,6 @@ pub use torque::CurvatureTorque;
 use crate::error::{Error, Result};
 use crate::track::{Frame, Polarity, Roi};
 use follow::Follower;
-use rayon::prelude::*;
 use ridge::Kernel;
 
 /// A whisker to trace: its base and, optionally, a rough direction toward the tip.
@@ -79,8 +78,16 @@ pub struct TraceOptions {
     pub min_contrast: f64,
     /// Largest correction across the line from the predicted point (pixels); default 0.2.
     pub max_offset_px: f64,
-    /// Largest correction at the base point, from the given base (pixels); default 3.
+    /// Largest correction at the base point, from the given base or the last base found (pixels);
+    /// default 3.
     pub base_reach_px: f64,
+    /// How far the base may move from the given base over the recording (pixels): each frame's
+    /// base is sought from the previous frame's, along the normal of the whisker's tangent at the
+    /// base in the first frame (the base line), so that the trace stays on a whisker whose base
+    /// moves with the pad (a real recording: 15 px took 25 % of WhiskiWrap's test_video2 where 19 % were
+    /// traced from the fixed base); 0: always from the given base, the default (on rendered pads,
+    /// whose bases stay put, following made the trace worse at 4 DN of noise).
+    pub base_follow_px: f64,
     /// Largest correction when the ridge comes back after a gap (pixels); default 0.75.
     pub recover_reach_px: f64,
     /// Largest angle between the Hessian's normal and the predicted normal (degrees); default 10.
@@ -126,6 +133,7 @@ impl Default for TraceOptions {
             min_contrast: 10.0,
             max_offset_px: 0.2,
             base_reach_px: 3.0,
+            base_follow_px: 0.0,
             recover_reach_px: 0.75,
             max_normal_deg: 10.0,
             max_anisotropy: 0.5,
@@ -162,6 +170,13 @@ impl TraceOptions {
         pos("step", self.step_px, 10.0)?;
         pos("max offset", self.max_offset_px, 10.0)?;
         pos("base reach", self.base_reach_px, 50.0)?;
+        if !(self.base_follow_px.is_finite() && (0.0..=1000.0).contains(&self.base_follow_px)) {
+            return Err(Error::invalid(
+                "base follow",
+                self.base_follow_px,
+                "in [0, 1000] px",
+            ));
+        }
         pos("recover reach", self.recover_reach_px, 10.0)?;
         pos("max normal angle", self.max_normal_deg, 90.0)?;
         pos("max anisotropy", self.max_anisotropy, 1.0)?;
@@ -253,6 +268,8 @@ pub struct Tracer {
     /// The tangent at the base found once per whisker (radians), when no direction is given.
     directions: Vec<Option<f64>>,
     previous: Vec<Option<Curve>>,
+    /// The last base found per whisker.
+    anchors: Vec<Option<Anchor>>,
 }
 
 impl Tracer {
@@ -299,6 +316,7 @@ impl Tracer {
                 .map(|s| s.direction_deg.map(f64::to_radians))
                 .collect(),
             previous: vec![None; seeds.len()],
+            anchors: vec![None; seeds.len()],
         })
     }
 
@@ -364,72 +382,145 @@ impl Tracer {
             Polarity::Dark => 1.0,
         };
         let (opt, roi) = (self.options, self.roi);
-        let seeds = &self.seeds;
-        let columns: Vec<Vec<Traced>> = self
-            .previous
-            .par_iter_mut()
-            .zip(self.directions.par_iter_mut())
-            .enumerate()
-            .map(|(w, (prev, dir))| {
-                let mut kernel = Kernel::new(opt.sigma_px);
-                let seed = seeds[w];
-                frames
-                    .iter()
-                    .map(|frame| {
-                        let mut f = Follower {
-                            kernel: &mut kernel,
-                            frame,
-                            roi: &roi,
-                            opt: &opt,
-                            sign,
-                        };
-                        let curve = trace_one(&mut f, seed, dir, prev.as_ref());
-                        let t = measure_curve(curve.as_ref(), &opt);
-                        *prev = curve.filter(|c| c.x.len() > 1);
-                        t
-                    })
-                    .collect()
-            })
-            .collect();
+        let mut columns: Vec<Vec<Traced>> =
+            vec![vec![Traced::lost(); frames.len()]; self.seeds.len()];
+        let chains = self
+            .seeds
+            .iter()
+            .zip(self.previous.iter_mut().zip(self.directions.iter_mut()))
+            .zip(self.anchors.iter_mut().zip(columns.iter_mut()));
+        rayon::scope(|scope| {
+            for ((&seed, (prev, dir)), (anchor, out)) in chains {
+                let chain = Chain {
+                    seed,
+                    prev,
+                    dir,
+                    anchor,
+                    kernel: Kernel::new(opt.sigma_px),
+                    opt: &opt,
+                    roi: &roi,
+                    sign,
+                };
+                scope.spawn(move |s| chain.run(s, frames, out));
+            }
+        });
         Ok((0..frames.len())
             .map(|i| columns.iter().map(|c| c[i].clone()).collect())
             .collect())
     }
 }
 
+/// Frames traced by one task of a whisker's chain: small enough that an idle thread can take the
+/// rest of a chain over (five whiskers on two cores would otherwise split 3 : 2), large enough to
+/// keep the tasks' overhead small.
+const CHAIN_FRAMES: usize = 8;
+
+/// One whisker through a batch of frames, in order, `CHAIN_FRAMES` at a time: each piece is a
+/// task that spawns the next, so that the whiskers' chains move between threads where the work is
+/// uneven, while each whisker still sees its frames one after the other (the results do not
+/// depend on the threads).
+struct Chain<'a> {
+    seed: Seed,
+    prev: &'a mut Option<Curve>,
+    dir: &'a mut Option<f64>,
+    anchor: &'a mut Option<Anchor>,
+    kernel: Kernel,
+    opt: &'a TraceOptions,
+    roi: &'a Roi,
+    sign: f64,
+}
+
+impl<'a> Chain<'a> {
+    fn run<'s>(mut self, scope: &rayon::Scope<'s>, frames: &'s [Frame], out: &'s mut [Traced])
+    where
+        'a: 's,
+    {
+        let k = CHAIN_FRAMES.min(frames.len());
+        let (now, later) = frames.split_at(k);
+        let (out_now, out_later) = out.split_at_mut(k);
+        for (frame, slot) in now.iter().zip(out_now) {
+            let mut f = Follower {
+                kernel: &mut self.kernel,
+                frame,
+                roi: self.roi,
+                opt: self.opt,
+                sign: self.sign,
+                memo: None,
+            };
+            let curve = trace_one(&mut f, self.seed, self.dir, self.prev.as_ref(), self.anchor);
+            *slot = measure_curve(curve.as_ref(), self.opt);
+            *self.prev = curve.filter(|c| c.x.len() > 1);
+        }
+        if !later.is_empty() {
+            scope.spawn(move |s| self.run(s, later, out_later));
+        }
+    }
+}
+
+/// Where the base of a whisker was found last, as its distance from the given base along the base
+/// line: the normal of the whisker's tangent at the base in the first frame it was found (so that
+/// the base moves across the whisker, never along it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Anchor {
+    /// Signed distance from the given base along `(nx, ny)` (pixels).
+    offset: f64,
+    /// The base line's unit normal, in image axes.
+    nx: f64,
+    ny: f64,
+}
+
 /// One whisker in one frame: from the previous curve's base tangent, else the direction given or
-/// found once (the longer of the two orientations of the line at the base).
+/// found once (the longer of the two orientations of the line at the base). The base is sought
+/// from the point of the base line where it was found last (`anchor`, within `base_follow_px` of
+/// the given base), else from the given base.
 fn trace_one(
     f: &mut Follower<'_>,
     seed: Seed,
     dir: &mut Option<f64>,
     prev: Option<&Curve>,
+    anchor: &mut Option<Anchor>,
 ) -> Option<Curve> {
-    let (x, y) = (seed.base_x, seed.base_y);
-    if let Some(p) = prev {
+    let (x, y) = anchor.map_or((seed.base_x, seed.base_y), |a| {
+        (seed.base_x + a.offset * a.nx, seed.base_y + a.offset * a.ny)
+    });
+    let curve = if let Some(p) = prev {
         let t = p.theta.get(1).copied().unwrap_or(p.theta[0]);
         let start = f.base_direction(x, y, t).unwrap_or(t);
-        return f.follow(x, y, start, Some(p));
-    }
-    match *dir {
-        Some(d) => {
-            let start = f.base_direction(x, y, d).unwrap_or(d);
-            f.follow(x, y, start, None)
-        }
-        None => {
-            let t = f.base_direction(x, y, 0.0)?;
-            let a = f.follow(x, y, t, None);
-            let b = f.follow(x, y, t + std::f64::consts::PI, None);
-            let len = |c: &Option<Curve>| c.as_ref().map_or(0, |c| c.x.len());
-            let best = if len(&b) > len(&a) { b } else { a };
-            if let Some(c) = &best
-                && c.x.len() > 5
-            {
-                *dir = Some(c.theta[1]);
+        f.follow(x, y, start, Some(p))
+    } else {
+        match *dir {
+            Some(d) => {
+                let start = f.base_direction(x, y, d).unwrap_or(d);
+                f.follow(x, y, start, None)
             }
-            best
+            None => {
+                let t = f.base_direction(x, y, 0.0)?;
+                let a = f.follow(x, y, t, None);
+                let b = f.follow(x, y, t + std::f64::consts::PI, None);
+                let len = |c: &Option<Curve>| c.as_ref().map_or(0, |c| c.x.len());
+                let best = if len(&b) > len(&a) { b } else { a };
+                if let Some(c) = &best
+                    && c.x.len() > 5
+                {
+                    *dir = Some(c.theta[1]);
+                }
+                best
+            }
+        }
+    };
+    let follow = f.opt.base_follow_px;
+    if let Some(c) = &curve
+        && c.x.len() > 1
+        && follow > 0.0
+    {
+        let (nx, ny) =
+            anchor.map_or_else(|| (-c.theta[0].sin(), -c.theta[0].cos()), |a| (a.nx, a.ny));
+        let offset = (c.x[0] - seed.base_x) * nx + (c.y[0] - seed.base_y) * ny;
+        if offset.abs() <= follow {
+            *anchor = Some(Anchor { offset, nx, ny });
         }
     }
+    curve
 }
 
 /// Points at the output spacing, length, base angle and curvature of a followed curve.

@@ -66,7 +66,11 @@ pub struct Kernel {
     radius: i64,
     wx: [Vec<f64>; 3],
     wy: [Vec<f64>; 3],
-    rows: [Vec<f64>; 3],
+    /// exp(−m²/2σ²) for m = −radius..=radius: the part of each tap that does not depend on the
+    /// sub-pixel position (None when σ is so small that the factorisation would overflow).
+    taps: Option<Vec<f64>>,
+    /// The window's columns weighed down the rows by g, g', g'' (vertical pass, one per column).
+    cols: [Vec<f64>; 3],
 }
 
 impl Kernel {
@@ -75,12 +79,24 @@ impl Kernel {
         let radius = (4.0 * sigma).ceil().max(1.0) as i64;
         let n = (2 * radius + 1) as usize;
         let z = || vec![0.0; n];
+        let s2 = sigma * sigma;
+        // exp(m·f/σ²) for |m| ≤ radius, |f| ≤ ½ is computed as a power of exp(f/σ²): keep it (and
+        // its inverse) well inside the range of f64.
+        let taps = (0.5 * radius as f64 / s2 < 300.0).then(|| {
+            (0..n)
+                .map(|k| {
+                    let m = k as f64 - radius as f64;
+                    (-0.5 * m * m / s2).exp()
+                })
+                .collect()
+        });
         Kernel {
             sigma,
             radius,
             wx: [z(), z(), z()],
             wy: [z(), z(), z()],
-            rows: [z(), z(), z()],
+            taps,
+            cols: [z(), z(), z()],
         }
     }
 
@@ -94,31 +110,63 @@ impl Kernel {
         self.radius
     }
 
-    /// g, g', g'' at the taps around `c` (the first tap at `start`).
-    fn weights(w: &mut [Vec<f64>; 3], sigma: f64, start: i64, c: f64) {
+    /// g, g', g'' (or g alone, `derivatives` false) at the taps around `c`, the first tap at
+    /// `start` = round(c) − radius. The Gaussian of tap m = k − radius, at d = m − f from c
+    /// (f = c − round(c)), is factored as exp(−f²/2σ²)·exp(f/σ²)^m·exp(−m²/2σ²): three
+    /// exponentials per evaluation instead of one per tap (equal to a few ulp).
+    fn weights(&self, w: &mut [Vec<f64>; 3], start: i64, c: f64, derivatives: bool) {
+        let sigma = self.sigma;
         let s2 = sigma * sigma;
         let norm = 1.0 / ((2.0 * std::f64::consts::PI).sqrt() * sigma);
-        for k in 0..w[0].len() {
-            let d = (start + k as i64) as f64 - c;
-            let g = norm * (-0.5 * d * d / s2).exp();
-            // Derivatives with respect to the evaluation point c: ∂/∂c g(i − c).
-            w[0][k] = g;
-            w[1][k] = g * d / s2;
-            w[2][k] = g * (d * d / s2 - 1.0) / s2;
+        let n = w[0].len();
+        let r = self.radius as usize;
+        match &self.taps {
+            Some(taps) => {
+                let f = c - (start + self.radius) as f64;
+                let g0 = norm * (-0.5 * f * f / s2).exp();
+                let up = (f / s2).exp();
+                let down = 1.0 / up;
+                let mut e = g0;
+                for k in r..n {
+                    w[0][k] = e * taps[k];
+                    e *= up;
+                }
+                let mut e = g0 * down;
+                for k in (0..r).rev() {
+                    w[0][k] = e * taps[k];
+                    e *= down;
+                }
+            }
+            None => {
+                for k in 0..n {
+                    let d = (start + k as i64) as f64 - c;
+                    w[0][k] = norm * (-0.5 * d * d / s2).exp();
+                }
+            }
+        }
+        if derivatives {
+            for k in 0..n {
+                let d = (start + k as i64) as f64 - c;
+                let g = w[0][k];
+                // Derivatives with respect to the evaluation point c: ∂/∂c g(i − c).
+                w[1][k] = g * d / s2;
+                w[2][k] = g * (d * d / s2 - 1.0) / s2;
+            }
         }
         // The truncated taps leak a uniform level into the derivatives (a bias that moves with the
         // sub-pixel position): make the smoothing sum to 1 and the derivative taps to 0.
-        let n = w[0].len() as f64;
         let s0: f64 = w[0].iter().sum();
         w[0].iter_mut().for_each(|v| *v /= s0);
-        for wd in w.iter_mut().skip(1) {
-            let m = wd.iter().sum::<f64>() / n;
-            wd.iter_mut().for_each(|v| *v -= m);
+        if derivatives {
+            for wd in w.iter_mut().skip(1) {
+                let m = wd.iter().sum::<f64>() / n as f64;
+                wd.iter_mut().for_each(|v| *v -= m);
+            }
         }
     }
 
-    /// The derivatives of the smoothed `frame` at (x, y), or None when the window leaves `roi`.
-    pub fn jet(&mut self, frame: &Frame, roi: &Roi, x: f64, y: f64) -> Option<Jet> {
+    /// The first tap of the window around (x, y), or None when it leaves `roi`.
+    fn window(&self, roi: &Roi, x: f64, y: f64) -> Option<(i64, i64)> {
         if !(x.is_finite() && y.is_finite()) {
             return None;
         }
@@ -132,42 +180,96 @@ impl Kernel {
         {
             return None;
         }
-        Self::weights(&mut self.wx, self.sigma, x0, x);
-        Self::weights(&mut self.wy, self.sigma, y0, y);
+        Some((x0, y0))
+    }
+
+    /// The derivatives of the smoothed `frame` at (x, y), or None when the window leaves `roi`.
+    pub fn jet(&mut self, frame: &Frame, roi: &Roi, x: f64, y: f64) -> Option<Jet> {
+        let (x0, y0) = self.window(roi, x, y)?;
+        let mut wx = std::mem::take(&mut self.wx);
+        let mut wy = std::mem::take(&mut self.wy);
+        self.weights(&mut wx, x0, x, true);
+        self.weights(&mut wy, y0, y, true);
+        self.wx = wx;
+        self.wy = wy;
         Some(match frame.pixels() {
-            Pixels::U8(p) => self.convolve(p, frame.width(), x0 as usize, y0 as usize),
-            Pixels::U16(p) => self.convolve(p, frame.width(), x0 as usize, y0 as usize),
+            Pixels::U8(p) => self.convolve(p, frame.width(), x0 as usize, y0 as usize, 3),
+            Pixels::U16(p) => self.convolve(p, frame.width(), x0 as usize, y0 as usize, 3),
         })
     }
 
-    fn convolve<T: Sample>(&mut self, p: &[T], width: usize, x0: usize, y0: usize) -> Jet {
-        let n = self.wx[0].len();
-        let [w0, w1, w2] = &self.wx;
-        for j in 0..n {
-            let row = &p[(y0 + j) * width + x0..(y0 + j) * width + x0 + n];
-            let (mut s0, mut s1, mut s2) = (0.0, 0.0, 0.0);
-            for k in 0..n {
-                let v = row[k].value() as f64;
-                s0 += v * w0[k];
-                s1 += v * w1[k];
-                s2 += v * w2[k];
+    /// The smoothed level of `frame` at (x, y) alone (the `i` of [`Kernel::jet`], a third of the
+    /// work), or None when the window leaves `roi`.
+    pub fn level(&mut self, frame: &Frame, roi: &Roi, x: f64, y: f64) -> Option<f64> {
+        let (x0, y0) = self.window(roi, x, y)?;
+        let mut wx = std::mem::take(&mut self.wx);
+        let mut wy = std::mem::take(&mut self.wy);
+        self.weights(&mut wx, x0, x, false);
+        self.weights(&mut wy, y0, y, false);
+        self.wx = wx;
+        self.wy = wy;
+        Some(
+            match frame.pixels() {
+                Pixels::U8(p) => self.convolve(p, frame.width(), x0 as usize, y0 as usize, 1),
+                Pixels::U16(p) => self.convolve(p, frame.width(), x0 as usize, y0 as usize, 1),
             }
-            self.rows[0][j] = s0;
-            self.rows[1][j] = s1;
-            self.rows[2][j] = s2;
+            .i,
+        )
+    }
+
+    /// The separable convolution over the window from (x0, y0): down each column by the vertical
+    /// weights first (`orders` of them: g, g', g''), the columns side by side so that the inner loop
+    /// runs along a row of pixels, then across by the horizontal weights.
+    fn convolve<T: Sample>(
+        &mut self,
+        p: &[T],
+        width: usize,
+        x0: usize,
+        y0: usize,
+        orders: usize,
+    ) -> Jet {
+        let n = self.wx[0].len();
+        let [c0, c1, c2] = &mut self.cols;
+        let (c0, c1, c2) = (&mut c0[..n], &mut c1[..n], &mut c2[..n]);
+        c0.fill(0.0);
+        if orders == 3 {
+            c1.fill(0.0);
+            c2.fill(0.0);
         }
         let [v0, v1, v2] = &self.wy;
-        let [r0, r1, r2] = &self.rows;
-        let mut jet = Jet::default();
         for j in 0..n {
-            jet.i += v0[j] * r0[j];
-            jet.ix += v0[j] * r1[j];
-            jet.ixx += v0[j] * r2[j];
-            jet.iy += v1[j] * r0[j];
-            jet.ixy += v1[j] * r1[j];
-            jet.iyy += v2[j] * r0[j];
+            let row = &p[(y0 + j) * width + x0..(y0 + j) * width + x0 + n];
+            let (a0, a1, a2) = (v0[j], v1[j], v2[j]);
+            if orders == 3 {
+                for k in 0..n {
+                    let v = row[k].value() as f64;
+                    c0[k] += a0 * v;
+                    c1[k] += a1 * v;
+                    c2[k] += a2 * v;
+                }
+            } else {
+                for k in 0..n {
+                    c0[k] += a0 * row[k].value() as f64;
+                }
+            }
         }
-        jet
+        let [w0, w1, w2] = &self.wx;
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        if orders == 3 {
+            Jet {
+                i: dot(w0, c0),
+                ix: dot(w1, c0),
+                ixx: dot(w2, c0),
+                iy: dot(w0, c1),
+                ixy: dot(w1, c1),
+                iyy: dot(w0, c2),
+            }
+        } else {
+            Jet {
+                i: dot(w0, c0),
+                ..Jet::default()
+            }
+        }
     }
 }
 
@@ -207,6 +309,87 @@ mod tests {
         assert!((j.iyy - 2.0).abs() < tol(2.0), "{j:?}");
         // Near the border the window leaves the region.
         assert!(k.jet(&f, &roi, 2.0, 20.0).is_none());
+    }
+
+    /// The jet by the definition: every tap's Gaussian and derivatives from its own exponential,
+    /// normalised as `weights` says, summed over the window in the plain double loop.
+    fn reference_jet(f: &Frame, sigma: f64, x: f64, y: f64) -> Jet {
+        let r = (4.0 * sigma).ceil().max(1.0) as i64;
+        let taps = |c: f64| {
+            let start = c.round() as i64 - r;
+            let s2 = sigma * sigma;
+            let mut w = [Vec::new(), Vec::new(), Vec::new()];
+            for k in 0..(2 * r + 1) {
+                let d = (start + k) as f64 - c;
+                let g = (-0.5 * d * d / s2).exp() / ((2.0 * std::f64::consts::PI).sqrt() * sigma);
+                w[0].push(g);
+                w[1].push(g * d / s2);
+                w[2].push(g * (d * d / s2 - 1.0) / s2);
+            }
+            let n = w[0].len() as f64;
+            let s0: f64 = w[0].iter().sum();
+            w[0].iter_mut().for_each(|v| *v /= s0);
+            for wd in w.iter_mut().skip(1) {
+                let m = wd.iter().sum::<f64>() / n;
+                wd.iter_mut().for_each(|v| *v -= m);
+            }
+            (start, w)
+        };
+        let ((sx, wx), (sy, wy)) = (taps(x), taps(y));
+        let mut j = Jet::default();
+        for a in 0..wy[0].len() {
+            for b in 0..wx[0].len() {
+                let v = f.get((sx + b as i64) as usize, (sy + a as i64) as usize) as f64;
+                j.i += wy[0][a] * wx[0][b] * v;
+                j.ix += wy[0][a] * wx[1][b] * v;
+                j.ixx += wy[0][a] * wx[2][b] * v;
+                j.iy += wy[1][a] * wx[0][b] * v;
+                j.ixy += wy[1][a] * wx[1][b] * v;
+                j.iyy += wy[2][a] * wx[0][b] * v;
+            }
+        }
+        j
+    }
+
+    #[test]
+    fn factored_taps_and_separable_passes_match_the_definition() {
+        // A textured 8-bit image; σ from the smallest useful to a wide one, and a tiny σ whose
+        // factorisation would overflow (the direct exponentials then).
+        let (w, h) = (60, 60);
+        let px: Vec<u8> = (0..w * h)
+            .map(|i| ((i * 7919 + (i / w) * 104_729) % 251) as u8)
+            .collect();
+        let f = Frame::from_pixels_u8(w, h, px).unwrap();
+        let roi = Roi::new(0, 0, w, h, w, h).unwrap();
+        for sigma in [0.04, 0.5, 1.0, 1.5, 2.7, 6.0] {
+            let mut k = Kernel::new(sigma);
+            // At σ = 0.04 the taps 1 px away underflow: only points near a pixel have a level.
+            let points: &[(f64, f64)] = if sigma < 0.1 {
+                &[(30.0, 30.0), (30.1, 29.95)]
+            } else {
+                &[(30.0, 30.0), (29.5, 31.49), (30.37, 28.81), (31.5, 30.5)]
+            };
+            for &(x, y) in points {
+                let j = k.jet(&f, &roi, x, y).unwrap();
+                let e = reference_jet(&f, sigma, x, y);
+                let scale = 255.0 / sigma.min(1.0).powi(2);
+                for (a, b) in [
+                    (j.i, e.i),
+                    (j.ix, e.ix),
+                    (j.iy, e.iy),
+                    (j.ixx, e.ixx),
+                    (j.ixy, e.ixy),
+                    (j.iyy, e.iyy),
+                ] {
+                    assert!(
+                        (a - b).abs() <= 1e-11 * scale,
+                        "σ {sigma} at {x},{y}: {j:?} vs {e:?}"
+                    );
+                }
+                // The level alone is the jet's.
+                assert!((k.level(&f, &roi, x, y).unwrap() - e.i).abs() <= 1e-11 * 255.0);
+            }
+        }
     }
 
     #[test]
