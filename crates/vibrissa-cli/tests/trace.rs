@@ -316,5 +316,8 @@ fn crossing_and_base_flags_out_of_range_name_the_flag() {
         ],
         "b.npz",
     );
-    assert!(plain == same, "the defaults given explicitly changed the NPZ");
+    assert!(
+        plain == same,
+        "the defaults given explicitly changed the NPZ"
+    );
 }

@@ -1,6 +1,7 @@
 //! Tracing throughput (issue 13, part 6): 5 whiskers of a rendered pad (curved, one pair crossing)
 //! in 640×480 8-bit frames under the paper's noise, a batch of 64 frames traced in order (each from
 //! the previous frame's curves), in parallel over the whiskers. Rendering and decoding are excluded.
+//! Per frame too (the tracer on a stream), five whiskers and one. Threads: `RAYON_NUM_THREADS`.
 //! Run: `cargo bench -p vibrissa --bench trace`.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -75,6 +76,20 @@ fn bench(c: &mut Criterion) {
             let mut t = Tracer::new(&seeds, TraceOptions::default(), 640, 480).unwrap();
             black_box(t.trace_batch(black_box(&frames)).unwrap());
         })
+    });
+    // One frame at a time, as a tracer runs on a stream: the tracer has traced frame 0 and traces
+    // frame 1 again and again (each call starts from the curves of the call before, which are
+    // frame 1's own after the first call), all five whiskers and the first one alone.
+    g.throughput(Throughput::Elements(1));
+    g.bench_function("pad_5_whiskers_640x480_per_frame", |b| {
+        let mut t = Tracer::new(&seeds, TraceOptions::default(), 640, 480).unwrap();
+        t.trace(&frames[0]).unwrap();
+        b.iter(|| black_box(t.trace(black_box(&frames[1])).unwrap()))
+    });
+    g.bench_function("pad_1_whisker_640x480_per_frame", |b| {
+        let mut t = Tracer::new(&seeds[..1], TraceOptions::default(), 640, 480).unwrap();
+        t.trace(&frames[0]).unwrap();
+        b.iter(|| black_box(t.trace(black_box(&frames[1])).unwrap()))
     });
     g.finish();
 }

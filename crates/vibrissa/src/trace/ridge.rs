@@ -145,21 +145,30 @@ impl Kernel {
             }
         }
         if derivatives {
-            for k in 0..n {
-                let d = (start + k as i64) as f64 - c;
-                let g = w[0][k];
+            let inv = 1.0 / s2;
+            let d0 = start as f64 - c;
+            let (g, rest) = w.split_at_mut(1);
+            let (w1, w2) = rest.split_at_mut(1);
+            for (k, ((g, a), b)) in g[0]
+                .iter()
+                .zip(w1[0].iter_mut())
+                .zip(w2[0].iter_mut())
+                .enumerate()
+            {
+                let d = d0 + k as f64;
                 // Derivatives with respect to the evaluation point c: ∂/∂c g(i − c).
-                w[1][k] = g * d / s2;
-                w[2][k] = g * (d * d / s2 - 1.0) / s2;
+                *a = g * d * inv;
+                *b = g * (d * d * inv - 1.0) * inv;
             }
         }
         // The truncated taps leak a uniform level into the derivatives (a bias that moves with the
         // sub-pixel position): make the smoothing sum to 1 and the derivative taps to 0.
-        let s0: f64 = w[0].iter().sum();
-        w[0].iter_mut().for_each(|v| *v /= s0);
+        let s0 = 1.0 / w[0].iter().sum::<f64>();
+        w[0].iter_mut().for_each(|v| *v *= s0);
         if derivatives {
+            let inv_n = 1.0 / n as f64;
             for wd in w.iter_mut().skip(1) {
-                let m = wd.iter().sum::<f64>() / n as f64;
+                let m = wd.iter().sum::<f64>() * inv_n;
                 wd.iter_mut().for_each(|v| *v -= m);
             }
         }
@@ -241,15 +250,17 @@ impl Kernel {
             let row = &p[(y0 + j) * width + x0..(y0 + j) * width + x0 + n];
             let (a0, a1, a2) = (v0[j], v1[j], v2[j]);
             if orders == 3 {
-                for k in 0..n {
-                    let v = row[k].value() as f64;
-                    c0[k] += a0 * v;
-                    c1[k] += a1 * v;
-                    c2[k] += a2 * v;
+                for (((c0, c1), c2), v) in
+                    c0.iter_mut().zip(c1.iter_mut()).zip(c2.iter_mut()).zip(row)
+                {
+                    let v = v.value() as f64;
+                    *c0 += a0 * v;
+                    *c1 += a1 * v;
+                    *c2 += a2 * v;
                 }
             } else {
-                for k in 0..n {
-                    c0[k] += a0 * row[k].value() as f64;
+                for (c0, v) in c0.iter_mut().zip(row) {
+                    *c0 += a0 * v.value() as f64;
                 }
             }
         }
