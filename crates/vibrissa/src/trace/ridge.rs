@@ -138,9 +138,9 @@ impl Kernel {
                 }
             }
             None => {
-                for k in 0..n {
+                for (k, g) in w[0].iter_mut().enumerate() {
                     let d = (start + k as i64) as f64 - c;
-                    w[0][k] = norm * (-0.5 * d * d / s2).exp();
+                    *g = norm * (-0.5 * d * d / s2).exp();
                 }
             }
         }
@@ -324,6 +324,7 @@ mod tests {
 
     /// The jet by the definition: every tap's Gaussian and derivatives from its own exponential,
     /// normalised as `weights` says, summed over the window in the plain double loop.
+    #[allow(clippy::needless_range_loop)]
     fn reference_jet(f: &Frame, sigma: f64, x: f64, y: f64) -> Jet {
         let r = (4.0 * sigma).ceil().max(1.0) as i64;
         let taps = |c: f64| {
