@@ -36,7 +36,7 @@ pub struct Trace {
     pub fs: f64,
     /// Time of the first sample (s).
     pub t0: f64,
-    /// The column's unit, from its name (`torque_Nm` → `Nm`), or empty.
+    /// The column's unit, from its name (`torque_Nm` → `Nm`, `curvature_per_m` → `1/m`), or empty.
     pub unit: String,
     /// Missing samples bridged (`--fill-gaps`).
     pub filled: usize,
@@ -127,11 +127,15 @@ impl TraceArgs {
                 t[0]
             }
         };
-        let unit = self
-            .column
-            .rsplit_once('_')
-            .map(|(_, u)| u.to_string())
-            .unwrap_or_default();
+        // `torque_Nm` → `Nm`; `curvature_per_m`, `w0_curvature_per_px` → `1/m`, `1/px`.
+        let unit = match self.column.rsplit_once("_per_") {
+            Some((_, u)) if !u.contains('_') => format!("1/{u}"),
+            _ => self
+                .column
+                .rsplit_once('_')
+                .map(|(_, u)| u.to_string())
+                .unwrap_or_default(),
+        };
         Ok(Trace {
             x,
             fs,

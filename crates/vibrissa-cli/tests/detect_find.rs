@@ -260,3 +260,34 @@ fn bad_input_without_onsets_exits_2_naming_the_flag() {
     assert_eq!(v["contacts_filtered"].as_array().unwrap().len(), 0);
     assert_eq!(std::fs::read_to_string(&out).unwrap().lines().count(), 1);
 }
+
+/// A column named `…_per_m` (a curvature from `trace`) is in 1/m, not in m: the summary says so.
+#[test]
+fn a_curvature_column_is_reported_in_inverse_units() {
+    let dir = temp_dir();
+    let path = dir.path().join("c.csv");
+    let mut text = String::from("time_s,w0_curvature_per_m\n");
+    for i in 0..2000 {
+        let t = i as f64 / 1000.0;
+        let step = if t > 1.2 { 5.0 } else { 0.0 };
+        text += &format!(
+            "{t},{}\n",
+            (2.0 * std::f64::consts::PI * 15.0 * t).sin() + step
+        );
+    }
+    std::fs::write(&path, text).unwrap();
+    let out = vibrissa(&[
+        "detect",
+        path.to_str().unwrap(),
+        "--rate",
+        "1000",
+        "--column",
+        "w0_curvature_per_m",
+        "--free-until",
+        "1",
+        "--band",
+        "1:200",
+    ])
+    .ok();
+    assert!(out.stdout.contains(" 1/m"), "{}", out.stdout);
+}
