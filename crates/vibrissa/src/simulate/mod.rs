@@ -47,6 +47,7 @@
 //! s_c = 1 − d/L, and lateral positions are measured along U.
 
 mod events;
+pub mod exact;
 pub mod experiments;
 mod prepare;
 pub mod program;
@@ -54,6 +55,7 @@ mod runner;
 pub mod system;
 
 use prepare::PreparedKey;
+pub use exact::{ExactOptions, Geometry, Pole};
 pub use prepare::{Prepared, prepare};
 pub use program::{BaseMotion, Object, Piece, Side};
 use runner::Runner;
@@ -98,6 +100,8 @@ pub struct Model {
     pub modulus: Modulus,
     /// An elastic follicle instead of the rigid clamp (default none).
     pub follicle: Option<Follicle>,
+    /// The paper's linear geometry (default) or large deflections ([`exact`]).
+    pub geometry: Geometry,
 }
 
 /// An elastic follicle (§4.2): a rotational spring and dashpot between the whisker's base and the
@@ -123,6 +127,7 @@ impl Default for Model {
             start: Start::Steady,
             modulus: Modulus::Uniform,
             follicle: None,
+            geometry: Geometry::Linear,
         }
     }
 }
@@ -252,13 +257,19 @@ pub struct Simulation {
 
 /// Runs an experiment.
 pub fn simulate(exp: &Experiment) -> Result<Simulation> {
-    simulate_prepared(&prepare(exp)?, exp)
+    match &exp.model.geometry {
+        Geometry::Linear => simulate_prepared(&prepare(exp)?, exp),
+        Geometry::Exact(options) => exact::run(exp, options),
+    }
 }
 
 /// Runs an experiment on a model prepared by [`prepare`] for the same whisker, model options
 /// (a modulus profile must be the same function object, see [`Modulus`]'s `PartialEq`), output rate
 /// and object distances; an error otherwise.
 pub fn simulate_prepared(prepared: &Prepared, exp: &Experiment) -> Result<Simulation> {
+    if let Geometry::Exact(options) = &exp.model.geometry {
+        return exact::run(exp, options);
+    }
     if prepared.key != PreparedKey::of(exp) {
         return Err(Error::invalid(
             "experiment",

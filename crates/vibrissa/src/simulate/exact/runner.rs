@@ -1,0 +1,900 @@
+//! The time stepping of the exact-geometry simulator: the generalized-α method with Newton's
+//! iteration at each step, the contacts, the damping, and the sampled outputs.
+
+use super::chain::{Chain, Kinematics, SweepWork, Tridiagonal, solve};
+use super::contact::{Foot, foot};
+use super::{ExactOptions, MAX_ELEMENTS, MAX_STEP, Pole, base_at};
+use crate::elastica::Rod;
+use crate::error::{Error, Result};
+use crate::simulate::{
+    Event, EventKind, Experiment, MAX_SAMPLES, Profiles, Simulation, Start, program::Piece,
+};
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+
+/// Regula falsi iterations to place an onset.
+const ONSET_ITERATIONS: usize = 8;
+
+/// An onset is placed where the penetration is at most this fraction of the full step's.
+const ONSET_DEPTH: f64 = 1e-3;
+
+/// Newton iterations per step before the step is refused.
+const MAX_NEWTON: usize = 30;
+
+/// Convergence of Newton's iteration: the largest angle correction (rad).
+const ANGLE_TOLERANCE: f64 = 1e-12;
+
+/// Convergence of Newton's iteration: the largest gap of a contact, in segment lengths.
+const GAP_TOLERANCE: f64 = 1e-10;
+
+/// The generalized-α coefficients for the spectral radius ρ∞ (Chung & Hulbert 1993).
+#[derive(Debug, Clone, Copy)]
+struct Alpha {
+    am: f64,
+    af: f64,
+    gamma: f64,
+    beta: f64,
+}
+
+impl Alpha {
+    fn new(rho: f64) -> Self {
+        let am = (2.0 * rho - 1.0) / (rho + 1.0);
+        let af = rho / (rho + 1.0);
+        let gamma = 0.5 + af - am;
+        let beta = 0.25 * (gamma + 0.5) * (gamma + 0.5);
+        Alpha {
+            am,
+            af,
+            gamma,
+            beta,
+        }
+    }
+}
+
+/// A pole during the run.
+#[derive(Debug, Clone)]
+struct PoleState {
+    pole: Pole,
+    /// +1: the pole stands on the +n side of the whisker, −1 on the −n side.
+    side: f64,
+    /// Whether the contact holds (the constraint g = 0 is enforced).
+    contact: bool,
+    /// Its force (N), positive while pushing; the Lagrange multiplier of the constraint.
+    force: f64,
+}
+
+/// A contact at one evaluation: where its foot is.
+#[derive(Debug, Clone, Copy)]
+struct Push {
+    pole: usize,
+    foot: Foot,
+}
+
+/// The modal damping C = Y diag(c) Yᵀ (Y = M₀Φ over the damped modes).
+#[derive(Debug, Clone)]
+struct Damping {
+    y: DMatrix<f64>,
+    c: Vec<f64>,
+}
+
+/// A state to step again from.
+#[derive(Debug, Clone)]
+struct Saved {
+    t: f64,
+    theta: Vec<f64>,
+    omega: Vec<f64>,
+    acc: Vec<f64>,
+    pseudo: Vec<f64>,
+    poles: Vec<PoleState>,
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(a, b)| a * b).sum()
+}
+
+struct Run<'a> {
+    exp: &'a Experiment,
+    chain: Chain,
+    alpha: Alpha,
+    dt: f64,
+    base: Vec<Piece>,
+    poles: Vec<PoleState>,
+    damping: Option<Damping>,
+    // State at the last accepted step.
+    t: f64,
+    theta: Vec<f64>,
+    omega: Vec<f64>,
+    acc: Vec<f64>,
+    pseudo: Vec<f64>,
+    // Work space.
+    kin: Kinematics,
+    force: Vec<f64>,
+    residual: Vec<f64>,
+    work: SweepWork,
+    pushes: Vec<Push>,
+}
+
+/// Runs an experiment with exact geometry.
+pub(crate) fn run(exp: &Experiment, opts: &ExactOptions) -> Result<Simulation> {
+    let mut run = Run::new(exp, opts)?;
+    run.go()
+}
+
+impl<'a> Run<'a> {
+    fn new(exp: &'a Experiment, opts: &ExactOptions) -> Result<Self> {
+        opts.validate()?;
+        let w = &exp.whisker;
+        let model = &exp.model;
+        super::super::prepare::check_positive("duration", exp.duration, "s")?;
+        crate::numeric::sampling::check_rate("rate", exp.rate)?;
+        let samples = (exp.duration * exp.rate).round();
+        if !(samples >= 1.0 && samples < MAX_SAMPLES as f64) {
+            return Err(Error::invalid(
+                "duration × rate",
+                samples,
+                format!("in [1, {MAX_SAMPLES}) samples"),
+            ));
+        }
+        if !(2..=MAX_ELEMENTS).contains(&model.elements) {
+            return Err(Error::invalid(
+                "elements",
+                model.elements,
+                format!("in [2, {MAX_ELEMENTS}] with geometry = exact"),
+            ));
+        }
+        if model.follicle.is_some() {
+            return Err(Error::invalid(
+                "follicle",
+                "an elastic follicle",
+                "none with geometry = exact (a rigid clamp)",
+            ));
+        }
+        if let Some(o) = exp.objects.iter().position(|o| !o.release) {
+            return Err(Error::invalid(
+                format!("object {} release", o + 1),
+                "false",
+                "true with geometry = exact (its contacts are unilateral and slide)",
+            ));
+        }
+        let rod = Rod::whisker(w, model.modulus.clone(), opts.rest)?;
+        let (b, l, rho) = (w.base_radius(), w.length(), w.density());
+        let density = move |sigma: f64| {
+            let r = b * (1.0 - sigma / l);
+            rho * std::f64::consts::PI * r * r
+        };
+        let chain = Chain::new(&rod, density, model.elements);
+        let substeps = opts
+            .substeps
+            .unwrap_or_else(|| ((1.0 / exp.rate) / MAX_STEP).ceil().max(1.0) as usize);
+        let dt = 1.0 / (exp.rate * substeps as f64);
+        let poles = match &opts.poles {
+            Some(p) => p.clone(),
+            None => exp
+                .objects
+                .iter()
+                .map(Pole::from_object)
+                .collect::<Result<_>>()?,
+        };
+        if poles.len() > super::super::MAX_OBJECTS {
+            return Err(Error::invalid(
+                "objects",
+                poles.len(),
+                format!("at most {}", super::super::MAX_OBJECTS),
+            ));
+        }
+        let mut states = Vec::with_capacity(poles.len());
+        for (i, p) in poles.iter().enumerate() {
+            p.validate(i)?;
+            states.push(PoleState {
+                pole: *p,
+                side: p.side.sign(),
+                contact: false,
+                force: 0.0,
+            });
+        }
+        let base = exp.base.pieces()?;
+        let n = chain.n;
+        let zeta = w.damping_ratio();
+        let max_f = model.max_frequency.unwrap_or(exp.rate / 2.0);
+        let damping = (zeta > 0.0).then(|| damping(&chain, zeta, max_f, model.max_modes));
+        let mut run = Run {
+            exp,
+            chain,
+            alpha: Alpha::new(opts.spectral_radius),
+            dt,
+            base,
+            poles: states,
+            damping,
+            t: 0.0,
+            theta: vec![0.0; n],
+            omega: vec![0.0; n],
+            acc: vec![0.0; n],
+            pseudo: vec![0.0; n],
+            kin: Kinematics::new(n),
+            force: vec![0.0; n],
+            residual: vec![0.0; n],
+            work: SweepWork::new(n),
+            pushes: Vec::new(),
+        };
+        run.initial_state()?;
+        Ok(run)
+    }
+
+    /// θ, θ̇ at t = 0 (rigid with the base, plus the linearized steady state of its sinusoid for
+    /// [`Start::Steady`]) and the accelerations that satisfy the equations of motion there.
+    fn initial_state(&mut self) -> Result<()> {
+        let [phi, rate, _] = base_at(&self.base, 0.0);
+        let n = self.chain.n;
+        for i in 0..n {
+            self.theta[i] = phi + self.chain.psi[i];
+            self.omega[i] = rate;
+        }
+        let first = self.base[0];
+        if self.exp.model.start == Start::Steady && first.omega > 0.0 && first.sine.norm() > 0.0 {
+            let u = self.steady_sinusoid(first.sine, first.omega);
+            for i in 0..n {
+                self.theta[i] += u[i].im;
+                self.omega[i] += first.omega * u[i].re;
+            }
+        }
+        // Sides and overlaps at t = 0.
+        self.kin
+            .update(self.chain.h, &self.theta, &self.omega, &self.acc);
+        for j in 0..self.poles.len() {
+            let f = self.foot_of(j);
+            let p = &mut self.poles[j];
+            if f.on_whisker && p.side * f.gap < 0.0 {
+                let (at, _) = p.pole.at(0.0);
+                return Err(Error::invalid(
+                    format!("object {} position", j + 1),
+                    format!("({}, {}) m", at[0], at[1]),
+                    "clear of the whisker at t = 0, on its side",
+                ));
+            }
+            if !f.on_whisker && f.gap != 0.0 {
+                p.side = f.gap.signum();
+            }
+        }
+        self.consistent_accelerations();
+        Ok(())
+    }
+
+    /// The forced steady state Ũ of the chain linearized at its rest shape, for the base angle
+    /// Im[Φ e^{iΩt}]: (K − Ω²M₀ + iΩC) Ũ = Ω² M₀ 1 Φ (θ = φ + ψ + Im[Ũ e^{iΩt}]).
+    fn steady_sinusoid(&self, amplitude: Complex64, omega: f64) -> Vec<Complex64> {
+        let n = self.chain.n;
+        let m0 = mass_at_rest(&self.chain);
+        let k = stiffness_matrix(&self.chain);
+        let c = match &self.damping {
+            Some(d) => {
+                &d.y * DMatrix::from_diagonal(&DVector::from_vec(d.c.clone())) * d.y.transpose()
+            }
+            None => DMatrix::zeros(n, n),
+        };
+        let a = DMatrix::from_fn(n, n, |i, j| {
+            Complex64::new(k[(i, j)] - omega * omega * m0[(i, j)], omega * c[(i, j)])
+        });
+        let rhs = DVector::from_fn(n, |i, _| {
+            let row: f64 = (0..n).map(|j| m0[(i, j)]).sum();
+            amplitude * (omega * omega * row)
+        });
+        let u = a
+            .lu()
+            .solve(&rhs)
+            .expect("the damped or off-resonance chain is regular");
+        u.iter().copied().collect()
+    }
+
+    /// The foot of pole `j` on the chain of the current kinematics, at time `t`.
+    fn foot_at(&self, j: usize, t: f64) -> Foot {
+        let (at, _) = self.poles[j].pole.at(t);
+        foot(at, &self.kin.pos, &self.kin.cos, &self.kin.sin, self.chain.h)
+    }
+
+    /// The foot of pole `j` at the current state.
+    fn foot_of(&self, j: usize) -> Foot {
+        self.foot_at(j, self.t)
+    }
+
+    /// Penetration of pole `j` at the current state when its foot is on the whisker.
+    fn depth_of(&self, j: usize) -> Option<f64> {
+        let f = self.foot_of(j);
+        f.on_whisker.then(|| -self.poles[j].side * f.gap)
+    }
+
+    /// Fills the kinematics, the contacts and the residual at (t, θ, θ̇, θ̈), the contact forces
+    /// being the poles' current multipliers.
+    fn evaluate(&mut self, t: f64, theta: &[f64], omega: &[f64], acc: &[f64]) {
+        let n = self.chain.n;
+        let h = self.chain.h;
+        self.kin.update(h, theta, omega, acc);
+        let [phi, rate, _] = base_at(&self.base, t);
+        // External forces at the nodes: a pushing pole's −s·λ·n_c at its foot.
+        let mut ext = vec![[0.0; 2]; n];
+        self.pushes.clear();
+        for j in 0..self.poles.len() {
+            if !self.poles[j].contact {
+                continue;
+            }
+            let f = self.foot_at(j, t);
+            if !f.on_whisker {
+                continue;
+            }
+            let p = &self.poles[j];
+            let nv = f.normal;
+            let push = [-p.side * p.force * nv[0], -p.side * p.force * nv[1]];
+            if f.segment > 0 {
+                let w = 1.0 - f.t;
+                ext[f.segment - 1][0] += w * push[0];
+                ext[f.segment - 1][1] += w * push[1];
+            }
+            ext[f.segment][0] += f.t * push[0];
+            ext[f.segment][1] += f.t * push[1];
+            self.pushes.push(Push { pole: j, foot: f });
+        }
+        let ch = &self.chain;
+        ch.elastic_force(theta, phi, &mut self.force);
+        if let Some(d) = &self.damping {
+            // C (θ̇ − φ̇): Y (c ∘ Yᵀ(θ̇ − φ̇)).
+            let rel = DVector::from_iterator(n, omega.iter().map(|w| w - rate));
+            let mut modal = d.y.tr_mul(&rel);
+            for (m, c) in modal.iter_mut().zip(&d.c) {
+                *m *= c;
+            }
+            let f = &d.y * modal;
+            for i in 0..n {
+                self.force[i] += f[i];
+            }
+        }
+        // Fᵢ = Σ_{k≥i} (m_k a_k − f_k); Rᵢ = h nᵢ·Fᵢ + ∂V/∂θᵢ + Dᵢ.
+        let mut tail = [0.0; 2];
+        for i in (0..n).rev() {
+            let m = ch.mass[i];
+            tail[0] += m * self.kin.acc[i][0] - ext[i][0];
+            tail[1] += m * self.kin.acc[i][1] - ext[i][1];
+            let nv = self.kin.normal(i);
+            self.residual[i] = h * (nv[0] * tail[0] + nv[1] * tail[1]) + self.force[i];
+            // Keep eᵢ·Fᵢ for the geometric term of the Newton matrix.
+            self.force[i] = self.kin.cos[i] * tail[0] + self.kin.sin[i] * tail[1];
+        }
+    }
+
+    /// Advances one step of length `dt` with the contacts of `self.poles` held: Newton's method on
+    /// the accelerations and the contact multipliers (the constraints g = 0 at the step's end).
+    /// An error when it does not converge.
+    fn step(&mut self, dt: f64) -> Result<()> {
+        let Alpha {
+            am,
+            af,
+            gamma,
+            beta,
+        } = self.alpha;
+        let n = self.chain.n;
+        let h = self.chain.h;
+        let t1 = self.t + dt;
+        let cq = dt * dt * beta * (1.0 - af) / (1.0 - am);
+        let mut a_true = self.acc.clone();
+        let mut theta = vec![0.0; n];
+        let mut omega = vec![0.0; n];
+        let mut pseudo = vec![0.0; n];
+        let mut x = vec![0.0_f64; n];
+        let mut b = Tridiagonal {
+            diag: vec![0.0; n],
+            off: vec![0.0; n],
+        };
+        for iteration in 0..MAX_NEWTON {
+            for i in 0..n {
+                pseudo[i] =
+                    ((1.0 - af) * a_true[i] + af * self.acc[i] - am * self.pseudo[i]) / (1.0 - am);
+                theta[i] = self.theta[i]
+                    + dt * self.omega[i]
+                    + dt * dt * ((0.5 - beta) * self.pseudo[i] + beta * pseudo[i]);
+                omega[i] =
+                    self.omega[i] + dt * ((1.0 - gamma) * self.pseudo[i] + gamma * pseudo[i]);
+            }
+            self.evaluate(t1, &theta, &omega, &a_true);
+            let gaps: Vec<f64> = self.pushes.iter().map(|p| p.foot.gap).collect();
+            if iteration > 0
+                && x.iter().all(|d| d.abs() <= ANGLE_TOLERANCE)
+                && gaps.iter().all(|g| g.abs() <= GAP_TOLERANCE * h)
+            {
+                self.t = t1;
+                self.theta = theta;
+                self.omega = omega;
+                self.acc = a_true;
+                self.pseudo = pseudo;
+                return Ok(());
+            }
+            // B: the joint springs and the geometric term −h eᵢ·Fᵢ.
+            let ch = &self.chain;
+            for i in 0..n {
+                let next = if i + 1 < n { ch.k[i + 1] } else { 0.0 };
+                b.diag[i] = ch.k[i] + next - h * self.force[i];
+                b.off[i] = -next;
+            }
+            let r: Vec<f64> = self.residual.iter().map(|r| -r).collect();
+            solve(&self.kin, &ch.mass, h, 1.0 / cq, &b, &r, &mut self.work, &mut x);
+            if !self.pushes.is_empty() {
+                self.contact_correction(&b, cq, &gaps, &mut x);
+            }
+            if x.iter().any(|d| !d.is_finite()) {
+                break;
+            }
+            if std::env::var("VIBRISSA_DEBUG").is_ok() && iteration > 20 {
+                eprintln!("it {iteration} dx {:e} gaps {gaps:?} pushes {:?} forces {:?}", x.iter().fold(0.0_f64, |m, d| m.max(d.abs())), self.pushes.iter().map(|p| (p.foot.segment, p.foot.t)).collect::<Vec<_>>(), self.poles.iter().map(|p| p.force).collect::<Vec<_>>());
+            }
+            for i in 0..n {
+                a_true[i] += x[i] / cq;
+            }
+        }
+        Err(Error::Numerical {
+            context: "exact simulator",
+            detail: format!(
+                "Newton's iteration did not converge at t = {t1} s (try more substeps)"
+            ),
+        })
+    }
+
+    /// The contacts' part of the Newton step. With J the Newton matrix, x₀ = J⁻¹(−R) and
+    /// vⱼ = J⁻¹Gⱼ, the step is Δθ = x₀ + Σⱼ μⱼ vⱼ with Σⱼ (G_k·vⱼ) μⱼ = −g_k − G_k·x₀ (the
+    /// linearized constraints), and the multipliers change by Δλⱼ = sⱼ μⱼ.
+    fn contact_correction(&mut self, b: &Tridiagonal, cq: f64, gaps: &[f64], x: &mut [f64]) {
+        let n = self.chain.n;
+        let h = self.chain.h;
+        let m = self.pushes.len();
+        let g: Vec<Vec<f64>> = self.pushes.iter().map(|p| self.gradient(&p.foot)).collect();
+        let mut v = vec![vec![0.0; n]; m];
+        for (gi, vi) in g.iter().zip(v.iter_mut()) {
+            solve(&self.kin, &self.chain.mass, h, 1.0 / cq, b, gi, &mut self.work, vi);
+        }
+        let s = DMatrix::from_fn(m, m, |k, j| dot(&g[k], &v[j]));
+        let rhs = DVector::from_fn(m, |k, _| -gaps[k] - dot(&g[k], x));
+        if let Some(mu) = s.lu().solve(&rhs) {
+            for (j, vj) in v.iter().enumerate() {
+                for i in 0..n {
+                    x[i] += vj[i] * mu[j];
+                }
+                let pole = &mut self.poles[self.pushes[j].pole];
+                pole.force += pole.side * mu[j];
+            }
+        }
+    }
+
+    /// The contact's constraint gradient G = ∂g/∂θ = −ν·∂r_foot/∂θ (the foot held at its material
+    /// point; the motion of the foot along the curve does not change g to first order): −h ν·nᵢ
+    /// before the foot's segment c, −t·h ν·n_c on it, 0 beyond.
+    fn gradient(&self, f: &Foot) -> Vec<f64> {
+        let h = self.chain.h;
+        let c = f.segment;
+        let nu = f.normal;
+        (0..self.chain.n)
+            .map(|i| {
+                let weight = match i.cmp(&c) {
+                    std::cmp::Ordering::Less => 1.0,
+                    std::cmp::Ordering::Equal => f.t,
+                    std::cmp::Ordering::Greater => return 0.0,
+                };
+                let ni = self.kin.normal(i);
+                -h * weight * (ni[0] * nu[0] + ni[1] * nu[1])
+            })
+            .collect()
+    }
+
+    /// θ̈ (and the contact forces) that satisfy the equations of motion at the current (t, θ, θ̇):
+    /// M θ̈ = −R(θ̈ = 0) + Σ sⱼλⱼGⱼ with Gⱼ·θ̈ = 0 for the held contacts (their accelerations along
+    /// the constraint, the curvature terms neglected), a contact that would pull let go; the
+    /// generalized-α history restarts from it.
+    fn consistent_accelerations(&mut self) {
+        let n = self.chain.n;
+        let h = self.chain.h;
+        let zero_acc = vec![0.0; n];
+        let (theta, omega) = (self.theta.clone(), self.omega.clone());
+        for p in &mut self.poles {
+            p.force = 0.0;
+        }
+        self.evaluate(self.t, &theta, &omega, &zero_acc);
+        let zero = Tridiagonal {
+            diag: vec![0.0; n],
+            off: vec![0.0; n],
+        };
+        let mut a0 = vec![0.0; n];
+        let r: Vec<f64> = self.residual.iter().map(|r| -r).collect();
+        solve(&self.kin, &self.chain.mass, h, 1.0, &zero, &r, &mut self.work, &mut a0);
+        let m = self.pushes.len();
+        if m > 0 {
+            let g: Vec<Vec<f64>> = self.pushes.iter().map(|p| self.gradient(&p.foot)).collect();
+            let mut w = vec![vec![0.0; n]; m];
+            for (gi, wi) in g.iter().zip(w.iter_mut()) {
+                solve(&self.kin, &self.chain.mass, h, 1.0, &zero, gi, &mut self.work, wi);
+            }
+            let s = DMatrix::from_fn(m, m, |k, j| dot(&g[k], &w[j]));
+            let rhs = DVector::from_fn(m, |k, _| -dot(&g[k], &a0));
+            if let Some(mu) = s.lu().solve(&rhs) {
+                for j in 0..m {
+                    let pole = &mut self.poles[self.pushes[j].pole];
+                    let lambda = pole.side * mu[j];
+                    if lambda > 0.0 {
+                        pole.force = lambda;
+                        for i in 0..n {
+                            a0[i] += w[j][i] * mu[j];
+                        }
+                    }
+                }
+            }
+        }
+        self.acc.clone_from(&a0);
+        self.pseudo.clone_from(&a0);
+        self.evaluate(self.t, &theta, &omega, &a0);
+    }
+
+    fn saved(&self) -> Saved {
+        Saved {
+            t: self.t,
+            theta: self.theta.clone(),
+            omega: self.omega.clone(),
+            acc: self.acc.clone(),
+            pseudo: self.pseudo.clone(),
+            poles: self.poles.clone(),
+        }
+    }
+
+    fn restore(&mut self, s: &Saved) {
+        self.t = s.t;
+        self.theta.clone_from(&s.theta);
+        self.omega.clone_from(&s.omega);
+        self.acc.clone_from(&s.acc);
+        self.pseudo.clone_from(&s.pseudo);
+        self.poles.clone_from(&s.poles);
+    }
+
+    /// Steps to `target` (s): each onset is located and made a plastic impact; a contact whose
+    /// force would pull, or whose foot left the whisker past its tip, is let go at the step's end.
+    fn advance_to(&mut self, target: f64, events: &mut Vec<Event>) -> Result<()> {
+        loop {
+            // A remainder below a thousandth of a step is absorbed into the step before it (a
+            // tiny step makes the Newton matrix β′M ∝ 1/dt² and the multipliers meaningless).
+            let remaining = target - self.t;
+            if remaining <= 1e-3 * self.dt {
+                break;
+            }
+            let dt = if remaining < 1.001 * self.dt {
+                remaining
+            } else {
+                self.dt.min(remaining - 1e-3 * self.dt)
+            };
+            let saved = self.saved();
+            self.step(dt)?;
+            if std::env::var("VIBRISSA_DEBUG").is_ok() && self.poles.iter().any(|p| p.force.abs() > 1e-3) {
+                eprintln!("t {} dt {dt:e} forces {:?} saved {:?} contact {:?} pushes {:?}", self.t, self.poles.iter().map(|p| p.force).collect::<Vec<_>>(), saved.poles.iter().map(|p| p.force).collect::<Vec<_>>(), self.poles.iter().map(|p| p.contact).collect::<Vec<_>>(), self.pushes.iter().map(|p| (p.foot.segment, p.foot.t, p.foot.gap)).collect::<Vec<_>>());
+            }
+            let release = (0..self.poles.len()).find(|&j| {
+                self.poles[j].contact
+                    && (self.poles[j].force < 0.0 || !self.foot_of(j).on_whisker)
+            });
+            if let Some(j) = release {
+                // Let go at the step's end (the event placed where the force, interpolated
+                // linearly between the steps, vanished); the step is not taken again, so a
+                // force that pulls lasts at most one step.
+                let (f0, f1) = (saved.poles[j].force.max(0.0), self.poles[j].force);
+                let frac = if f1 < 0.0 { f0 / (f0 - f1) } else { 1.0 };
+                self.record(j, EventKind::Detach, events);
+                if let Some(e) = events.last_mut() {
+                    e.time = saved.t + frac * dt;
+                }
+                self.poles[j].contact = false;
+                self.poles[j].force = 0.0;
+                self.consistent_accelerations();
+                continue;
+            }
+            let onset = (0..self.poles.len())
+                .find(|&j| !self.poles[j].contact && self.depth_of(j).is_some_and(|d| d > 0.0));
+            if let Some(j) = onset {
+                self.locate_onset(j, &saved, dt)?;
+                self.impact(j, events);
+                continue;
+            }
+            self.update_sides();
+        }
+        Ok(())
+    }
+
+    /// From `saved` (pole `j` clear), steps to the time at which it first penetrates by at most a
+    /// small fraction of its penetration at the end of the full step `dt` (regula falsi on the
+    /// penetration; the state left is on the penetrating side).
+    fn locate_onset(&mut self, j: usize, saved: &Saved, dt: f64) -> Result<()> {
+        let full = self.depth_of(j).expect("an onset penetrates");
+        self.restore(saved);
+        let (theta, omega, acc) = (self.theta.clone(), self.omega.clone(), self.acc.clone());
+        self.kin.update(self.chain.h, &theta, &omega, &acc);
+        let d0 = self.depth_of(j).unwrap_or(-full);
+        if d0 >= 0.0 {
+            // Already touching at the step's start (it was just let go): the impact is there.
+            return Ok(());
+        }
+        let (mut lo, mut d_lo) = (0.0, d0);
+        let (mut hi, mut d_hi) = (dt, full);
+        for _ in 0..ONSET_ITERATIONS {
+            if d_hi <= ONSET_DEPTH * full || hi - lo <= 1e-6 * dt {
+                break;
+            }
+            let frac = lo + (hi - lo) * (-d_lo / (d_hi - d_lo)).clamp(0.05, 0.95);
+            self.restore(saved);
+            self.step(frac)?;
+            match self.depth_of(j) {
+                Some(d) if d > 0.0 => (hi, d_hi) = (frac, d),
+                d => (lo, d_lo) = (frac, d.unwrap_or(d_lo).min(0.0)),
+            }
+        }
+        self.restore(saved);
+        self.step(hi)
+    }
+
+    /// The perfectly plastic impact of pole `j`, as in the linear simulator: the whisker's velocity
+    /// changes by the impulse along the contact's constraint gradient G that brings the gap rate
+    /// to zero (Gauss's principle: θ̇ ← θ̇ − M⁻¹Gᵀ (G θ̇ + n_c·Ṗ)/(G M⁻¹ Gᵀ)); the contact then
+    /// holds and the accelerations are made consistent.
+    fn impact(&mut self, j: usize, events: &mut Vec<Event>) {
+        let n = self.chain.n;
+        let h = self.chain.h;
+        let f = self.foot_of(j);
+        let (_, pole_velocity) = self.poles[j].pole.at(self.t);
+        let g = self.gradient(&f);
+        let nc = f.normal;
+        let [phi, ..] = base_at(&self.base, self.t);
+        let before = self.energy(phi);
+        // dg/dt = G·θ̇ + ν·Ṗ; the pole closes in while s·dg/dt < 0.
+        let rate = dot(&g, &self.omega) + nc[0] * pole_velocity[0] + nc[1] * pole_velocity[1];
+        if self.poles[j].side * rate < 0.0 {
+            let zero = Tridiagonal {
+                diag: vec![0.0; n],
+                off: vec![0.0; n],
+            };
+            let mut minv_g = vec![0.0; n];
+            solve(&self.kin, &self.chain.mass, h, 1.0, &zero, &g, &mut self.work, &mut minv_g);
+            let mu = rate / dot(&g, &minv_g);
+            for i in 0..n {
+                self.omega[i] -= mu * minv_g[i];
+            }
+        }
+        self.poles[j].contact = true;
+        self.consistent_accelerations();
+        let after = self.energy(phi);
+        self.record(j, EventKind::Contact, events);
+        if let Some(e) = events.last_mut() {
+            e.energy_change = after - before;
+        }
+    }
+
+    /// Records an event of pole `j` at the current state.
+    fn record(&self, j: usize, kind: EventKind, events: &mut Vec<Event>) {
+        let h = self.chain.h;
+        let f = self.foot_of(j);
+        let start = if f.segment == 0 {
+            [0.0, 0.0]
+        } else {
+            self.kin.pos[f.segment - 1]
+        };
+        let point = [
+            start[0] + f.t * h * self.kin.cos[f.segment],
+            start[1] + f.t * h * self.kin.sin[f.segment],
+        ];
+        let arc = (f.segment as f64 + f.t) * h;
+        let [phi, ..] = base_at(&self.base, self.t);
+        events.push(Event {
+            kind,
+            object: j,
+            time: self.t,
+            angle: phi,
+            distance: point[0].hypot(point[1]),
+            contact: 1.0 - arc / self.exp.whisker.length(),
+            // U is −(the component along the base's normal (−sin φ, cos φ)).
+            position: point[0] * phi.sin() - point[1] * phi.cos(),
+            energy_change: 0.0,
+        });
+    }
+
+    /// The side of each pole whose foot is off the whisker (not yet reached, or slipped past).
+    fn update_sides(&mut self) {
+        for j in 0..self.poles.len() {
+            if self.poles[j].contact {
+                continue;
+            }
+            let f = self.foot_of(j);
+            if !f.on_whisker && f.gap != 0.0 {
+                self.poles[j].side = f.gap.signum();
+            }
+        }
+    }
+
+    /// The base torque (N·m): the moment of the clamp on the whisker, positive against protraction
+    /// (docs/model.md §2).
+    fn torque(&self) -> f64 {
+        let [phi, ..] = base_at(&self.base, self.t);
+        self.chain.clamp_moment(&self.theta, phi)
+    }
+
+    fn go(&mut self) -> Result<Simulation> {
+        let exp = self.exp;
+        let samples = (exp.duration * exp.rate).round() as usize;
+        let w = &exp.whisker;
+        let ei_base = w.bending_stiffness_base() * exp.model.modulus.at(1.0);
+        let np = self.poles.len();
+        let mut out = Simulation {
+            elements: self.chain.n,
+            force: vec![Vec::with_capacity(samples + 1); np],
+            ..Default::default()
+        };
+        let mut snapshots: Vec<(usize, f64)> =
+            exp.snapshots.iter().copied().enumerate().collect();
+        snapshots.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let mut next_snapshot = 0;
+        let mut profiles = vec![Vec::new(); exp.snapshots.len()];
+        for sample in 0..=samples {
+            let t = sample as f64 / exp.rate;
+            if sample > 0 {
+                while next_snapshot < snapshots.len() && snapshots[next_snapshot].1 < t {
+                    let target = snapshots[next_snapshot].1;
+                    if target > self.t {
+                        self.advance_to(target, &mut out.events)?;
+                    }
+                    profiles[snapshots[next_snapshot].0] = self.profile(exp.profile_points);
+                    next_snapshot += 1;
+                }
+                self.advance_to(t, &mut out.events)?;
+            }
+            while next_snapshot < snapshots.len() && snapshots[next_snapshot].1 <= t {
+                profiles[snapshots[next_snapshot].0] = self.profile(exp.profile_points);
+                next_snapshot += 1;
+            }
+            let [phi, rate, _] = base_at(&self.base, t);
+            let torque = self.torque();
+            out.time.push(t);
+            out.angle.push(phi);
+            out.torque.push(torque);
+            out.curvature.push(torque / ei_base);
+            let mut power = torque * rate;
+            for (j, f) in out.force.iter_mut().enumerate() {
+                let push = self.pushes.iter().find(|p| p.pole == j);
+                let force = self.poles[j].force;
+                f.push(if push.is_some() { force } else { 0.0 });
+                if let Some(p) = push {
+                    // The power of the pole's force −s·λ·ν on the moving pole's point.
+                    let nv = p.foot.normal;
+                    let (_, v) = self.poles[j].pole.at(t);
+                    power += -self.poles[j].side * force * (nv[0] * v[0] + nv[1] * v[1]);
+                }
+            }
+            if exp.energy {
+                out.energy.push(self.energy(phi));
+                out.power.push(power);
+            }
+        }
+        if !exp.snapshots.is_empty() {
+            let s_tip = w.s_tip();
+            let m = exp.profile_points;
+            out.profiles = Profiles {
+                s: (0..m)
+                    .map(|i| s_tip + (1.0 - s_tip) * i as f64 / (m - 1) as f64)
+                    .collect(),
+                time: exp.snapshots.clone(),
+                displacement: profiles,
+            };
+        }
+        Ok(out)
+    }
+
+    /// Kinetic + bending energy (J) at the current state.
+    fn energy(&self, phi: f64) -> f64 {
+        let kinetic: f64 = (0..self.chain.n)
+            .map(|k| {
+                let v = self.kin.vel[k];
+                0.5 * self.chain.mass[k] * (v[0] * v[0] + v[1] * v[1])
+            })
+            .sum();
+        kinetic + self.chain.bending_energy(&self.theta, phi)
+    }
+
+    /// U(s) at the current state: the displacement normal to the base's direction, in the base's
+    /// frame, relative to the rest shape there (the linear model's U for small deflections), at
+    /// `points` values of s uniform on [s_tip, 1].
+    fn profile(&self, points: usize) -> Vec<f64> {
+        let w = &self.exp.whisker;
+        let (l, s_tip) = (w.length(), w.s_tip());
+        let h = self.chain.h;
+        let n = self.chain.n;
+        let [phi, ..] = base_at(&self.base, self.t);
+        let (sp, cp) = phi.sin_cos();
+        (0..points)
+            .map(|i| {
+                let s = s_tip + (1.0 - s_tip) * i as f64 / (points - 1).max(1) as f64;
+                let sigma = (l * (1.0 - s)).clamp(0.0, n as f64 * h);
+                let seg = ((sigma / h).floor() as usize).min(n - 1);
+                let frac = sigma / h - seg as f64;
+                let start = if seg == 0 {
+                    [0.0, 0.0]
+                } else {
+                    self.kin.pos[seg - 1]
+                };
+                let p = [
+                    start[0] + frac * h * self.kin.cos[seg],
+                    start[1] + frac * h * self.kin.sin[seg],
+                ];
+                // Rest chain point at the same arc length, rotated by φ.
+                let mut rest = [0.0; 2];
+                for k in 0..seg {
+                    rest[0] += h * self.chain.psi[k].cos();
+                    rest[1] += h * self.chain.psi[k].sin();
+                }
+                rest[0] += frac * h * self.chain.psi[seg].cos();
+                rest[1] += frac * h * self.chain.psi[seg].sin();
+                // In the base frame: rotate p by −φ.
+                let local_y = -sp * p[0] + cp * p[1];
+                -(local_y - rest[1])
+            })
+            .collect()
+    }
+}
+
+/// M₀, the chain's mass matrix at its rest shape (any rigid rotation of it).
+fn mass_at_rest(chain: &Chain) -> DMatrix<f64> {
+    let n = chain.n;
+    let mut tail = vec![0.0; n];
+    let mut acc = 0.0;
+    for k in (0..n).rev() {
+        acc += chain.mass[k];
+        tail[k] = acc;
+    }
+    let h2 = chain.h * chain.h;
+    DMatrix::from_fn(n, n, |i, j| {
+        h2 * (chain.psi[i] - chain.psi[j]).cos() * tail[i.max(j)]
+    })
+}
+
+/// K, the chain's (constant) stiffness matrix.
+fn stiffness_matrix(chain: &Chain) -> DMatrix<f64> {
+    let n = chain.n;
+    let mut k = DMatrix::zeros(n, n);
+    for i in 0..n {
+        let next = if i + 1 < n { chain.k[i + 1] } else { 0.0 };
+        k[(i, i)] = chain.k[i] + next;
+        if i + 1 < n {
+            k[(i, i + 1)] = -next;
+            k[(i + 1, i)] = -next;
+        }
+    }
+    k
+}
+
+/// The chain's clamped modes at rest (K φ = ω² M₀ φ, φᵀM₀φ = 1), ascending, with ω (rad/s).
+pub(super) fn modes_at_rest(chain: &Chain) -> (Vec<f64>, DMatrix<f64>) {
+    let m0 = mass_at_rest(chain);
+    let k = stiffness_matrix(chain);
+    let l = m0.clone().cholesky().expect("the mass matrix is positive definite").l();
+    let linv = l
+        .clone()
+        .try_inverse()
+        .expect("a Cholesky factor is invertible");
+    let a = &linv * k * linv.transpose();
+    let a = (&a + a.transpose()) * 0.5;
+    let eig = a.symmetric_eigen();
+    let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
+    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+    let omega = order.iter().map(|&i| eig.eigenvalues[i].max(0.0).sqrt()).collect();
+    let vecs = DMatrix::from_fn(m0.nrows(), order.len(), |r, c| eig.eigenvectors[(r, order[c])]);
+    (omega, linv.transpose() * vecs)
+}
+
+fn damping(chain: &Chain, zeta: f64, max_frequency: f64, max_modes: usize) -> Damping {
+    let (omega, phi) = modes_at_rest(chain);
+    let kept = omega
+        .iter()
+        .take(max_modes)
+        .take_while(|w| **w <= 2.0 * std::f64::consts::PI * max_frequency)
+        .count();
+    let m0 = mass_at_rest(chain);
+    let y = m0 * phi.columns(0, kept);
+    Damping {
+        y,
+        c: omega[..kept].iter().map(|w| 2.0 * zeta * w).collect(),
+    }
+}
