@@ -22,6 +22,7 @@ fn every_example_runs() {
         "approach-H1",
         "approach-H2",
         "approach-H3",
+        "whisking-pole-exact",
     ];
     for name in names {
         let text = std::fs::read_to_string(examples().join(format!("{name}.toml")))
@@ -120,6 +121,18 @@ fn bad_experiment_files_exit_2_naming_the_key() {
         (
             "duration_s = 1\nrate_hz = 1000\n[whisker]\npreset = \"rat-c1\"\n[base]\nmotion = \"table\"\nfile = \"missing.csv\"\n",
             "missing.csv",
+        ),
+        (
+            "duration_s = 1\nrate_hz = 1000\n[whisker]\npreset = \"rat-c1\"\n[base]\nmotion = \"fixed\"\n[model]\ngeometry = \"bent\"\n",
+            "model.geometry",
+        ),
+        (
+            "duration_s = 1\nrate_hz = 1000\n[whisker]\npreset = \"rat-c1\"\n[base]\nmotion = \"fixed\"\n[model]\nrest_curvature_per_m = 20\n",
+            "model.rest_curvature_per_m",
+        ),
+        (
+            "duration_s = 1\nrate_hz = 1000\n[whisker]\npreset = \"rat-c1\"\n[base]\nmotion = \"fixed\"\n[model]\ngeometry = \"exact\"\nspectral_radius = 2\n",
+            "spectral_radius",
         ),
     ];
     for (i, (text, key)) in cases.iter().enumerate() {

@@ -32,6 +32,11 @@
 //! modulus_tip_ratio = 1.0    # E(tip)/E(base), linear in s (Quist et al. 2011 report a base-to-tip change)
 //! follicle_stiffness_nm_per_rad = 1e-4   # optional: an elastic follicle instead of the clamp
 //! follicle_damping_nms_per_rad = 0.0     # its dashpot (applied mode by mode)
+//! geometry = "linear"  # or "exact": large deflections, objects at their true positions
+//!                      # (docs/simulator.md); with "exact" only:
+//! rest_curvature_per_m = 0.0   # a rest shape y = a·x² (a > 0 bends toward protraction)
+//! spectral_radius = 0.8        # numerical dissipation ρ∞ of the time integrator, in [0, 1]
+//! substeps = 1                 # time steps per output sample (default: steps of at most 40 µs)
 //!
 //! [output]             # optional
 //! format = "csv"       # or "npy"
@@ -50,8 +55,11 @@ use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use vibrissa::Whisker;
 use vibrissa::dynamics::whisking::Whisking;
+use vibrissa::elastica::RestShape;
 use vibrissa::fem::Modulus;
-use vibrissa::simulate::{BaseMotion, Experiment, Follicle, Model, Object, Side, Start};
+use vibrissa::simulate::{
+    BaseMotion, ExactOptions, Experiment, Follicle, Geometry, Model, Object, Side, Start,
+};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -122,6 +130,10 @@ struct ModelSection {
     modulus_tip_ratio: Option<f64>,
     follicle_stiffness_nm_per_rad: Option<f64>,
     follicle_damping_nms_per_rad: Option<f64>,
+    geometry: Option<String>,
+    rest_curvature_per_m: Option<f64>,
+    spectral_radius: Option<f64>,
+    substeps: Option<usize>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -275,6 +287,54 @@ pub fn parse_experiment(text: &str, origin: &Path) -> Result<ExperimentFile, IoE
             ));
         }
     }
+    model.geometry = match m.geometry.as_deref() {
+        None | Some("linear") => {
+            let exact_only = [
+                (
+                    "model.rest_curvature_per_m",
+                    m.rest_curvature_per_m.is_some(),
+                ),
+                ("model.spectral_radius", m.spectral_radius.is_some()),
+                ("model.substeps", m.substeps.is_some()),
+            ];
+            if let Some((key, _)) = exact_only.iter().find(|(_, given)| *given) {
+                return Err(required(
+                    origin,
+                    "model.geometry = \"exact\"",
+                    &format!("{key} applies to the exact geometry only"),
+                ));
+            }
+            Geometry::Linear
+        }
+        Some("exact") => {
+            let rest = match m.rest_curvature_per_m {
+                None => RestShape::Straight,
+                Some(a) => RestShape::parabola(a).map_err(|_| {
+                    invalid(
+                        origin,
+                        "model.rest_curvature_per_m",
+                        a,
+                        "finite (the a of y = a·x², in 1/m)",
+                    )
+                })?,
+            };
+            let defaults = ExactOptions::default();
+            Geometry::Exact(ExactOptions {
+                rest,
+                poles: None,
+                spectral_radius: m.spectral_radius.unwrap_or(defaults.spectral_radius),
+                substeps: m.substeps,
+            })
+        }
+        Some(other) => {
+            return Err(invalid(
+                origin,
+                "model.geometry",
+                other,
+                "\"linear\" or \"exact\"",
+            ));
+        }
+    };
     let o = &file.output;
     let format = match o.format.as_deref() {
         None | Some("csv") => TableFormat::Csv,

@@ -54,8 +54,8 @@ pub mod program;
 mod runner;
 pub mod system;
 
-use prepare::PreparedKey;
 pub use exact::{ExactOptions, Geometry, Pole};
+use prepare::PreparedKey;
 pub use prepare::{Prepared, prepare};
 pub use program::{BaseMotion, Object, Piece, Side};
 use runner::Runner;

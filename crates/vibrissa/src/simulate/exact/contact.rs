@@ -1,13 +1,12 @@
-//! Frictionless point objects (poles) against the deformed chain: where a pole meets the whisker,
-//! how deep it is, and the force of the penalty contact.
+//! Frictionless point objects (poles) against the deformed chain: where a pole meets the whisker
+//! and how far it is from it.
 //!
 //! The pole at P is matched to the segment whose foot point r_c + t·h·e_c (t ∈ [0, 1]) is nearest;
-//! when the pole lies in the wedge of a convex node (no foot point inside any segment) the nearer
-//! segment end is taken with t clamped. The signed gap along that segment's normal is
-//! g = n_c·(P − r_{c−1}); the pole stands on side `s` (+1 ahead of the whisker in protraction, on the
-//! +n side), and penetrates by δ = −s·g. A penetrating pole pushes with the penalty force
-//! λ = k_c δ along −s·n_c — the gradient of the contact energy ½k_cδ², so the contact is conservative
-//! and its point slides freely (its foot parameter is stationary: no friction).
+//! when the pole lies in the wedge of a convex node (no foot point inside any segment) the foot is
+//! that node. The signed gap along the foot's normal is g = ν·(P − foot); the pole stands on side
+//! `s` (+1 ahead of the whisker in protraction, on the +n side), and penetrates by δ = −s·g. A held
+//! contact keeps g = 0 and pushes along −s·ν (the runner's Lagrange multiplier); since the gap is
+//! measured at the nearest point, the contact point slides freely (no friction).
 //!
 //! The side of a pole is kept while its foot lies on the whisker and updated when it does not
 //! (the whisker has slipped off the pole past its tip, or not yet reached it): a pole is never

@@ -18,21 +18,27 @@
 //! discretization converges as h² (tested against the conical eigenfrequencies and the elastica).
 //!
 //! # Contacts ([`contact`])
-//! Frictionless poles: each pole finds its foot on the deformed chain, and a penetration δ is
-//! resisted by a penalty force k_c·δ normal to the segment (k_c = `penalty` × the whisker's own
-//! point stiffness at the pole's distance, so the pole penetrates by 1/`penalty` of the deflection;
-//! 10⁴ by default: torque errors of order 10⁻⁴). The contact point slides freely; the whisker slips
-//! off when the foot passes its tip. Unlike the linear simulator, the impact is not an instantaneous
-//! plastic jump: the penalty contact is elastic and its very fast oscillation is removed by the
-//! integrator's numerical dissipation within a few steps (impact losses appear in the energy
-//! record; [`crate::simulate::Event::energy_change`] is 0 here).
+//! Frictionless poles. Each pole finds its foot on the deformed chain (the nearest point of the
+//! polyline); its signed gap g along the normal there must stay ≥ 0. A contact is a constraint
+//! g = 0 with its force as Lagrange multiplier λ, normal to the whisker at the foot, which slides
+//! freely along it (the foot is recomputed at every evaluation: no friction). Onset: the step in
+//! which a pole penetrates is taken again to the instant of touch (regula falsi on the
+//! penetration, to 10⁻³ of the step's), and there the impact is perfectly plastic, as in the
+//! linear simulator: the velocity jumps by the impulse along the constraint gradient G that brings
+//! the gap rate to zero (Gauss's principle, M⁻¹Gᵀ). Release: at the end of a step whose force
+//! pulls (λ < 0; not for `release = false`, the pinned contact of the paper's Eq. 6), or when the
+//! foot passes the tip (the whisker slips off). Contacts that chatter faster than the step (200
+//! events within one step) stop the run with an error.
 //!
 //! # Damping
-//! The linear simulator's modal damping, on the chain's clamped-free modes linearized at the rest
-//! shape: the damping force C(θ̇ − φ̇) with C = M₀Φ diag(2ζωᵢ) ΦᵀM₀ over the modes below
-//! `max_frequency` (default the output Nyquist frequency), so each such mode has the damping ratio ζ
-//! of the whisker at small amplitude and a rigid rotation is not damped. It is not re-derived for
-//! each set of contacts as the linear simulator's is (the two agree when ζ = 0).
+//! As the linear simulator: modal, ζ of the whisker on every mode of the current set of held
+//! contacts, below `max_frequency` (default the output Nyquist frequency), acting on the velocity
+//! relative to the quasi-static motion of the base's rotation with those contacts held. The modes
+//! are those of the chain linearized at the configuration where the set began (K and M(θ) in the
+//! null space of the contacts' gradients; recomputed at each onset and release). Above
+//! `max_frequency`, where the linear simulator has no modes, a stiffness-proportional part
+//! β_K·K damps each mode at ζ·ω/ω_max (the modal part is reduced below the limit so that each kept
+//! mode has exactly ζ). With ζ = 0 nothing is damped but the integrator's ρ∞.
 //!
 //! # Time integration ([`runner`])
 //! The generalized-α method (Chung & Hulbert 1993, in the form of Arnold & Brüls 2007 for
@@ -40,13 +46,16 @@
 //! ρ∞ (`spectral_radius`, 0.8 by default) controlling the numerical dissipation of the modes that
 //! the step cannot resolve. Each step solves the equations of motion at the step's end by Newton's
 //! method on the accelerations; the Newton matrix β′M(θ) + K + (geometric terms) is solved in O(n)
-//! by an articulated-body sweep, and each active contact adds a rank-one term (Woodbury).
+//! by an articulated-body sweep, and each active contact adds a rank-one term (Woodbury). The
+//! modal damping is left out of the Newton matrix (it only slows the iteration down).
 //!
 //! # Limits
 //! Planar only, no friction, point poles (no radius), one contact point per pole, Euler–Bernoulli
-//! (no rotary inertia, no shear), rigid clamp (no follicle), no pinned contacts (`release = false`),
-//! contacts found at the steps (a graze shorter than a step can be missed; events are placed by
-//! linear interpolation of the penetration between steps).
+//! (no rotary inertia, no shear), rigid clamp (no follicle), uniform or varying E as the linear
+//! simulator; contacts are checked at the steps (a graze shorter than a step can be missed); a
+//! release is placed at the instant where the force, interpolated linearly over its step, vanished,
+//! but the state is let go at the step's end. The bounces after an impact depend on the modes above
+//! `max_frequency`, as the linear simulator's do on its truncation (docs/simulator.md).
 
 mod chain;
 mod contact;
@@ -113,6 +122,10 @@ pub struct Pole {
     /// The side of the whisker it stands on: [`Side::Protraction`] ahead of the whisker in
     /// protraction (counterclockwise), pushing it clockwise.
     pub side: Side,
+    /// Whether a contact may end (unilateral, the default). `false` holds the whisker on the pole
+    /// once touched, pulling if need be (the paper's bilateral contact of Eq. 6), while the contact
+    /// point still slides; it ends only if the whisker slips off past its tip.
+    pub release: bool,
 }
 
 impl Pole {
@@ -124,6 +137,7 @@ impl Pole {
             start: 0.0,
             stop: None,
             side,
+            release: true,
         }
     }
 
@@ -147,6 +161,7 @@ impl Pole {
             start: o.start,
             stop,
             side: o.side,
+            release: o.release,
         })
     }
 
@@ -170,7 +185,11 @@ impl Pole {
             }
         }
         if !(self.start.is_finite() && self.start >= 0.0) {
-            return Err(Error::invalid(name("start"), self.start, "finite and ≥ 0 s"));
+            return Err(Error::invalid(
+                name("start"),
+                self.start,
+                "finite and ≥ 0 s",
+            ));
         }
         if let Some(s) = self.stop
             && !(s.is_finite() && s > self.start)

@@ -18,6 +18,9 @@ const ONSET_ITERATIONS: usize = 8;
 /// An onset is placed where the penetration is at most this fraction of the full step's.
 const ONSET_DEPTH: f64 = 1e-3;
 
+/// Contact events within one time step before the run is refused as chattering.
+const MAX_STALLED: usize = 200;
+
 /// Newton iterations per step before the step is refused.
 const MAX_NEWTON: usize = 30;
 
@@ -70,11 +73,27 @@ struct Push {
     foot: Foot,
 }
 
-/// The modal damping C = Y diag(c) Yᵀ (Y = M₀Φ over the damped modes).
+/// The modal damping C = Y diag(c) Yᵀ (Y = MΦ over the damped modes of the current set of held
+/// contacts), acting on θ̇ − φ̇Ψ₀: the velocity relative to the quasi-static motion that the base's
+/// rotation gives with those contacts held (Ψ₀ = 1, the rigid rotation, when none is).
 #[derive(Debug, Clone)]
 struct Damping {
     y: DMatrix<f64>,
     c: Vec<f64>,
+    lift: Vec<f64>,
+    /// β_K of the stiffness-proportional part β_K·K(θ̇ − φ̇1) (s), which damps every mode above
+    /// the frequency limit ω_max at ζᵢ = ζ·ωᵢ/ω_max ≥ ζ (the linear simulator has no modes there:
+    /// its basis stops at that limit). The modal part is reduced so that each kept mode has
+    /// exactly ζ.
+    stiffness: f64,
+}
+
+/// What the damping is made from: ζ and the modes kept.
+#[derive(Debug, Clone, Copy)]
+struct DampingSpec {
+    zeta: f64,
+    max_frequency: f64,
+    max_modes: usize,
 }
 
 /// A state to step again from.
@@ -100,6 +119,7 @@ struct Run<'a> {
     base: Vec<Piece>,
     poles: Vec<PoleState>,
     damping: Option<Damping>,
+    damping_spec: Option<DampingSpec>,
     // State at the last accepted step.
     t: f64,
     theta: Vec<f64>,
@@ -149,13 +169,6 @@ impl<'a> Run<'a> {
                 "none with geometry = exact (a rigid clamp)",
             ));
         }
-        if let Some(o) = exp.objects.iter().position(|o| !o.release) {
-            return Err(Error::invalid(
-                format!("object {} release", o + 1),
-                "false",
-                "true with geometry = exact (its contacts are unilateral and slide)",
-            ));
-        }
         let rod = Rod::whisker(w, model.modulus.clone(), opts.rest)?;
         let (b, l, rho) = (w.base_radius(), w.length(), w.density());
         let density = move |sigma: f64| {
@@ -196,7 +209,12 @@ impl<'a> Run<'a> {
         let n = chain.n;
         let zeta = w.damping_ratio();
         let max_f = model.max_frequency.unwrap_or(exp.rate / 2.0);
-        let damping = (zeta > 0.0).then(|| damping(&chain, zeta, max_f, model.max_modes));
+        let damping_spec = (zeta > 0.0).then_some(DampingSpec {
+            zeta,
+            max_frequency: max_f,
+            max_modes: model.max_modes,
+        });
+        let damping = damping_spec.map(|d| damping(&chain, &chain.psi, &[], d));
         let mut run = Run {
             exp,
             chain,
@@ -205,6 +223,7 @@ impl<'a> Run<'a> {
             base,
             poles: states,
             damping,
+            damping_spec,
             t: 0.0,
             theta: vec![0.0; n],
             omega: vec![0.0; n],
@@ -268,6 +287,7 @@ impl<'a> Run<'a> {
         let c = match &self.damping {
             Some(d) => {
                 &d.y * DMatrix::from_diagonal(&DVector::from_vec(d.c.clone())) * d.y.transpose()
+                    + &k * d.stiffness
             }
             None => DMatrix::zeros(n, n),
         };
@@ -288,7 +308,13 @@ impl<'a> Run<'a> {
     /// The foot of pole `j` on the chain of the current kinematics, at time `t`.
     fn foot_at(&self, j: usize, t: f64) -> Foot {
         let (at, _) = self.poles[j].pole.at(t);
-        foot(at, &self.kin.pos, &self.kin.cos, &self.kin.sin, self.chain.h)
+        foot(
+            at,
+            &self.kin.pos,
+            &self.kin.cos,
+            &self.kin.sin,
+            self.chain.h,
+        )
     }
 
     /// The foot of pole `j` at the current state.
@@ -335,15 +361,24 @@ impl<'a> Run<'a> {
         let ch = &self.chain;
         ch.elastic_force(theta, phi, &mut self.force);
         if let Some(d) = &self.damping {
-            // C (θ̇ − φ̇): Y (c ∘ Yᵀ(θ̇ − φ̇)).
-            let rel = DVector::from_iterator(n, omega.iter().map(|w| w - rate));
+            // C (θ̇ − φ̇Ψ₀): Y (c ∘ Yᵀ(θ̇ − φ̇Ψ₀)).
+            let rel =
+                DVector::from_iterator(n, omega.iter().zip(&d.lift).map(|(w, l)| w - rate * l));
             let mut modal = d.y.tr_mul(&rel);
             for (m, c) in modal.iter_mut().zip(&d.c) {
                 *m *= c;
             }
             let f = &d.y * modal;
+            // β_K K (θ̇ − φ̇1): joint j's moment rate k_j (θ̇_j − θ̇_{j−1}), θ̇₋₁ = φ̇.
+            let rate_moment = |j: usize| {
+                let prev = if j == 0 { rate } else { omega[j - 1] };
+                d.stiffness * ch.k[j] * (omega[j] - prev)
+            };
+            let mut here = rate_moment(0);
             for i in 0..n {
-                self.force[i] += f[i];
+                let next = if i + 1 < n { rate_moment(i + 1) } else { 0.0 };
+                self.force[i] += f[i] + here - next;
+                here = next;
             }
         }
         // Fᵢ = Σ_{k≥i} (m_k a_k − f_k); Rᵢ = h nᵢ·Fᵢ + ∂V/∂θᵢ + Dᵢ.
@@ -407,21 +442,32 @@ impl<'a> Run<'a> {
             }
             // B: the joint springs and the geometric term −h eᵢ·Fᵢ.
             let ch = &self.chain;
+            // The stiffness-proportional damping's part, through θ̇ = θ̇(θ): × (1 + β_Kγ/(β dt)).
+            let viscous = self
+                .damping
+                .as_ref()
+                .map_or(0.0, |d| d.stiffness * gamma / (beta * dt));
             for i in 0..n {
                 let next = if i + 1 < n { ch.k[i + 1] } else { 0.0 };
-                b.diag[i] = ch.k[i] + next - h * self.force[i];
-                b.off[i] = -next;
+                b.diag[i] = (1.0 + viscous) * (ch.k[i] + next) - h * self.force[i];
+                b.off[i] = -(1.0 + viscous) * next;
             }
             let r: Vec<f64> = self.residual.iter().map(|r| -r).collect();
-            solve(&self.kin, &ch.mass, h, 1.0 / cq, &b, &r, &mut self.work, &mut x);
+            solve(
+                &self.kin,
+                &ch.mass,
+                h,
+                1.0 / cq,
+                &b,
+                &r,
+                &mut self.work,
+                &mut x,
+            );
             if !self.pushes.is_empty() {
                 self.contact_correction(&b, cq, &gaps, &mut x);
             }
             if x.iter().any(|d| !d.is_finite()) {
                 break;
-            }
-            if std::env::var("VIBRISSA_DEBUG").is_ok() && iteration > 20 {
-                eprintln!("it {iteration} dx {:e} gaps {gaps:?} pushes {:?} forces {:?}", x.iter().fold(0.0_f64, |m, d| m.max(d.abs())), self.pushes.iter().map(|p| (p.foot.segment, p.foot.t)).collect::<Vec<_>>(), self.poles.iter().map(|p| p.force).collect::<Vec<_>>());
             }
             for i in 0..n {
                 a_true[i] += x[i] / cq;
@@ -445,7 +491,16 @@ impl<'a> Run<'a> {
         let g: Vec<Vec<f64>> = self.pushes.iter().map(|p| self.gradient(&p.foot)).collect();
         let mut v = vec![vec![0.0; n]; m];
         for (gi, vi) in g.iter().zip(v.iter_mut()) {
-            solve(&self.kin, &self.chain.mass, h, 1.0 / cq, b, gi, &mut self.work, vi);
+            solve(
+                &self.kin,
+                &self.chain.mass,
+                h,
+                1.0 / cq,
+                b,
+                gi,
+                &mut self.work,
+                vi,
+            );
         }
         let s = DMatrix::from_fn(m, m, |k, j| dot(&g[k], &v[j]));
         let rhs = DVector::from_fn(m, |k, _| -gaps[k] - dot(&g[k], x));
@@ -493,19 +548,42 @@ impl<'a> Run<'a> {
             p.force = 0.0;
         }
         self.evaluate(self.t, &theta, &omega, &zero_acc);
+        if let Some(spec) = self.damping_spec {
+            let g: Vec<Vec<f64>> = self.pushes.iter().map(|p| self.gradient(&p.foot)).collect();
+            self.damping = Some(damping(&self.chain, &theta, &g, spec));
+            self.evaluate(self.t, &theta, &omega, &zero_acc);
+        }
         let zero = Tridiagonal {
             diag: vec![0.0; n],
             off: vec![0.0; n],
         };
         let mut a0 = vec![0.0; n];
         let r: Vec<f64> = self.residual.iter().map(|r| -r).collect();
-        solve(&self.kin, &self.chain.mass, h, 1.0, &zero, &r, &mut self.work, &mut a0);
+        solve(
+            &self.kin,
+            &self.chain.mass,
+            h,
+            1.0,
+            &zero,
+            &r,
+            &mut self.work,
+            &mut a0,
+        );
         let m = self.pushes.len();
         if m > 0 {
             let g: Vec<Vec<f64>> = self.pushes.iter().map(|p| self.gradient(&p.foot)).collect();
             let mut w = vec![vec![0.0; n]; m];
             for (gi, wi) in g.iter().zip(w.iter_mut()) {
-                solve(&self.kin, &self.chain.mass, h, 1.0, &zero, gi, &mut self.work, wi);
+                solve(
+                    &self.kin,
+                    &self.chain.mass,
+                    h,
+                    1.0,
+                    &zero,
+                    gi,
+                    &mut self.work,
+                    wi,
+                );
             }
             let s = DMatrix::from_fn(m, m, |k, j| dot(&g[k], &w[j]));
             let rhs = DVector::from_fn(m, |k, _| -dot(&g[k], &a0));
@@ -513,7 +591,7 @@ impl<'a> Run<'a> {
                 for j in 0..m {
                     let pole = &mut self.poles[self.pushes[j].pole];
                     let lambda = pole.side * mu[j];
-                    if lambda > 0.0 {
+                    if lambda > 0.0 || !pole.pole.release {
                         pole.force = lambda;
                         for i in 0..n {
                             a0[i] += w[j][i] * mu[j];
@@ -550,7 +628,25 @@ impl<'a> Run<'a> {
     /// Steps to `target` (s): each onset is located and made a plastic impact; a contact whose
     /// force would pull, or whose foot left the whisker past its tip, is let go at the step's end.
     fn advance_to(&mut self, target: f64, events: &mut Vec<Event>) -> Result<()> {
+        // Events without a step's progress: a contact that chatters faster than it can be
+        // followed is an error, never an endless loop.
+        let (mut stalled, mut since) = (0usize, self.t);
         loop {
+            if self.t > since + 0.5 * self.dt {
+                (stalled, since) = (0, self.t);
+            } else {
+                stalled += 1;
+                if stalled > MAX_STALLED {
+                    return Err(Error::Numerical {
+                        context: "exact simulator",
+                        detail: format!(
+                            "a contact chatters: {MAX_STALLED} contact events within one step at \
+                             t = {} s (try fewer substeps or a larger spectral_radius)",
+                            self.t
+                        ),
+                    });
+                }
+            }
             // A remainder below a thousandth of a step is absorbed into the step before it (a
             // tiny step makes the Newton matrix β′M ∝ 1/dt² and the multipliers meaningless).
             let remaining = target - self.t;
@@ -564,12 +660,9 @@ impl<'a> Run<'a> {
             };
             let saved = self.saved();
             self.step(dt)?;
-            if std::env::var("VIBRISSA_DEBUG").is_ok() && self.poles.iter().any(|p| p.force.abs() > 1e-3) {
-                eprintln!("t {} dt {dt:e} forces {:?} saved {:?} contact {:?} pushes {:?}", self.t, self.poles.iter().map(|p| p.force).collect::<Vec<_>>(), saved.poles.iter().map(|p| p.force).collect::<Vec<_>>(), self.poles.iter().map(|p| p.contact).collect::<Vec<_>>(), self.pushes.iter().map(|p| (p.foot.segment, p.foot.t, p.foot.gap)).collect::<Vec<_>>());
-            }
             let release = (0..self.poles.len()).find(|&j| {
-                self.poles[j].contact
-                    && (self.poles[j].force < 0.0 || !self.foot_of(j).on_whisker)
+                let p = &self.poles[j];
+                p.contact && (p.pole.release && p.force < 0.0 || !self.foot_of(j).on_whisker)
             });
             if let Some(j) = release {
                 // Let go at the step's end (the event placed where the force, interpolated
@@ -650,7 +743,16 @@ impl<'a> Run<'a> {
                 off: vec![0.0; n],
             };
             let mut minv_g = vec![0.0; n];
-            solve(&self.kin, &self.chain.mass, h, 1.0, &zero, &g, &mut self.work, &mut minv_g);
+            solve(
+                &self.kin,
+                &self.chain.mass,
+                h,
+                1.0,
+                &zero,
+                &g,
+                &mut self.work,
+                &mut minv_g,
+            );
             let mu = rate / dot(&g, &minv_g);
             for i in 0..n {
                 self.omega[i] -= mu * minv_g[i];
@@ -724,8 +826,7 @@ impl<'a> Run<'a> {
             force: vec![Vec::with_capacity(samples + 1); np],
             ..Default::default()
         };
-        let mut snapshots: Vec<(usize, f64)> =
-            exp.snapshots.iter().copied().enumerate().collect();
+        let mut snapshots: Vec<(usize, f64)> = exp.snapshots.iter().copied().enumerate().collect();
         snapshots.sort_by(|a, b| a.1.total_cmp(&b.1));
         let mut next_snapshot = 0;
         let mut profiles = vec![Vec::new(); exp.snapshots.len()];
@@ -837,6 +938,11 @@ impl<'a> Run<'a> {
 
 /// M₀, the chain's mass matrix at its rest shape (any rigid rotation of it).
 fn mass_at_rest(chain: &Chain) -> DMatrix<f64> {
+    mass_matrix(chain, &chain.psi)
+}
+
+/// M(θ), the chain's mass matrix: M_ij = h² cos(θᵢ − θ_j) Σ_{k≥max(i,j)} m_k.
+fn mass_matrix(chain: &Chain, theta: &[f64]) -> DMatrix<f64> {
     let n = chain.n;
     let mut tail = vec![0.0; n];
     let mut acc = 0.0;
@@ -846,7 +952,7 @@ fn mass_at_rest(chain: &Chain) -> DMatrix<f64> {
     }
     let h2 = chain.h * chain.h;
     DMatrix::from_fn(n, n, |i, j| {
-        h2 * (chain.psi[i] - chain.psi[j]).cos() * tail[i.max(j)]
+        h2 * (theta[i] - theta[j]).cos() * tail[i.max(j)]
     })
 }
 
@@ -866,10 +972,15 @@ fn stiffness_matrix(chain: &Chain) -> DMatrix<f64> {
 }
 
 /// The chain's clamped modes at rest (K φ = ω² M₀ φ, φᵀM₀φ = 1), ascending, with ω (rad/s).
+#[cfg(test)]
 pub(super) fn modes_at_rest(chain: &Chain) -> (Vec<f64>, DMatrix<f64>) {
     let m0 = mass_at_rest(chain);
     let k = stiffness_matrix(chain);
-    let l = m0.clone().cholesky().expect("the mass matrix is positive definite").l();
+    let l = m0
+        .clone()
+        .cholesky()
+        .expect("the mass matrix is positive definite")
+        .l();
     let linv = l
         .clone()
         .try_inverse()
@@ -879,22 +990,83 @@ pub(super) fn modes_at_rest(chain: &Chain) -> (Vec<f64>, DMatrix<f64>) {
     let eig = a.symmetric_eigen();
     let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
     order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
-    let omega = order.iter().map(|&i| eig.eigenvalues[i].max(0.0).sqrt()).collect();
-    let vecs = DMatrix::from_fn(m0.nrows(), order.len(), |r, c| eig.eigenvectors[(r, order[c])]);
+    let omega = order
+        .iter()
+        .map(|&i| eig.eigenvalues[i].max(0.0).sqrt())
+        .collect();
+    let vecs = DMatrix::from_fn(m0.nrows(), order.len(), |r, c| {
+        eig.eigenvectors[(r, order[c])]
+    });
     (omega, linv.transpose() * vecs)
 }
 
-fn damping(chain: &Chain, zeta: f64, max_frequency: f64, max_modes: usize) -> Damping {
-    let (omega, phi) = modes_at_rest(chain);
+/// The damping of the chain at θ with the contacts of constraint gradients `g` held: the modes of
+/// the chain linearized there (K, M(θ)) in the null space of the gradients, those below the
+/// frequency limit damped at ζ, as the linear simulator damps the modes of each set of contacts.
+fn damping(chain: &Chain, theta: &[f64], g: &[Vec<f64>], spec: DampingSpec) -> Damping {
+    let n = chain.n;
+    let m = mass_matrix(chain, theta);
+    let k = stiffness_matrix(chain);
+    let ones = DVector::from_element(n, 1.0);
+    // The null space of the gradients (an orthonormal basis N, n × (n − c)) and the lifting
+    // Ψ₀ = 1 − K⁻¹Gᵀ(GK⁻¹Gᵀ)⁻¹G1: the static shape of a unit base rotation with the contacts held
+    // (K1 is the clamp's reaction alone, so the correction is the contacts' static response).
+    let (basis, lift) = if g.is_empty() {
+        (DMatrix::identity(n, n), ones)
+    } else {
+        let gm = DMatrix::from_fn(g.len(), n, |r, c| g[r][c]);
+        let svd = gm.transpose().svd(true, false);
+        let u = svd.u.expect("asked for U");
+        // The projector I − UUᵀ onto the null space: its eigenvectors of eigenvalue 1.
+        let projector = DMatrix::<f64>::identity(n, n) - &u * u.transpose();
+        let eig = projector.symmetric_eigen();
+        let keep: Vec<usize> = (0..n).filter(|&i| eig.eigenvalues[i] > 0.5).collect();
+        let basis = DMatrix::from_fn(n, keep.len(), |r, c| eig.eigenvectors[(r, keep[c])]);
+        let kinv_gt = k
+            .clone()
+            .lu()
+            .solve(&gm.transpose())
+            .expect("the clamped chain's stiffness is regular");
+        let s = &gm * &kinv_gt;
+        let mu = s.lu().solve(&(&gm * &ones)).expect("independent contacts");
+        (basis, ones - kinv_gt * mu)
+    };
+    let kr = basis.transpose() * &k * &basis;
+    let mr = basis.transpose() * &m * &basis;
+    let l = mr
+        .cholesky()
+        .expect("the mass matrix is positive definite")
+        .l();
+    let linv = l.try_inverse().expect("a Cholesky factor is invertible");
+    let a = &linv * kr * linv.transpose();
+    let a = (&a + a.transpose()) * 0.5;
+    let eig = a.symmetric_eigen();
+    let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
+    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+    let omega: Vec<f64> = order
+        .iter()
+        .map(|&i| eig.eigenvalues[i].max(0.0).sqrt())
+        .collect();
     let kept = omega
         .iter()
-        .take(max_modes)
-        .take_while(|w| **w <= 2.0 * std::f64::consts::PI * max_frequency)
+        .take(spec.max_modes)
+        .take_while(|w| **w <= 2.0 * std::f64::consts::PI * spec.max_frequency)
         .count();
-    let m0 = mass_at_rest(chain);
-    let y = m0 * phi.columns(0, kept);
+    let vecs = DMatrix::from_fn(eig.eigenvectors.nrows(), kept, |r, c| {
+        eig.eigenvectors[(r, order[c])]
+    });
+    let phi = &basis * (linv.transpose() * vecs);
+    // ζᵢ = β_Kωᵢ/2 from the stiffness part reaches ζ at the limit and grows beyond it; below it the
+    // modal part makes up the rest, never negative (so the Newton matrix, which leaves the modal
+    // part out, only underestimates a positive damping and Newton's iteration still converges).
+    let stiffness = 2.0 * spec.zeta / (2.0 * std::f64::consts::PI * spec.max_frequency);
     Damping {
-        y,
-        c: omega[..kept].iter().map(|w| 2.0 * zeta * w).collect(),
+        y: m * phi,
+        c: omega[..kept]
+            .iter()
+            .map(|w| 2.0 * spec.zeta * w - stiffness * w * w)
+            .collect(),
+        lift: lift.iter().copied().collect(),
+        stiffness,
     }
 }
