@@ -92,9 +92,9 @@ impl Chain {
             self.k[j] * (theta[j] - prev - self.rest[j])
         };
         let mut here = moment(0);
-        for i in 0..n {
+        for (i, o) in out.iter_mut().enumerate().take(n) {
             let next = if i + 1 < n { moment(i + 1) } else { 0.0 };
-            out[i] = here - next;
+            *o = here - next;
             here = next;
         }
     }
@@ -199,6 +199,8 @@ impl SweepWork {
 /// Zᵢ = Σ_{k≥i} β′m_k y_k, the system is h nᵢ·Zᵢ + (Bx)ᵢ = rᵢ with y_k = y_{k−1} + h n_k x_k and
 /// Zᵢ = Z_{i+1} + β′mᵢyᵢ. A sweep from the tip expresses Z_{i+1} and x_{i+1} as affine functions of
 /// (yᵢ, xᵢ) — the articulated-body recursion — and a sweep from the base (y₋₁ = 0, x₋₁ = 0) gives x.
+// The sweep's inputs are distinct arrays of one solve; a struct would only rename them.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn solve(
     kin: &Kinematics,
     mass: &[f64],
@@ -252,12 +254,12 @@ pub(super) fn solve(
         (a_next, g_next, d_next) = (alpha, gamma, delta);
     }
     let (mut y, mut xp) = ([0.0; 2], 0.0);
-    for i in 0..n {
+    for (i, xo) in x.iter_mut().enumerate().take(n) {
         let a = work.alpha[i];
         let xi = a[0] * y[0] + a[1] * y[1] + work.gamma[i] * xp + work.delta[i];
         let nv = kin.normal(i);
         y = [y[0] + h * nv[0] * xi, y[1] + h * nv[1] * xi];
-        x[i] = xi;
+        *xo = xi;
         xp = xi;
     }
 }

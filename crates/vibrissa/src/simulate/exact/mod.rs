@@ -34,8 +34,9 @@
 //! As the linear simulator: modal, ζ of the whisker on every mode of the current set of held
 //! contacts, below `max_frequency` (default the output Nyquist frequency), acting on the velocity
 //! relative to the quasi-static motion of the base's rotation with those contacts held. The modes
-//! are those of the chain linearized at the configuration where the set began (K and M(θ) in the
-//! null space of the contacts' gradients; recomputed at each onset and release). Above
+//! are those of the chain linearized at the configuration where the set first began (K and M(θ) in
+//! the null space of the contacts' gradients), computed once per set of (pole, segment of the
+//! contact point) and reused when the whisker returns to it (bounces, whisking cycles). Above
 //! `max_frequency`, where the linear simulator has no modes, a stiffness-proportional part
 //! β_K·K damps each mode at ζ·ω/ω_max (the modal part is reduced below the limit so that each kept
 //! mode has exactly ζ). With ζ = 0 nothing is damped but the integrator's ρ∞.

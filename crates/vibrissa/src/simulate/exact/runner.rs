@@ -120,6 +120,9 @@ struct Run<'a> {
     poles: Vec<PoleState>,
     damping: Option<Damping>,
     damping_spec: Option<DampingSpec>,
+    /// The damping of each contact set met so far, keyed by its (pole, foot segment) pairs: a
+    /// whisker that bounces on a pole returns to the same few sets, whose modes are computed once.
+    damping_sets: std::collections::BTreeMap<Vec<(usize, usize)>, Damping>,
     // State at the last accepted step.
     t: f64,
     theta: Vec<f64>,
@@ -224,6 +227,7 @@ impl<'a> Run<'a> {
             poles: states,
             damping,
             damping_spec,
+            damping_sets: Default::default(),
             t: 0.0,
             theta: vec![0.0; n],
             omega: vec![0.0; n],
@@ -251,9 +255,9 @@ impl<'a> Run<'a> {
         let first = self.base[0];
         if self.exp.model.start == Start::Steady && first.omega > 0.0 && first.sine.norm() > 0.0 {
             let u = self.steady_sinusoid(first.sine, first.omega);
-            for i in 0..n {
-                self.theta[i] += u[i].im;
-                self.omega[i] += first.omega * u[i].re;
+            for ((th, om), ui) in self.theta.iter_mut().zip(&mut self.omega).zip(&u) {
+                *th += ui.im;
+                *om += first.omega * ui.re;
             }
         }
         // Sides and overlaps at t = 0.
@@ -549,8 +553,22 @@ impl<'a> Run<'a> {
         }
         self.evaluate(self.t, &theta, &omega, &zero_acc);
         if let Some(spec) = self.damping_spec {
-            let g: Vec<Vec<f64>> = self.pushes.iter().map(|p| self.gradient(&p.foot)).collect();
-            self.damping = Some(damping(&self.chain, &theta, &g, spec));
+            let key: Vec<(usize, usize)> = self
+                .pushes
+                .iter()
+                .map(|p| (p.pole, p.foot.segment))
+                .collect();
+            let d = match self.damping_sets.get(&key) {
+                Some(d) => d.clone(),
+                None => {
+                    let g: Vec<Vec<f64>> =
+                        self.pushes.iter().map(|p| self.gradient(&p.foot)).collect();
+                    let d = damping(&self.chain, &theta, &g, spec);
+                    self.damping_sets.insert(key, d.clone());
+                    d
+                }
+            };
+            self.damping = Some(d);
             self.evaluate(self.t, &theta, &omega, &zero_acc);
         }
         let zero = Tridiagonal {
@@ -754,8 +772,8 @@ impl<'a> Run<'a> {
                 &mut minv_g,
             );
             let mu = rate / dot(&g, &minv_g);
-            for i in 0..n {
-                self.omega[i] -= mu * minv_g[i];
+            for (w, m) in self.omega.iter_mut().zip(&minv_g) {
+                *w -= mu * m;
             }
         }
         self.poles[j].contact = true;
