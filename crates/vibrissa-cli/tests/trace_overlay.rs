@@ -5,11 +5,10 @@
 
 mod common;
 
-use common::{temp_dir, vibrissa_in};
+use common::{have_ffmpeg, temp_dir, vibrissa_in};
 use ndarray::ArrayD;
 use ndarray_npy::NpzReader;
 use std::path::Path;
-use std::process::{Command, Stdio};
 
 const SCENE: &str = r#"
 width = 160
@@ -224,22 +223,6 @@ fn plotted_frames_show_the_traced_curves_over_the_frame() {
     )
     .usage_error();
     assert!(err.contains("--overlay"), "{err}");
-}
-
-fn have_ffmpeg(test: &str) -> bool {
-    let runs = |p: &str| {
-        Command::new(p)
-            .arg("-version")
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .status()
-            .is_ok_and(|s| s.success())
-    };
-    let ok = runs("ffmpeg") && runs("ffprobe");
-    if !ok {
-        eprintln!("skipped {test}: ffmpeg not found");
-    }
-    ok
 }
 
 #[test]

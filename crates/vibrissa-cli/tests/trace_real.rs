@@ -7,26 +7,9 @@
 
 mod common;
 
-use common::{shared_testdata, temp_dir, vibrissa_in};
+use common::{have_ffmpeg, shared_testdata, temp_dir, vibrissa_in};
 use ndarray::ArrayD;
 use ndarray_npy::NpzReader;
-use std::process::{Command, Stdio};
-
-fn have_ffmpeg(test: &str) -> bool {
-    let runs = |p: &str| {
-        Command::new(p)
-            .arg("-version")
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .status()
-            .is_ok_and(|s| s.success())
-    };
-    let ok = runs("ffmpeg") && runs("ffprobe");
-    if !ok {
-        eprintln!("skipped {test}: ffmpeg not found");
-    }
-    ok
-}
 
 fn load(path: &std::path::Path, name: &str) -> ArrayD<f64> {
     let mut npz = NpzReader::new(std::fs::File::open(path).unwrap()).unwrap();

@@ -6,9 +6,9 @@
 
 mod common;
 
-use common::{Run, shared_testdata, temp_dir, vibrissa};
+use common::{Run, have_ffmpeg, shared_testdata, temp_dir, vibrissa};
 use std::path::Path;
-use std::process::{Command, Stdio};
+use std::process::Command;
 
 /// Runs `vibrissa ARGS` with the environment variables `env` set.
 fn vibrissa_env(args: &[&str], env: &[(&str, &str)]) -> Run {
@@ -23,22 +23,6 @@ fn vibrissa_env(args: &[&str], env: &[(&str, &str)]) -> Run {
         stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
         stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
     }
-}
-
-fn have_ffmpeg(test: &str) -> bool {
-    let runs = |p: &str| {
-        Command::new(p)
-            .arg("-version")
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .status()
-            .is_ok_and(|s| s.success())
-    };
-    let ok = runs("ffmpeg") && runs("ffprobe");
-    if !ok {
-        eprintln!("skipped {test}: ffmpeg not found");
-    }
-    ok
 }
 
 fn p(x: &Path) -> String {

@@ -10,7 +10,7 @@
 pub mod commands;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Stdio};
 
 /// What one run of the program gave.
 #[derive(Debug)]
@@ -164,4 +164,21 @@ pub fn vibrissa_in_env(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Run {
         cmd.env(k, v);
     }
     run(&mut cmd)
+}
+
+/// Whether `ffmpeg` and `ffprobe` run from PATH; if not, says on stderr that `test` was skipped.
+pub fn have_ffmpeg(test: &str) -> bool {
+    let runs = |p: &str| {
+        Command::new(p)
+            .arg("-version")
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success())
+    };
+    let ok = runs("ffmpeg") && runs("ffprobe");
+    if !ok {
+        eprintln!("skipped {test}: ffmpeg not found");
+    }
+    ok
 }

@@ -3,7 +3,7 @@
 //! sets with their time constants ([`SetData`]).
 
 use super::system::{self, ConstrainedSystem, ModeSelection, ReducedModel, mesh_with_objects};
-use super::{Experiment, Follicle, MAX_OBJECTS};
+use super::{Experiment, Follicle, MAX_OBJECTS, MAX_SAMPLES};
 use crate::error::{Error, Result};
 use crate::fem::Modulus;
 use crate::fem::assembly::Assembly;
@@ -181,6 +181,21 @@ pub fn prepare(exp: &Experiment) -> Result<Prepared> {
         substeps,
         free_set,
     })
+}
+
+/// The number of output intervals, duration × rate, after checking the duration: in
+/// [1, `MAX_SAMPLES`) (both simulators).
+pub(super) fn output_intervals(exp: &Experiment) -> Result<usize> {
+    check_positive("duration", exp.duration, "s")?;
+    let samples = (exp.duration * exp.rate).round();
+    if !(samples >= 1.0 && samples < MAX_SAMPLES as f64) {
+        return Err(Error::invalid(
+            "duration × rate",
+            samples,
+            format!("in [1, {MAX_SAMPLES}) samples"),
+        ));
+    }
+    Ok(samples as usize)
 }
 
 pub(super) fn check_positive(name: &str, v: f64, unit: &str) -> Result<f64> {

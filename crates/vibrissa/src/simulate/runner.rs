@@ -2,8 +2,8 @@
 //! the outputs (torque, forces, energy, profiles) and the main loop; the events are in
 //! [`super::events`].
 
-use super::prepare::{Observation, Particular, Prepared, SetData, build_set, check_positive};
-use super::{Experiment, MAX_SAMPLES, Profiles, SetInfo, Simulation, Start, program};
+use super::prepare::{Observation, Particular, Prepared, SetData, build_set, output_intervals};
+use super::{Experiment, Profiles, SetInfo, Simulation, Start, program};
 use crate::error::{Error, Result};
 use crate::fem::mesh::Mesh;
 use crate::simulate::system::ReducedModel;
@@ -38,15 +38,7 @@ pub(super) struct Runner<'a> {
 impl<'a> Runner<'a> {
     pub(super) fn new(prep: &'a Prepared, exp: &'a Experiment) -> Result<Self> {
         let w = &exp.whisker;
-        check_positive("duration", exp.duration, "s")?;
-        let samples = (exp.duration * exp.rate).round();
-        if !(samples >= 1.0 && samples < MAX_SAMPLES as f64) {
-            return Err(Error::invalid(
-                "duration × rate",
-                samples,
-                format!("in [1, {MAX_SAMPLES}) samples"),
-            ));
-        }
+        output_intervals(exp)?;
         if exp.profile_points < 2 && !exp.snapshots.is_empty() {
             return Err(Error::invalid(
                 "profile_points",

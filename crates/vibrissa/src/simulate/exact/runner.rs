@@ -6,9 +6,7 @@ use super::contact::{Foot, foot};
 use super::{ExactOptions, MAX_ELEMENTS, MAX_STEP, Pole, base_at};
 use crate::elastica::Rod;
 use crate::error::{Error, Result};
-use crate::simulate::{
-    Event, EventKind, Experiment, MAX_SAMPLES, Profiles, Simulation, Start, program::Piece,
-};
+use crate::simulate::{Event, EventKind, Experiment, Profiles, Simulation, Start, program::Piece};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
@@ -148,16 +146,8 @@ impl<'a> Run<'a> {
         opts.validate()?;
         let w = &exp.whisker;
         let model = &exp.model;
-        super::super::prepare::check_positive("duration", exp.duration, "s")?;
         crate::numeric::sampling::check_rate("rate", exp.rate)?;
-        let samples = (exp.duration * exp.rate).round();
-        if !(samples >= 1.0 && samples < MAX_SAMPLES as f64) {
-            return Err(Error::invalid(
-                "duration × rate",
-                samples,
-                format!("in [1, {MAX_SAMPLES}) samples"),
-            ));
-        }
+        super::super::prepare::output_intervals(exp)?;
         if !(2..=MAX_ELEMENTS).contains(&model.elements) {
             return Err(Error::invalid(
                 "elements",
