@@ -200,13 +200,7 @@ frequency_hz = 100.0
 
 #[test]
 fn bad_input_is_refused() {
-    let dir = temp_dir();
-    std::fs::write(dir.path().join("pad.toml"), SCENE).unwrap();
-    vibrissa_in(
-        dir.path(),
-        &["render", "--pad", "pad.toml", "--out", "p.tif"],
-    )
-    .ok();
+    let dir = rendered_pad();
     for args in [
         &[
             "trace", "p.tif", "--fps", "500", "--base", "400,50", "-o", "t.npz",
@@ -268,13 +262,7 @@ fn bad_input_is_refused() {
 
 #[test]
 fn crossing_and_base_flags_out_of_range_name_the_flag() {
-    let dir = temp_dir();
-    std::fs::write(dir.path().join("pad.toml"), SCENE).unwrap();
-    vibrissa_in(
-        dir.path(),
-        &["render", "--pad", "pad.toml", "--out", "p.tif"],
-    )
-    .ok();
+    let dir = rendered_pad();
     for (flag, bad) in [
         ("--base-follow", "-1"),
         ("--base-reach", "0"),
@@ -320,4 +308,16 @@ fn crossing_and_base_flags_out_of_range_name_the_flag() {
         plain == same,
         "the defaults given explicitly changed the NPZ"
     );
+}
+
+/// A temporary folder holding the pad of [`SCENE`] rendered as `p.tif` (and its `pad.toml`).
+fn rendered_pad() -> tempfile::TempDir {
+    let dir = temp_dir();
+    std::fs::write(dir.path().join("pad.toml"), SCENE).unwrap();
+    vibrissa_in(
+        dir.path(),
+        &["render", "--pad", "pad.toml", "--out", "p.tif"],
+    )
+    .ok();
+    dir
 }

@@ -222,6 +222,11 @@ impl Whisker {
         self.bending_stiffness_base() / self.length().powi(2)
     }
 
+    /// Mass per unit length at s, ρπ(b·s)² (kg/m): the radius is b·s (Eq. 1).
+    pub fn linear_density(&self, s: f64) -> f64 {
+        self.rho * PI * (self.b * s).powi(2)
+    }
+
     /// Mass of the truncated cone, ρπb²L(1 − s_tip³)/3 (kg).
     pub fn mass(&self) -> f64 {
         self.rho * PI * self.b * self.b * self.length() * (1.0 - self.s_tip.powi(3)) / 3.0
@@ -307,15 +312,17 @@ mod tests {
         // Independent check: midpoint sums of ρπr² dx and ρπr²(distance to base)² dx.
         let w = Whisker::rat_c1();
         let (l, n) = (w.length(), 200_000);
-        let (mut m, mut i) = (0.0, 0.0);
+        let (mut m, mut i, mut by_density) = (0.0, 0.0, 0.0);
         let a = w.s_tip();
         for j in 0..n {
             let s = a + (1.0 - a) * (j as f64 + 0.5) / n as f64;
             let dm = w.density() * PI * (w.base_radius() * s).powi(2) * l * (1.0 - a) / n as f64;
             m += dm;
             i += dm * (l * (1.0 - s)).powi(2);
+            by_density += w.linear_density(s) * l * (1.0 - a) / n as f64;
         }
         assert!((m / w.mass() - 1.0).abs() < 1e-8);
+        assert!((by_density / w.mass() - 1.0).abs() < 1e-8);
         assert!((i / w.rotational_inertia_base() - 1.0).abs() < 1e-8);
     }
 

@@ -163,12 +163,12 @@ impl<'a> Run<'a> {
             ));
         }
         let rod = Rod::whisker(w, model.modulus.clone(), opts.rest)?;
-        let (b, l, rho) = (w.base_radius(), w.length(), w.density());
-        let density = move |sigma: f64| {
-            let r = b * (1.0 - sigma / l);
-            rho * std::f64::consts::PI * r * r
-        };
-        let chain = Chain::new(&rod, density, model.elements);
+        let l = w.length();
+        let chain = Chain::new(
+            &rod,
+            |sigma| w.linear_density(1.0 - sigma / l),
+            model.elements,
+        );
         let substeps = opts
             .substeps
             .unwrap_or_else(|| ((1.0 / exp.rate) / MAX_STEP).ceil().max(1.0) as usize);

@@ -10,12 +10,8 @@ use nalgebra::{DMatrix, DVector};
 
 fn chain(w: &Whisker, n: usize, rest: RestShape) -> Chain {
     let rod = Rod::whisker(w, Modulus::Uniform, rest).unwrap();
-    let (b, l, rho) = (w.base_radius(), w.length(), w.density());
-    Chain::new(
-        &rod,
-        move |s| rho * std::f64::consts::PI * (b * (1.0 - s / l)).powi(2),
-        n,
-    )
+    let l = w.length();
+    Chain::new(&rod, |sigma| w.linear_density(1.0 - sigma / l), n)
 }
 
 /// The O(n) sweep against a dense solve of the same matrix β′M(θ) + B, M_ij = h² nᵢ·n_j Σ_{k≥max} m_k.
