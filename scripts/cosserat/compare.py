@@ -28,6 +28,7 @@ import argparse
 import importlib.metadata
 import json
 import math
+import os
 import sys
 import time as clock
 
@@ -237,6 +238,7 @@ def main():
     p.add_argument("--dt", type=float, default=4e-9, help="time step (s) at --stiff 1; divided by sqrt(stiff)")
     p.add_argument("--duration", type=float, default=None, help="simulated time (s)")
     p.add_argument("--curvature", type=float, default=15.0, help="a of the rest parabola (1/m), case curved")
+    p.add_argument("--save-every", type=int, default=25, help="samples (of 40 us) between partial saves")
     p.add_argument("--out", required=True)
     args = p.parse_args()
 
@@ -264,6 +266,37 @@ def main():
         rec["tip_x_m"].append(float(rod.position_collection[0, -1]) * 1e-3)
         rec["tip_y_m"].append(float(rod.position_collection[1, -1]) * 1e-3)
 
+    def result(cpu, done):
+        simulated = rec["time_s"][-1] * 1e3
+        out = {
+            "case": args.case,
+            "complete": done,
+            "pyelastica_version": importlib.metadata.version("pyelastica"),
+            "numpy_version": np.__version__,
+            "elements": args.elements,
+            "clamp_element_m": ELL / args.elements / 10 * 1e-3,
+            "stiff": args.stiff,
+            "dt_s": dt * 1e-3,
+            "steps": (len(rec["time_s"]) - 1) * per_sample,
+            "rest_curvature_per_m": a * 1e3,
+            "cpu_s": cpu,
+            "cpu_s_per_simulated_ms": cpu / simulated if simulated > 0 else None,
+            "command": " ".join(sys.argv),
+            **rec,
+        }
+        if done and not push and simulated > 20.0:
+            tt = np.array(rec["time_s"])
+            keep = tt > 5e-3
+            f3, fall, rms = fit_frequencies(tt[keep], np.array(rec["tip_u_m"])[keep], 3)
+            out.update({"frequencies_hz": f3, "fitted_frequencies_hz": fall, "fit_relative_rms": rms})
+        return out
+
+    def write(out):
+        # Atomic: a reader sees the previous record or this one, never half of one.
+        with open(args.out + ".tmp", "w") as fh:
+            json.dump(out, fh)
+        os.replace(args.out + ".tmp", args.out)
+
     t = 0.0
     # At rest at t = 0 the internal couple is 0, as the record's first torque.
     start = clock.process_time()
@@ -275,32 +308,11 @@ def main():
         record(t)
         if not np.all(np.isfinite(rod.position_collection)):
             sys.exit(f"unstable at t = {t} ms: reduce --dt")
-    cpu = clock.process_time() - start
-    out = {
-        "case": args.case,
-        "pyelastica_version": importlib.metadata.version("pyelastica"),
-        "numpy_version": np.__version__,
-        "elements": args.elements,
-        "clamp_element_m": ELL / args.elements / 10 * 1e-3,
-        "stiff": args.stiff,
-        "dt_s": dt * 1e-3,
-        "steps": samples * per_sample,
-        "rest_curvature_per_m": a * 1e3,
-        "cpu_s": cpu,
-        "cpu_s_per_simulated_ms": cpu / duration,
-        "command": " ".join(sys.argv),
-        **rec,
-    }
-    if not push and duration > 20.0:
-        tt = np.array(rec["time_s"])
-        keep = tt > 5e-3
-        f3, fall, rms = fit_frequencies(tt[keep], np.array(rec["tip_u_m"])[keep], 3)
-        out.update({"frequencies_hz": f3, "fitted_frequencies_hz": fall, "fit_relative_rms": rms})
-    with open(args.out + ".tmp", "w") as fh:
-        json.dump(out, fh)
-    import os
-
-    os.replace(args.out + ".tmp", args.out)
+        if (s + 1) % args.save_every == 0:
+            # Long runs keep what they have: the partial record says "complete": false.
+            write(result(clock.process_time() - start, False))
+    out = result(clock.process_time() - start, True)
+    write(out)
     summary = {k: v for k, v in out.items() if not isinstance(v, list) or k.endswith("hz")}
     print(json.dumps(summary, indent=1))
 
