@@ -35,6 +35,12 @@
 //! side = "protraction" # or "retraction": the side of the whisker it stands on
 //! release = true       # optional, as for [[object]]
 //!
+//! [[load]]             # geometry = "exact" only: a dead load (a force of fixed direction) at a
+//! arc_m = 0.037        # material point, arc length from the base (m), in (0, whisker's length]
+//! fx_N = 0.0           # the force (N), in the frame of [[pole]]; optional, default 0
+//! fy_N = 20e-6
+//! ramp_s = 0.02        # optional: rises as a raised cosine over ramp_s, then held (default 0)
+//!
 //! [model]              # optional
 //! elements = 100
 //! max_frequency_hz = 25000   # default: rate_hz/2
@@ -73,7 +79,7 @@ use vibrissa::dynamics::whisking::Whisking;
 use vibrissa::elastica::RestShape;
 use vibrissa::fem::Modulus;
 use vibrissa::simulate::{
-    BaseMotion, ExactOptions, Experiment, Follicle, Geometry, Model, Object, Pole, Side, Start,
+    BaseMotion, ExactOptions, Experiment, Follicle, Geometry, Model, Object, PointLoad, Pole, Side, Start,
 };
 
 #[derive(Debug, Deserialize)]
@@ -87,6 +93,8 @@ struct File {
     object: Vec<ObjectSection>,
     #[serde(default)]
     pole: Vec<PoleSection>,
+    #[serde(default)]
+    load: Vec<LoadSection>,
     #[serde(default)]
     model: ModelSection,
     #[serde(default)]
@@ -147,6 +155,16 @@ struct PoleSection {
     stop_s: Option<f64>,
     side: Option<String>,
     release: Option<bool>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case)]
+struct LoadSection {
+    arc_m: f64,
+    fx_N: Option<f64>,
+    fy_N: Option<f64>,
+    ramp_s: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -341,6 +359,7 @@ pub fn parse_experiment(text: &str, origin: &Path) -> Result<ExperimentFile, IoE
                 ("model.spectral_radius", m.spectral_radius.is_some()),
                 ("model.substeps", m.substeps.is_some()),
                 ("[[pole]]", !poles.is_empty()),
+                ("[[load]]", !file.load.is_empty()),
             ];
             if let Some((key, _)) = exact_only.iter().find(|(_, given)| *given) {
                 return Err(required(
@@ -369,6 +388,12 @@ pub fn parse_experiment(text: &str, origin: &Path) -> Result<ExperimentFile, IoE
                 poles: (!poles.is_empty()).then_some(poles),
                 spectral_radius: m.spectral_radius.unwrap_or(defaults.spectral_radius),
                 substeps: m.substeps,
+                loads: file
+                    .load
+                    .iter()
+                    .enumerate()
+                    .map(|(i, l)| load(l, i, origin))
+                    .collect::<Result<_, _>>()?,
             })
         }
         Some(other) => {
@@ -559,6 +584,38 @@ fn side(side: Option<&str>, key: &str, origin: &Path) -> Result<Side, IoError> {
             "\"protraction\" or \"retraction\"",
         )),
     }
+}
+
+/// A `[[load]]` entry; its arc is checked against the whisker's length when the run starts.
+fn load(l: &LoadSection, i: usize, origin: &Path) -> Result<PointLoad, IoError> {
+    let key = |k: &str| format!("load[{}].{k}", i + 1);
+    let finite = |v: f64, k: &str, unit: &str| {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(invalid(origin, &key(k), v, &format!("finite ({unit})")))
+        }
+    };
+    if !(l.arc_m.is_finite() && l.arc_m > 0.0) {
+        return Err(invalid(
+            origin,
+            &key("arc_m"),
+            l.arc_m,
+            "finite and > 0 m (at most the whisker's length)",
+        ));
+    }
+    let ramp = l.ramp_s.unwrap_or(0.0);
+    if !(ramp.is_finite() && ramp >= 0.0) {
+        return Err(invalid(origin, &key("ramp_s"), ramp, "finite and ≥ 0 s"));
+    }
+    Ok(PointLoad {
+        arc: l.arc_m,
+        force: [
+            finite(l.fx_N.unwrap_or(0.0), "fx_N", "N")?,
+            finite(l.fy_N.unwrap_or(0.0), "fy_N", "N")?,
+        ],
+        ramp,
+    })
 }
 
 fn pole(p: &PoleSection, i: usize, origin: &Path) -> Result<Pole, IoError> {

@@ -54,7 +54,7 @@ pub mod program;
 mod runner;
 pub mod system;
 
-pub use exact::{ExactOptions, Geometry, Pole};
+pub use exact::{ExactOptions, Geometry, PointLoad, Pole};
 use prepare::PreparedKey;
 pub use prepare::{Prepared, prepare};
 pub use program::{BaseMotion, Object, Piece, Side};

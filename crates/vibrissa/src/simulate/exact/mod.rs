@@ -89,6 +89,8 @@ pub struct ExactOptions {
     pub spectral_radius: f64,
     /// Time steps per output sample; `None`: the fewest that keep the step ≤ [`MAX_STEP`].
     pub substeps: Option<usize>,
+    /// Dead loads on the whisker (forces of fixed direction at material points).
+    pub loads: Vec<PointLoad>,
 }
 
 /// The default longest time step (s): 40 µs, the output step at 25 kHz.
@@ -104,6 +106,7 @@ impl Default for ExactOptions {
             poles: None,
             spectral_radius: 0.8,
             substeps: None,
+            loads: Vec::new(),
         }
     }
 }
@@ -202,6 +205,57 @@ impl Pole {
                 s,
                 format!("finite and after its start {} s", self.start),
             ));
+        }
+        Ok(())
+    }
+}
+
+/// A dead load: a force of fixed direction and size in the plane, acting at a material point of the
+/// whisker (a probe that pushes it, a weight), rising as a raised cosine from 0 over `ramp` and then
+/// held: F(t) = F·(1 − cos(πt/T))/2 for t < T. It is the load of the "large-amplitude push" shared
+/// with the Cosserat-rod code (docs/simulator.md); its virtual work splits it between the two nodes
+/// of its segment in the ratio of the arc lengths, which is exact for the rigid segment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointLoad {
+    /// Arc length from the base (m), in (0, ℓ].
+    pub arc: f64,
+    /// The held force (x, y) (N), in the frame of the poles.
+    pub force: [f64; 2],
+    /// Duration of the rise (s), ≥ 0 (0: applied at once).
+    pub ramp: f64,
+}
+
+impl PointLoad {
+    /// The force at t (N).
+    pub fn at(&self, t: f64) -> [f64; 2] {
+        let f = if t >= self.ramp {
+            1.0
+        } else if t <= 0.0 {
+            0.0
+        } else {
+            0.5 - 0.5 * (std::f64::consts::PI * t / self.ramp).cos()
+        };
+        [f * self.force[0], f * self.force[1]]
+    }
+
+    fn validate(&self, i: usize, length: f64) -> Result<()> {
+        let name = |what: &str| format!("load {} {what}", i + 1);
+        if !(self.arc.is_finite() && self.arc > 0.0 && self.arc <= length) {
+            return Err(Error::invalid(
+                name("arc"),
+                self.arc,
+                format!("in (0, {length}] m (the whisker's length)"),
+            ));
+        }
+        if !self.force.iter().all(|f| f.is_finite()) {
+            return Err(Error::invalid(
+                name("force"),
+                format!("{:?}", self.force),
+                "finite",
+            ));
+        }
+        if !(self.ramp.is_finite() && self.ramp >= 0.0) {
+            return Err(Error::invalid(name("ramp"), self.ramp, "finite and ≥ 0 s"));
         }
         Ok(())
     }

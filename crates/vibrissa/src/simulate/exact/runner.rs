@@ -3,7 +3,7 @@
 
 use super::chain::{Chain, Kinematics, SweepWork, Tridiagonal, solve};
 use super::contact::{Foot, foot};
-use super::{ExactOptions, MAX_ELEMENTS, MAX_STEP, Pole, base_at};
+use super::{ExactOptions, MAX_ELEMENTS, MAX_STEP, PointLoad, Pole, base_at};
 use crate::elastica::Rod;
 use crate::error::{Error, Result};
 use crate::simulate::{Event, EventKind, Experiment, Profiles, Simulation, Start, program::Piece};
@@ -141,6 +141,25 @@ struct Run<'a> {
     residual: Vec<f64>,
     work: SweepWork,
     pushes: Vec<Push>,
+    /// The dead loads with the segment and fraction of it where each acts.
+    loads: Vec<(PointLoad, usize, f64)>,
+}
+
+/// The segment that holds arc length `sigma` and the fraction of it before the point.
+fn split(sigma: f64, h: f64, n: usize) -> (usize, f64) {
+    let seg = ((sigma / h).floor() as usize).min(n - 1);
+    (seg, (sigma / h - seg as f64).clamp(0.0, 1.0))
+}
+
+/// Adds `force` at the point `t` of segment `seg` to the node forces (its virtual work: (1 − t) on
+/// the segment's start node, none when that is the clamped base, t on its end node).
+fn add_at(ext: &mut [[f64; 2]], seg: usize, t: f64, force: [f64; 2]) {
+    if seg > 0 {
+        ext[seg - 1][0] += (1.0 - t) * force[0];
+        ext[seg - 1][1] += (1.0 - t) * force[1];
+    }
+    ext[seg][0] += t * force[0];
+    ext[seg][1] += t * force[1];
 }
 
 /// Runs an experiment with exact geometry.
@@ -196,6 +215,10 @@ impl<'a> Run<'a> {
                 format!("at most {}", super::super::MAX_OBJECTS),
             ));
         }
+        let length = rod.length();
+        for (i, load) in opts.loads.iter().enumerate() {
+            load.validate(i, length)?;
+        }
         let mut states = Vec::with_capacity(poles.len());
         for (i, p) in poles.iter().enumerate() {
             p.validate(opts.pole_label(), i)?;
@@ -208,6 +231,7 @@ impl<'a> Run<'a> {
         }
         let base = exp.base.pieces()?;
         let n = chain.n;
+        let h_of = chain.h;
         let zeta = w.damping_ratio();
         let max_f = model.max_frequency.unwrap_or(exp.rate / 2.0);
         let damping_spec = (zeta > 0.0).then_some(DampingSpec {
@@ -237,6 +261,14 @@ impl<'a> Run<'a> {
             residual: vec![0.0; n],
             work: SweepWork::new(n),
             pushes: Vec::new(),
+            loads: opts
+                .loads
+                .iter()
+                .map(|l| {
+                    let (segment, t) = split(l.arc, h_of, n);
+                    (*l, segment, t)
+                })
+                .collect(),
         };
         run.initial_state(opts.pole_label())?;
         Ok(run)
@@ -352,14 +384,11 @@ impl<'a> Run<'a> {
             let p = &self.poles[j];
             let nv = f.normal;
             let push = [-p.side * p.force * nv[0], -p.side * p.force * nv[1]];
-            if f.segment > 0 {
-                let w = 1.0 - f.t;
-                ext[f.segment - 1][0] += w * push[0];
-                ext[f.segment - 1][1] += w * push[1];
-            }
-            ext[f.segment][0] += f.t * push[0];
-            ext[f.segment][1] += f.t * push[1];
+            add_at(&mut ext, f.segment, f.t, push);
             self.pushes.push(Push { pole: j, foot: f });
+        }
+        for &(load, seg, frac) in &self.loads {
+            add_at(&mut ext, seg, frac, load.at(t));
         }
         let ch = &self.chain;
         ch.elastic_force(theta, phi, &mut self.force);
@@ -943,6 +972,19 @@ impl<'a> Run<'a> {
                     let nv = p.foot.normal;
                     let (_, v) = self.poles[j].pole.at(t);
                     power += -self.poles[j].side * force * (nv[0] * v[0] + nv[1] * v[1]);
+                }
+            }
+            for &(load, seg, frac) in &self.loads {
+                // The power of a dead load on its material point.
+                let f = load.at(t);
+                let v0 = if seg == 0 {
+                    [0.0, 0.0]
+                } else {
+                    self.kin.vel[seg - 1]
+                };
+                let v1 = self.kin.vel[seg];
+                for k in 0..2 {
+                    power += f[k] * ((1.0 - frac) * v0[k] + frac * v1[k]);
                 }
             }
             if exp.energy {
