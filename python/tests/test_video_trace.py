@@ -137,6 +137,72 @@ def test_a_rendered_pad_is_traced_back_to_its_centre_lines(tmp_path, cli):
         vibrissa.trace(v, [(14, 40)], polarity="grey")
 
 
+def _polyline_distance(px, py, tx, ty):
+    """Distance of each finite point (px, py) to the polyline (tx, ty) (its finite vertices)."""
+    ok = np.isfinite(tx)
+    a = np.column_stack([tx[ok][:-1], ty[ok][:-1]])
+    d = np.column_stack([tx[ok][1:], ty[ok][1:]]) - a
+    p = np.column_stack([px, py])[np.isfinite(px)]
+    t = np.clip(((p[:, None, :] - a[None]) * d[None]).sum(-1) / (d * d).sum(-1)[None], 0.0, 1.0)
+    return np.hypot(*np.moveaxis(p[:, None, :] - a[None] - t[..., None] * d[None], -1, 0)).min(1)
+
+
+def test_a_seed_line_finds_the_pad_and_traces_it_onto_its_centre_lines(tmp_path, cli):
+    # The whole-pad mode: a vertical line at x = 40 crosses both whiskers of SCENE (at y ≈ 35 and
+    # ≈ 109); without bases every whisker crossing it in frame 0 is reported, in order along the
+    # line. Against the renderer's true centre lines: RMS normal distance < 0.1 px and no point
+    # off by 1 px (docs/video.md measures 0.008–0.055 px RMS for this mode on rendered pads; a
+    # base overshooting the true end by half a pixel counts in full here), the base within 1 px of
+    # the true one and 95–105 % of the true length (issue 13's "≥ 95 % traced").
+    (tmp_path / "pad.toml").write_text(SCENE)
+    truth = vibrissa.render_pad(tmp_path / "pad.toml", tmp_path / "pad.tif", polarity="dark")
+    v = vibrissa.open_video(tmp_path / "pad.tif", fps=500)
+    line = [(40, 10), (40, 135)]
+    t = vibrissa.trace(v, seed_line=line)
+    assert t.x_px.shape[:2] == (2, 3) and t.polarity == "dark"
+    assert t.settings["seed_line"] == [[40.0, 10.0], [40.0, 135.0]]
+    np.testing.assert_array_equal(t.lost, 0.0)
+    for k in range(2):
+        assert np.hypot(*(t.base_px[k] - [truth.x_px[k, 0, 0], truth.y_px[k, 0, 0]])) < 1.0, k
+        for j in range(3):
+            dist = _polyline_distance(t.x_px[k, j], t.y_px[k, j], truth.x_px[k, j], truth.y_px[k, j])
+            rms = float(np.sqrt(np.mean(dist ** 2)))
+            assert rms < 0.1 and dist.max() < 1.0, (k, j, rms, dist.max())
+            assert 0.95 <= t.length_px[k, j] / truth.length_px[k, j] <= 1.05, (k, j)
+    # The program's NPZ for the same file and settings, array for array.
+    subprocess.run([cli, "trace", "pad.tif", "--fps", "500", "--seed-line", "40,10:40,135",
+                    "-o", "cli.npz"], cwd=tmp_path, check=True, capture_output=True)
+    c = np.load(tmp_path / "cli.npz")
+    for name in ("x_px", "y_px", "arc_px", "base_px", "length_px", "angle_deg", "curvature_per_px",
+                 "lost", "frame", "time_s"):
+        np.testing.assert_array_equal(getattr(t, name), c[name], err_msg=name)
+    # With bases (the second whisker only), a gate and a whisker's torque: as the program again.
+    b = vibrissa.trace(v, [(14, 100)], seed_line=line, max_motion=6, directions=0,
+                       whisker="rat-c1", pixel_size=3e-5)
+    # The same curve as the second of all (arrays are as long as the longest whisker traced).
+    n = b.x_px.shape[2]
+    np.testing.assert_array_equal(b.x_px[0], t.x_px[1, :, :n])
+    assert np.all(np.isnan(t.x_px[1, :, n:]))
+    subprocess.run([cli, "trace", "pad.tif", "--fps", "500", "--seed-line", "40,10:40,135",
+                    "--base", "14,100", "--max-motion", "6", "--direction", "0", "--whisker",
+                    "rat-c1", "--pixel-size", "3e-5", "-o", "b.npz"], cwd=tmp_path, check=True,
+                   capture_output=True)
+    c = np.load(tmp_path / "b.npz")
+    for name in ("x_px", "base_px", "curvature_per_m", "torque_Nm"):
+        np.testing.assert_array_equal(getattr(b, name), c[name], err_msg=name)
+    # The CLI's rules, as ValueErrors naming the parameter and its range.
+    for kwargs, name in (({"seed_line": line, "max_motion": 0}, r"max_motion.*\(0, 100\]"),
+                         ({"seed_line": line, "max_motion": 150}, r"max_motion.*\(0, 100\]"),
+                         ({"bases": [(14, 40)], "max_motion": 6}, "max_motion.*seed_line"),
+                         ({"seed_line": [(40, 10)]}, "seed_line.*two"),
+                         ({"seed_line": line, "directions": [0, 5]}, "directions.*one"),
+                         ({"seed_line": line, "whisker": "rat-c1", "pixel_size": 3e-5}, "bases"),
+                         ({"seed_line": [(40, 10, 1)]}, "seed_line"),
+                         ({}, "bases.*seed_line")):
+        with pytest.raises(ValueError, match=name):
+            vibrissa.trace(v, **kwargs)
+
+
 def test_track_recovers_a_rendered_shock_and_equals_the_program(tmp_path, cli):
     # A shock at ε = 0.44 rendered as the paper's camera sees it (25 kfps, 60 µm/px), tracked as
     # §2.2 does: the base curvature against the modal truth written beside the recording (the

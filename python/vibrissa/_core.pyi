@@ -72,7 +72,9 @@ class _Video:
               polarity: str, sigma: float, spacing: float, at: List[float], window: float,
               min_contrast: Optional[float], roi: Optional[Tuple[int, int, int, int]],
               start: int, stop: int, whisker: Optional[Whisker], pixel_size: Optional[float],
-              reference: Tuple[int, int]) -> Dict[str, Any]: ...
+              reference: Tuple[int, int],
+              seed_line: Optional[List[Tuple[float, float]]] = ...,
+              max_motion: Optional[float] = ...) -> Dict[str, Any]: ...
     def track(self, base: Tuple[float, float], direction: str, roi: Tuple[int, int, int, int],
               polarity: str, half_window: Optional[int], local_level: Optional[bool],
               min_contrast: Optional[float], smooth: int,

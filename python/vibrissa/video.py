@@ -294,7 +294,9 @@ def _range(v, n: int, name: str) -> Tuple[int, int]:
     return (int(a), int(b))
 
 
-def trace(video, bases: Sequence[Tuple[float, float]], *,
+def trace(video, bases: Optional[Sequence[Tuple[float, float]]] = None, *,
+          seed_line: Optional[Sequence[Tuple[float, float]]] = None,
+          max_motion: Optional[float] = None,
           directions: Union[None, float, Sequence[float]] = None, polarity: str = "auto",
           sigma: float = 1.5, spacing: float = 1.0,
           at: Union[float, Tuple[float, float]] = (5.0, 55.0), window: float = 20.0,
@@ -312,6 +314,18 @@ def trace(video, bases: Sequence[Tuple[float, float]], *,
     range. With ``whisker`` (and a pixel size, from ``pixel_size`` or the header) the base torque
     EI(s)·(κ − κ_ref) at the measuring arc (Eq. 2), κ_ref the mean over the ``reference`` frames.
 
+    The whole-pad mode (``vibrissa trace --seed-line``): with ``seed_line`` = [(x0, y0), (x1, y1),
+    …], a polyline drawn across the pad 10–30 px from the face, every whisker crossing it is found
+    afresh in each frame, traced to its base and its tip, and linked to the whiskers of the frame
+    before (the pad's common motion removed, the order along the line kept); a whisker that moved
+    more than ``max_motion`` px (RMS, in (0, 100], default 4) relative to the pad is lost (NaN) in
+    that frame. ``bases`` is optional there: it picks the detected whisker nearest each point in the
+    first frame (within 10 px), else every whisker detected then is reported, in order along the
+    line; ``base_px`` holds each one's inner end in the first frame. ``directions`` is then one
+    value, the outward side (default: the side where the first frame's traces are longer); a
+    ``whisker`` needs ``bases`` (the reference frames are traced afresh and must pick the same
+    whiskers).
+
     >>> import os, tempfile, vibrissa
     >>> path = os.path.join(tempfile.mkdtemp(), "pad.tif")
     >>> truth = vibrissa.render_pad({"width": 140, "height": 60, "frames": 2, "whisker": [
@@ -320,6 +334,14 @@ def trace(video, bases: Sequence[Tuple[float, float]], *,
     >>> t = vibrissa.trace(path, [(10, 30)], pixel_size=60e-6, whisker="rat-c1")
     >>> bool(abs(t.angle_deg[0, 0] - 8.0) < 1.0), t.torque_Nm.shape
     (True, (1, 2))
+
+    The same whisker found by a seed line across it, 20 px from its base:
+
+    >>> p = vibrissa.trace(path, seed_line=[(30, 5), (30, 55)])
+    >>> p.whiskers, bool(abs(p.angle_deg[0, 0] - 8.0) < 1.0)
+    (1, True)
+    >>> bool(abs(p.base_px[0, 0] - 10.0) < 2.0 and abs(p.base_px[0, 1] - 30.0) < 2.0)
+    True
     """
     v = video if isinstance(video, Video) else open_video(video)
     n = len(v)
@@ -328,16 +350,32 @@ def trace(video, bases: Sequence[Tuple[float, float]], *,
     if directions is not None and not isinstance(directions, (list, tuple, np.ndarray)):
         directions = [float(directions)]
     at_list = [float(a) for a in np.atleast_1d(np.asarray(at, dtype=np.float64))]
-    d = v._v.trace([(float(x), float(y)) for x, y in bases],
-                   None if directions is None else [float(a) for a in directions],
+    pts = _points(bases, "bases")
+    line = None if seed_line is None else _points(seed_line, "seed_line")
+    d = v._v.trace(pts, None if directions is None else [float(a) for a in directions],
                    polarity, float(sigma), float(spacing), at_list, float(window),
                    None if min_contrast is None else float(min_contrast),
                    None if roi is None else tuple(int(r) for r in roi),
                    start, stop, None if whisker is None else _whisker(whisker),
-                   None if pixel_size is None else float(pixel_size), ref)
+                   None if pixel_size is None else float(pixel_size), ref, line,
+                   None if max_motion is None else float(max_motion))
     settings = {"source": v.path, "sigma_px": sigma, "spacing_px": spacing, "at_px": at_list,
                 "window_px": window, "polarity": d.get("polarity"), "reference": list(ref)}
+    if line is not None:
+        settings["seed_line"] = [list(p) for p in line]
+        settings["max_motion_px"] = max_motion
     return _from_arrays(d, v.fps, settings)
+
+
+def _points(points, name: str):
+    """(x, y) pairs as floats, or a ValueError naming ``name``."""
+    if points is None:
+        return []
+    try:
+        return [(float(x), float(y)) for x, y in points]
+    except (TypeError, ValueError):
+        raise ValueError(f"invalid {name} = {points!r}: must be a sequence of (x, y) points "
+                         "in pixels") from None
 
 
 def _from_arrays(d, fps, settings) -> "Traced":

@@ -9,7 +9,9 @@ use numpy::{
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
-use vibrissa::trace::{CurvatureTorque, Seed, TraceOptions, Traced, Tracer};
+use vibrissa::trace::{
+    CurvatureTorque, LinkOptions, PadOptions, PadTracer, Seed, TraceOptions, Traced, Tracer,
+};
 use vibrissa::track::{Frame, Pixels, Polarity, Roi};
 use vibrissa_io::traced::{Packing, TracedCurves};
 use vibrissa_io::video::{FrameSource, OpenOptions, open_video};
@@ -108,7 +110,11 @@ impl PyVideo {
 
     /// Traces the whiskers seeded at `bases` over frames `start..stop` (`vibrissa trace`): the
     /// arrays of its NPZ file, whisker-major, and with `whisker` the base torque EI(s)·(κ − κ_ref).
-    #[pyo3(signature = (bases, directions, polarity, sigma, spacing, at, window, min_contrast, roi, start, stop, whisker, pixel_size, reference))]
+    /// With `seed_line` (`trace --seed-line`), the whole-pad mode: every whisker crossing the line
+    /// found in each frame and linked across frames (`PadTracer`, gate `max_motion` px); `bases`
+    /// (possibly empty) pick the whiskers in the first frame, `directions` (one value) is the
+    /// outward side.
+    #[pyo3(signature = (bases, directions, polarity, sigma, spacing, at, window, min_contrast, roi, start, stop, whisker, pixel_size, reference, seed_line = None, max_motion = None))]
     #[allow(clippy::too_many_arguments)]
     fn trace<'py>(
         &mut self,
@@ -127,10 +133,20 @@ impl PyVideo {
         whisker: Option<PyWhisker>,
         pixel_size: Option<f64>,
         reference: (usize, usize),
+        seed_line: Option<Vec<(f64, f64)>>,
+        max_motion: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let meta = self.src.metadata().clone();
-        if bases.is_empty() {
-            return Err(invalid("bases", "[]", "at least one (x, y) base point"));
+        // The rules of the CLI's flags: --base needed unless --seed-line; --direction once or
+        // once per base, and once only with --seed-line; --max-motion in (0, 100], only with
+        // --seed-line; --whisker with --seed-line needs --base.
+        let pad = pad_options(seed_line.as_deref(), directions.as_deref(), max_motion)?;
+        if bases.is_empty() && pad.is_none() {
+            return Err(invalid(
+                "bases",
+                "[]",
+                "at least one (x, y) base point, or a seed_line",
+            ));
         }
         if let Some(d) = &directions {
             if !(d.len() == 1 || d.len() == bases.len()) {
@@ -140,6 +156,14 @@ impl PyVideo {
                     &format!("one, or one per base ({})", bases.len()),
                 ));
             }
+        }
+        if whisker.is_some() && pad.is_some() && bases.is_empty() {
+            return Err(invalid(
+                "bases",
+                "[]",
+                "one (x, y) per whisker when a whisker is given with seed_line (the reference \
+                 frames are traced afresh and must pick the same whiskers)",
+            ));
         }
         if !(start < stop && stop <= meta.frames) {
             return Err(invalid(
@@ -201,18 +225,41 @@ impl PyVideo {
                 Some(CurvatureTorque::new(&w.0, curvature_at.arc_px(), px).map_err(lib_err)?)
             }
         };
-        let mut tracer = Tracer::new(&seeds, options, meta.width, meta.height).map_err(lib_err)?;
+        let base_points: Vec<[f64; 2]> = bases.iter().map(|&(x, y)| [x, y]).collect();
+        let (width, height) = (meta.width, meta.height);
+        let new_tracer = || -> PyResult<AnyTracer> {
+            Ok(match &pad {
+                Some((p, link)) => AnyTracer::Pad(
+                    PadTracer::new(p.clone(), options, *link, &base_points, width, height)
+                        .map_err(lib_err)?,
+                ),
+                None => {
+                    AnyTracer::Follow(Tracer::new(&seeds, options, width, height).map_err(lib_err)?)
+                }
+            })
+        };
+        let mut tracer = new_tracer()?;
         let rows = self.trace_range(py, &mut tracer, start..stop)?;
         let polarity_used = tracer.polarity();
-        let nw = seeds.len();
+        // The whiskers and their bases: the bases given, or (pad mode) the whiskers found in the
+        // first frame, at their inner ends there.
+        let base_px: Vec<[f64; 2]> = match &tracer {
+            AnyTracer::Follow(_) => base_points.clone(),
+            AnyTracer::Pad(t) => t.bases().unwrap_or_default(),
+        };
+        let nw = base_px.len();
         let kappa_ref: Vec<f64> = match gauge {
             Some(_) => {
-                let mut ref_tracer =
-                    Tracer::new(&seeds, options, meta.width, meta.height).map_err(lib_err)?;
+                let mut ref_tracer = new_tracer()?;
                 let ref_rows = self.trace_range(py, &mut ref_tracer, reference.0..reference.1)?;
                 (0..nw)
                     .map(|k| {
-                        CurvatureTorque::reference(ref_rows.iter().map(|r| r[k].curvature_per_px))
+                        CurvatureTorque::reference(
+                            ref_rows
+                                .iter()
+                                .filter_map(|r| r.get(k))
+                                .map(|t| t.curvature_per_px),
+                        )
                     })
                     .collect()
             }
@@ -225,7 +272,7 @@ impl PyVideo {
                 time_s: (start..stop)
                     .map(|i| meta.time_s(i).unwrap_or(f64::NAN))
                     .collect(),
-                base_px: bases.iter().map(|&(x, y)| [x, y]).collect(),
+                base_px,
                 spacing_px: spacing,
                 pixel_size_m: pixel,
                 torque: gauge.map(|g| (g, kappa_ref.as_slice())),
@@ -475,7 +522,7 @@ impl PyVideo {
     fn trace_range(
         &mut self,
         py: Python<'_>,
-        tracer: &mut Tracer,
+        tracer: &mut AnyTracer,
         range: std::ops::Range<usize>,
     ) -> PyResult<Vec<Vec<Traced>>> {
         const BATCH: usize = 32;
@@ -494,6 +541,74 @@ impl PyVideo {
         }
         Ok(out)
     }
+}
+
+/// A tracer of either mode of `vibrissa trace`: each whisker followed from its base, or the whole
+/// pad found on a seed line in every frame and linked across frames.
+enum AnyTracer {
+    Follow(Tracer),
+    Pad(PadTracer),
+}
+
+impl AnyTracer {
+    fn trace_batch(&mut self, frames: &[Frame]) -> vibrissa::Result<Vec<Vec<Traced>>> {
+        match self {
+            AnyTracer::Follow(t) => t.trace_batch(frames),
+            AnyTracer::Pad(t) => t.trace_batch(frames),
+        }
+    }
+
+    fn polarity(&self) -> Option<Polarity> {
+        match self {
+            AnyTracer::Follow(t) => t.polarity(),
+            AnyTracer::Pad(t) => t.polarity(),
+        }
+    }
+}
+
+/// The whole-pad mode's settings, checked as the CLI checks `--seed-line`, `--direction` and
+/// `--max-motion`: None without a seed line (and then no `max_motion`).
+fn pad_options(
+    seed_line: Option<&[(f64, f64)]>,
+    directions: Option<&[f64]>,
+    max_motion: Option<f64>,
+) -> PyResult<Option<(PadOptions, LinkOptions)>> {
+    let Some(points) = seed_line else {
+        if let Some(m) = max_motion {
+            return Err(invalid(
+                "max_motion",
+                m,
+                "None without a seed_line (the gate of the whole-pad mode)",
+            ));
+        }
+        return Ok(None);
+    };
+    if points.len() < 2 {
+        return Err(invalid(
+            "seed_line",
+            format!("{} point(s)", points.len()),
+            "at least two (x, y) points",
+        ));
+    }
+    let directions = directions.unwrap_or_default();
+    if directions.len() > 1 {
+        return Err(invalid(
+            "directions",
+            format!("{} values", directions.len()),
+            "one value with seed_line (the pad's outward direction, degrees)",
+        ));
+    }
+    let max_motion = max_motion.unwrap_or(LinkOptions::default().max_motion_px);
+    if !(max_motion.is_finite() && max_motion > 0.0 && max_motion <= 100.0) {
+        return Err(invalid("max_motion", max_motion, "in (0, 100] px"));
+    }
+    let mut pad = PadOptions::new(points.iter().map(|&(x, y)| [x, y]).collect());
+    pad.outward_deg = directions.first().copied();
+    let link = LinkOptions {
+        max_motion_px: max_motion,
+        ..LinkOptions::default()
+    };
+    Ok(Some((pad, link)))
 }
 
 /// Base torque EI(s)·(κ − κ_ref) (N·m) from curvatures (1/px) of shape (whiskers, frames) measured
