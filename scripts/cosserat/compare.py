@@ -11,7 +11,7 @@ rho = 1100 kg/m^3, clamped at the base, undamped. The cases (all planar, in the 
 
 - `free`, `curved`: free vibration after a smooth base rotation of 0.01 rad (the base angle
   follows vibrissa's C1 cubic Hermite interpolation of the table `pulse_table()`: a raised-cosine
-  velocity pulse of 4 ms), straight or with the rest parabola y = a x^2, a = 15 /m; 60 ms.
+  velocity pulse of 4 ms), straight or with the rest parabola y = a x^2, a = 15 /m; 60 ms by default (the records in results/ are of 30 ms).
 - `push`: base fixed; a dead force (0, F(t)) at the node at 0.8 l, F rising as a raised cosine
   from 0 to 20 uN over 20 ms and held; 30 ms; a large deflection (tens of degrees).
 
@@ -19,8 +19,8 @@ The rod: n elements of length h over [0, l], plus a clamp element of length h/10
 whose directors and both nodes follow the base, so that the first bending joint (Voronoi node)
 sits at the base, as vibrissa's clamp joint; the base moment is the couple of that joint. Element
 radii are the cone's at the element midpoints. Moduli: bending E I; stretch E A and shear
-(27/28) G A with G = E/3 (PyElastica's defaults), multiplied by `--stiff` (1 by default; the
-record with 10 checks that stiffer changes nothing). Units inside: mm, ms, mg (so that the tip's
+(27/28) G A with G = E/3 (PyElastica's defaults), multiplied by `--stiff` (1 by default; no record with
+another factor was made, so that stiffer changes nothing is not checked). Units inside: mm, ms, mg (so that the tip's
 E I is not below PyElastica's absolute tolerance); the JSON is in SI.
 """
 

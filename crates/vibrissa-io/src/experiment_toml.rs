@@ -79,7 +79,8 @@ use vibrissa::dynamics::whisking::Whisking;
 use vibrissa::elastica::RestShape;
 use vibrissa::fem::Modulus;
 use vibrissa::simulate::{
-    BaseMotion, ExactOptions, Experiment, Follicle, Geometry, Model, Object, PointLoad, Pole, Side, Start,
+    BaseMotion, ExactOptions, Experiment, Follicle, Geometry, Model, Object, PointLoad, Pole, Side,
+    Start,
 };
 
 #[derive(Debug, Deserialize)]
@@ -866,5 +867,53 @@ profiles_s = [0.1]
             assert!(msg.contains(key), "case {i}: {msg}");
             assert!(err.is_invalid_input(), "case {i}: {msg}");
         }
+    }
+
+    /// A `[[load]]` is the library's dead load with the file's numbers; bad ones are refused naming
+    /// the key, and so is an arc beyond the whisker (found when the run starts, by the library).
+    #[test]
+    fn loads_are_read_and_bad_ones_refused_naming_the_key() {
+        let exact = "[model]\ngeometry = \"exact\"\n";
+        let e = parse(&format!(
+            "{EXACT}[[load]]\narc_m = 0.03\nfy_N = 2e-5\nramp_s = 0.01\n{exact}"
+        ))
+        .unwrap();
+        let Geometry::Exact(opts) = &e.experiment.model.geometry else {
+            panic!("exact geometry expected");
+        };
+        assert_eq!(
+            opts.loads,
+            vec![PointLoad {
+                arc: 0.03,
+                force: [0.0, 2e-5],
+                ramp: 0.01
+            }]
+        );
+        let cases = [
+            ("[[load]]\narc_m = 0.03\n", "", "[[load]]"),
+            ("[[load]]\narc_m = 0\n", exact, "load[1].arc_m"),
+            (
+                "[[load]]\narc_m = 0.03\nfx_N = nan\n",
+                exact,
+                "load[1].fx_N",
+            ),
+            (
+                "[[load]]\narc_m = 0.03\nramp_s = -1\n",
+                exact,
+                "load[1].ramp_s",
+            ),
+            ("[[load]]\nfy_N = 1e-5\n", exact, "arc_m"),
+        ];
+        for (i, (load, model, key)) in cases.iter().enumerate() {
+            let err = parse(&format!("{EXACT}{load}{model}")).unwrap_err();
+            let msg = err.to_string();
+            assert!(msg.contains(key), "case {i}: {msg}");
+            assert!(err.is_invalid_input(), "case {i}: {msg}");
+        }
+        let beyond = parse(&format!("{EXACT}[[load]]\narc_m = 0.05\n{exact}")).unwrap();
+        let msg = vibrissa::simulate::simulate(&beyond.experiment)
+            .unwrap_err()
+            .to_string();
+        assert!(msg.contains("load 1 arc"), "{msg}");
     }
 }

@@ -30,6 +30,13 @@
 //! foot passes the tip (the whisker slips off). Contacts that chatter faster than the step (200
 //! events within one step) stop the run with an error.
 //!
+//! # Dead loads
+//! [`PointLoad`]: a force of fixed direction at a material point (arc σ_F), rising as a raised
+//! cosine and held. It enters the equations of motion as node forces by its virtual work on the
+//! rigid segment that holds σ_F (split in the ratio of the arcs), and through them the geometric
+//! term of the Newton matrix; it needs no constraint. Checked against PyElastica's large push and
+//! by the energy balance (`tests.rs`).
+//!
 //! # Damping
 //! As the linear simulator: modal, ζ of the whisker on every mode of the current set of held
 //! contacts, below `max_frequency` (default the output Nyquist frequency), acting on the velocity

@@ -248,3 +248,186 @@ fn slow_rotation_against_a_pole_is_the_quasi_static_elastica() {
         assert!(err.abs() < 0.01, "{p} rad: {err:e}");
     }
 }
+
+/// A record of PyElastica's Cosserat rod (`scripts/cosserat/results/*.csv`, written by
+/// `compare.py` and `record_csv.py`): rows of time (s), base angle (rad), base moment (N·m), the
+/// tip's U, x, y (m).
+fn pyelastica(text: &str) -> Vec<[f64; 6]> {
+    text.lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("time_s"))
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.trim().parse().unwrap()).collect();
+            [v[0], v[1], v[2], v[3], v[4], v[5]]
+        })
+        .collect()
+}
+
+/// The base pulse of the shared free-vibration case (`pulse_table()` of compare.py): a rotation of
+/// 0.01 rad with a raised-cosine velocity over 4 ms, tabulated every 0.1 ms and held.
+fn pulse_table() -> crate::simulate::BaseMotion {
+    let (p, t_end, n) = (0.01, 4e-3, 40);
+    let mut time: Vec<f64> = (0..=n).map(|i| t_end * i as f64 / n as f64).collect();
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let mut angle: Vec<f64> = time
+        .iter()
+        .map(|&t| p * (t / t_end - (two_pi * t / t_end).sin() / two_pi))
+        .collect();
+    let dt = t_end / n as f64;
+    time.extend([t_end + dt, t_end + 2.0 * dt]);
+    angle.extend([p, p]);
+    crate::simulate::BaseMotion::Table { time, angle }
+}
+
+/// The exact simulator on a shared case: rat C1 undamped, 100 segments, 25 kHz, the tip's U
+/// recorded at every row time of the reference.
+fn shared_case(
+    base: crate::simulate::BaseMotion,
+    rest: RestShape,
+    loads: Vec<PointLoad>,
+    reference: &[[f64; 6]],
+) -> crate::simulate::Simulation {
+    use crate::simulate::{Experiment, Start, simulate};
+    let w = Whisker::rat_c1().with_zeta(0.0).unwrap();
+    let duration = reference.last().unwrap()[0];
+    let mut exp = Experiment::new(w, base, Vec::new(), duration, 25_000.0);
+    exp.model.start = Start::Rest;
+    exp.snapshots = reference.iter().map(|r| r[0]).collect();
+    exp.profile_points = 2;
+    exp.model.geometry = Geometry::Exact(ExactOptions {
+        rest,
+        loads,
+        ..Default::default()
+    });
+    simulate(&exp).unwrap()
+}
+
+/// The largest |a − b| over the rows, as a fraction of the reference's largest |b|.
+fn worst_relative(
+    ours: impl Iterator<Item = f64>,
+    theirs: impl Iterator<Item = f64> + Clone,
+) -> f64 {
+    let peak = theirs.clone().fold(0.0_f64, |m, x| m.max(x.abs()));
+    ours.zip(theirs)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max)
+        / peak
+}
+
+/// The shared record `name` of PyElastica and the exact simulator's run of the same case, at the
+/// same resolution (100 elements, 100 segments), its torque and its tip's U at the record's rows.
+fn against_pyelastica(
+    name: &str,
+    text: &str,
+    base: crate::simulate::BaseMotion,
+    rest: RestShape,
+    loads: Vec<PointLoad>,
+) -> (f64, f64) {
+    let theirs = pyelastica(text);
+    let sim = shared_case(base, rest, loads, &theirs);
+    let at = |t: f64| (t * 25_000.0).round() as usize;
+    let torque = worst_relative(
+        theirs.iter().map(|r| sim.torque[at(r[0])]),
+        theirs.iter().map(|r| r[2]),
+    );
+    let tip = worst_relative(
+        sim.profiles.displacement.iter().map(|u| u[0]),
+        theirs.iter().map(|r| r[3]),
+    );
+    eprintln!("{name} vs PyElastica: torque within {torque:.4}, tip U within {tip:.4} of the peak");
+    (torque, tip)
+}
+
+/// Against a Cosserat-rod code of the field (PyElastica 1.0.0, Gazzola et al. 2018, R. Soc. open
+/// sci. 5:171628: shear and extension, rotary inertia, explicit 4 ns steps — a more general model
+/// and another integrator): rat C1's free vibration after the base pulse, straight and with the
+/// rest parabola a = 15 /m, undamped, the base moment and the tip's U every 0.2 ms for 30 ms, at
+/// the same resolution (100 elements). The bound (2 % of the peak) is set by the resolution, not by
+/// the models: each code's own torque moves by more than that from 100 to 400 elements
+/// (docs/simulator.md, "Against a Cosserat-rod code"). The rest curvature alone moves the
+/// straight whisker's torque by 30 % of its peak over these 30 ms, so the curved case checks it.
+#[test]
+fn free_vibration_is_the_cosserat_rods() {
+    for (name, text, rest) in [
+        (
+            "free",
+            include_str!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../scripts/cosserat/results/free-100.csv"
+            )),
+            RestShape::Straight,
+        ),
+        (
+            "curved",
+            include_str!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../scripts/cosserat/results/curved-100.csv"
+            )),
+            RestShape::parabola(15.0).unwrap(),
+        ),
+    ] {
+        let (torque, tip) = against_pyelastica(name, text, pulse_table(), rest, Vec::new());
+        assert!(torque < 0.02 && tip < 0.02, "{name}: {torque} {tip}");
+    }
+}
+
+/// The large-amplitude push shared with PyElastica: the base fixed, a dead load of 20 µN normal to
+/// the rest whisker at 0.8 of its length, rising over 20 ms and held; the tip moves by 18 mm
+/// (about 40 % of the length). Torque and tip within 1 % of the peak (the two codes move by less
+/// than 0.2 % from 50 to 100 elements here: a smooth, mostly quasi-static motion).
+#[test]
+fn a_large_push_is_the_cosserat_rods() {
+    let w = Whisker::rat_c1();
+    let load = PointLoad {
+        arc: 0.8 * w.real_length(),
+        force: [0.0, 20e-6],
+        ramp: 0.02,
+    };
+    let (torque, tip) = against_pyelastica(
+        "push",
+        include_str!(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scripts/cosserat/results/push-100.csv"
+        )),
+        crate::simulate::BaseMotion::Fixed { angle: 0.0 },
+        RestShape::Straight,
+        vec![load],
+    );
+    assert!(torque < 0.01 && tip < 0.01, "{torque} {tip}");
+}
+
+/// A dead load's work is what the whisker gains: with the base fixed and ζ = 0 the mechanical
+/// energy E(t) − E(0) equals the trapezoidal integral of the recorded power F·v of the push above,
+/// within 10⁻⁴ of the largest energy (measured 4·10⁻⁶: the integrator's ρ∞ = 0.8 dissipates only
+/// modes far above those that the slow push excites).
+#[test]
+fn a_dead_loads_work_is_the_whiskers_energy() {
+    use crate::simulate::{BaseMotion, Experiment, Start, simulate};
+    let w = Whisker::rat_c1().with_zeta(0.0).unwrap();
+    let load = PointLoad {
+        arc: 0.8 * w.real_length(),
+        force: [0.0, 20e-6],
+        ramp: 0.02,
+    };
+    let rate = 25_000.0;
+    let mut exp = Experiment::new(w, BaseMotion::Fixed { angle: 0.0 }, Vec::new(), 0.03, rate);
+    exp.model.start = Start::Rest;
+    exp.energy = true;
+    exp.model.geometry = Geometry::Exact(ExactOptions {
+        loads: vec![load],
+        ..Default::default()
+    });
+    let sim = simulate(&exp).unwrap();
+    let (e, p) = (&sim.energy, &sim.power);
+    let peak = e.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let mut work = 0.0;
+    let mut worst = 0.0_f64;
+    for i in 1..e.len() {
+        work += 0.5 * (p[i] + p[i - 1]) / rate;
+        worst = worst.max((e[i] - e[0] - work).abs());
+    }
+    eprintln!(
+        "dead load: energy balance within {:.2e} of the peak energy {peak:e} J",
+        worst / peak
+    );
+    assert!(peak > 0.0 && worst < 1e-4 * peak, "{worst} {peak}");
+}
