@@ -278,9 +278,10 @@ fn pulse_table() -> crate::simulate::BaseMotion {
     crate::simulate::BaseMotion::Table { time, angle }
 }
 
-/// The exact simulator on a shared case: rat C1 undamped, 100 segments, 25 kHz, the tip's U
+/// The exact simulator on a shared case: rat C1 undamped, `elements` segments, 25 kHz, the tip's U
 /// recorded at every row time of the reference.
 fn shared_case(
+    elements: usize,
     base: crate::simulate::BaseMotion,
     rest: RestShape,
     loads: Vec<PointLoad>,
@@ -291,6 +292,7 @@ fn shared_case(
     let duration = reference.last().unwrap()[0];
     let mut exp = Experiment::new(w, base, Vec::new(), duration, 25_000.0);
     exp.model.start = Start::Rest;
+    exp.model.elements = elements;
     exp.snapshots = reference.iter().map(|r| r[0]).collect();
     exp.profile_points = 2;
     exp.model.geometry = Geometry::Exact(ExactOptions {
@@ -314,8 +316,10 @@ fn worst_relative(
 }
 
 /// The shared record `name` of PyElastica and the exact simulator's run of the same case, at the
-/// same resolution (100 elements, 100 segments), its torque and its tip's U at the record's rows.
+/// same resolution (`elements` elements and segments): how far its torque and its tip's U are
+/// from the record's, at the record's rows.
 fn against_pyelastica(
+    elements: usize,
     name: &str,
     text: &str,
     base: crate::simulate::BaseMotion,
@@ -323,7 +327,7 @@ fn against_pyelastica(
     loads: Vec<PointLoad>,
 ) -> (f64, f64) {
     let theirs = pyelastica(text);
-    let sim = shared_case(base, rest, loads, &theirs);
+    let sim = shared_case(elements, base, rest, loads, &theirs);
     let at = |t: f64| (t * 25_000.0).round() as usize;
     let torque = worst_relative(
         theirs.iter().map(|r| sim.torque[at(r[0])]),
@@ -333,7 +337,9 @@ fn against_pyelastica(
         sim.profiles.displacement.iter().map(|u| u[0]),
         theirs.iter().map(|r| r[3]),
     );
-    eprintln!("{name} vs PyElastica: torque within {torque:.4}, tip U within {tip:.4} of the peak");
+    eprintln!(
+        "{name}, {elements} elements, vs PyElastica: torque within {torque:.4}, tip U within {tip:.4} of the peak"
+    );
     (torque, tip)
 }
 
@@ -341,14 +347,16 @@ fn against_pyelastica(
 /// sci. 5:171628: shear and extension, rotary inertia, explicit 4 ns steps — a more general model
 /// and another integrator): rat C1's free vibration after the base pulse, straight and with the
 /// rest parabola a = 15 /m, undamped, the base moment and the tip's U every 0.2 ms for 30 ms, at
-/// the same resolution (100 elements). The bound (2 % of the peak) is set by the resolution, not by
-/// the models: each code's own torque moves by more than that from 100 to 400 elements
+/// the same resolution (100 elements, and 200 for the straight whisker). The bound (2 % of the
+/// peak) is set by the resolution, not by the models: each code's torque moves by more than that
+/// from 100 to 200 elements
 /// (docs/simulator.md, "Against a Cosserat-rod code"). The rest curvature alone moves the
 /// straight whisker's torque by 30 % of its peak over these 30 ms, so the curved case checks it.
 #[test]
 fn free_vibration_is_the_cosserat_rods() {
-    for (name, text, rest) in [
+    for (elements, name, text, rest) in [
         (
+            100,
             "free",
             include_str!(concat!(
                 env!("CARGO_MANIFEST_DIR"),
@@ -357,6 +365,16 @@ fn free_vibration_is_the_cosserat_rods() {
             RestShape::Straight,
         ),
         (
+            200,
+            "free",
+            include_str!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../scripts/cosserat/results/free-200.csv"
+            )),
+            RestShape::Straight,
+        ),
+        (
+            100,
             "curved",
             include_str!(concat!(
                 env!("CARGO_MANIFEST_DIR"),
@@ -365,7 +383,8 @@ fn free_vibration_is_the_cosserat_rods() {
             RestShape::parabola(15.0).unwrap(),
         ),
     ] {
-        let (torque, tip) = against_pyelastica(name, text, pulse_table(), rest, Vec::new());
+        let (torque, tip) =
+            against_pyelastica(elements, name, text, pulse_table(), rest, Vec::new());
         assert!(torque < 0.02 && tip < 0.02, "{name}: {torque} {tip}");
     }
 }
@@ -383,6 +402,7 @@ fn a_large_push_is_the_cosserat_rods() {
         ramp: 0.02,
     };
     let (torque, tip) = against_pyelastica(
+        100,
         "push",
         include_str!(concat!(
             env!("CARGO_MANIFEST_DIR"),
