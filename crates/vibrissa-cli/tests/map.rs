@@ -31,7 +31,7 @@ fn map_args(out: &Path) -> Vec<String> {
 /// Runs the coarse map with extra flags; an extra `--contact` or `--phase` replaces the coarse one.
 fn run_map(out: &Path, extra: &[&str]) -> Run {
     let mut a = map_args(out);
-    for flag in ["--contact", "--phase"] {
+    for flag in ["--contact", "--phase", "--rate"] {
         if extra.contains(&flag) {
             if let Some(i) = a.iter().position(|x| x == flag) {
                 a.drain(i..i + 2);
@@ -480,4 +480,41 @@ fn the_exact_engine_gives_the_fem_thresholds_at_small_amplitude() {
         let err = run_map(&d.join("bad.csv"), extra).usage_error();
         assert!(err.contains(named), "{extra:?}: {err}");
     }
+}
+
+/// At 30° of whisking, a pole at ε = 0.3 met at R = −0.6 bends rat C1 hard (48° of protraction are
+/// left after the touch) until it snaps along the pole toward its tip. The exact engine used to stop
+/// there ("Newton's iteration did not converge": the contact's foot cycling between a node and the
+/// next segment, and steps too long for the snap; docs/simulator.md). It runs now, and its filtered
+/// detection delay — reached about 1 ms after the touch, when the whisker has turned only ~3° past
+/// it — is the fem engine's (linear geometry, another simulator) within 0.1 ms. At 50 kHz, the
+/// map's default: at 25 kHz the same cell still stops after the detection, when the whisker slips
+/// off past its tip (docs/simulator.md).
+#[test]
+fn the_exact_engine_follows_a_hard_pressed_whisker_at_30_degrees() {
+    let d = temp_dir();
+    let d = d.path();
+    let cell = [
+        "--amplitude",
+        "30deg",
+        "--contact",
+        "0.3:0.3:1",
+        "--phase",
+        "-0.6:-0.6:1",
+        "--elements",
+        "40",
+        "--rate",
+        "50kHz",
+    ];
+    let with = |engine: &'static str| -> Vec<&str> {
+        ["--engine", engine]
+            .iter()
+            .chain(cell.iter())
+            .copied()
+            .collect()
+    };
+    let (_, exact) = summary_and_rows(d, "exact", &with("exact"));
+    let (_, fem) = summary_and_rows(d, "fem", &with("fem"));
+    let (e, f) = (exact[0].1.unwrap(), fem[0].1.unwrap());
+    assert!(e > 0.0 && (e - f).abs() < 1e-4, "exact {e} s, fem {f} s");
 }

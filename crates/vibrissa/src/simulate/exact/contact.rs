@@ -101,3 +101,26 @@ pub(super) fn foot(p: [f64; 2], pos: &[[f64; 2]], cos: &[f64], sin: &[f64], h: f
     }
     best.expect("a chain has segments").1
 }
+
+/// The foot of the pole `p` on the line of segment `c`, t not clamped to [0, 1]: the gap is then a
+/// smooth function of the configuration, which Newton's iteration needs where the nearest point
+/// alternates between a node and the next segment (the runner's `LOCK_AFTER`).
+pub(super) fn foot_on_segment(
+    p: [f64; 2],
+    pos: &[[f64; 2]],
+    cos: &[f64],
+    sin: &[f64],
+    h: f64,
+    c: usize,
+) -> Foot {
+    let s0 = if c == 0 { [0.0, 0.0] } else { pos[c - 1] };
+    let d = [p[0] - s0[0], p[1] - s0[1]];
+    let normal = [-sin[c], cos[c]];
+    Foot {
+        segment: c,
+        t: (d[0] * cos[c] + d[1] * sin[c]) / h,
+        normal,
+        gap: d[0] * normal[0] + d[1] * normal[1],
+        on_whisker: true,
+    }
+}

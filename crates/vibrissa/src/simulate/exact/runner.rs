@@ -2,7 +2,7 @@
 //! iteration at each step, the contacts, the damping, and the sampled outputs.
 
 use super::chain::{Chain, Kinematics, SweepWork, Tridiagonal, solve};
-use super::contact::{Foot, foot};
+use super::contact::{Foot, foot, foot_on_segment};
 use super::{ExactOptions, MAX_ELEMENTS, MAX_STEP, PointLoad, Pole, base_at};
 use crate::elastica::Rod;
 use crate::error::{Error, Result};
@@ -21,6 +21,18 @@ const MAX_STALLED: usize = 200;
 
 /// Newton iterations per step before the step is refused.
 const MAX_NEWTON: usize = 30;
+
+/// The shortest step that a failed Newton iteration is halved to, as a fraction of the step.
+const MIN_STEP_FRACTION: f64 = 1.0 / 64.0;
+
+/// Newton iterations after which a contact's foot that alternates between two neighbouring
+/// segments is kept on the line of its current one for the rest of the iteration. At a corner of the chain (a pole in the wedge of a node, or just
+/// past it) the nearest point jumps between the node, with its mean normal, and the next segment:
+/// the gap's gradient is discontinuous there and the iteration can cycle between the two without
+/// converging (seen at 30° whisking against a pole at 70 % of the length, where the whisker is
+/// bent hard). On one segment's line the gap is smooth; the foot it converges to is within the
+/// corner's kink angle of the nearest point. Iterations that converge before it are unchanged.
+const LOCK_AFTER: usize = 4;
 
 /// Convergence of Newton's iteration: the largest angle correction (rad).
 const ANGLE_TOLERANCE: f64 = 1e-12;
@@ -62,6 +74,9 @@ struct PoleState {
     contact: bool,
     /// Its force (N), positive while pushing; the Lagrange multiplier of the constraint.
     force: f64,
+    /// During one Newton iteration: the segment whose line the foot is kept on, once the nearest
+    /// point has been seen to alternate (see [`LOCK_AFTER`]); `None` otherwise.
+    lock: Option<usize>,
 }
 
 /// A contact at one evaluation: where its foot is.
@@ -227,6 +242,7 @@ impl<'a> Run<'a> {
                 side: p.side.sign(),
                 contact: false,
                 force: 0.0,
+                lock: None,
             });
         }
         let base = exp.base.pieces()?;
@@ -343,13 +359,11 @@ impl<'a> Run<'a> {
     /// The foot of pole `j` on the chain of the current kinematics, at time `t`.
     fn foot_at(&self, j: usize, t: f64) -> Foot {
         let (at, _) = self.poles[j].pole.at(t);
-        foot(
-            at,
-            &self.kin.pos,
-            &self.kin.cos,
-            &self.kin.sin,
-            self.chain.h,
-        )
+        let k = &self.kin;
+        match self.poles[j].lock {
+            Some(c) => foot_on_segment(at, &k.pos, &k.cos, &k.sin, self.chain.h, c),
+            None => foot(at, &k.pos, &k.cos, &k.sin, self.chain.h),
+        }
     }
 
     /// The foot of pole `j` at the current state.
@@ -428,21 +442,30 @@ impl<'a> Run<'a> {
 
     /// Advances one step of length `dt` with the contacts of `self.poles` held: Newton's method on
     /// the accelerations and the contact multipliers (the constraints g = 0 at the step's end).
-    /// An error when it does not converge.
+    /// Where Newton's iteration fails — a step too long for the motion, as when a hard-pressed
+    /// whisker snaps along its pole toward the tip — the step is taken as two half steps, down to
+    /// [`MIN_STEP_FRACTION`] of the output's step; an error beyond.
     fn step(&mut self, dt: f64) -> Result<()> {
-        if self.trend.is_none() {
-            return self.newton(dt, false);
-        }
+        let forces: Vec<f64> = self.poles.iter().map(|p| p.force).collect();
         // From the extrapolated start; if that fails, from the last accelerations, as without a
         // trend (the multipliers reset to theirs).
-        let forces: Vec<f64> = self.poles.iter().map(|p| p.force).collect();
-        if self.newton(dt, true).is_ok() {
+        if self.trend.is_some() && self.newton(dt, true).is_ok() {
             return Ok(());
         }
-        for (p, f) in self.poles.iter_mut().zip(forces) {
-            p.force = f;
+        for (p, f) in self.poles.iter_mut().zip(&forces) {
+            p.force = *f;
         }
-        self.newton(dt, false)
+        match self.newton(dt, false) {
+            Err(_) if dt > MIN_STEP_FRACTION * self.dt => {
+                for (p, f) in self.poles.iter_mut().zip(&forces) {
+                    p.force = *f;
+                }
+                self.trend = None;
+                self.step(0.5 * dt)?;
+                self.step(0.5 * dt)
+            }
+            result => result,
+        }
     }
 
     /// Newton's iteration of [`Run::step`], started from the last accelerations, or from their
@@ -472,6 +495,8 @@ impl<'a> Run<'a> {
             diag: vec![0.0; n],
             off: vec![0.0; n],
         };
+        // The feet's segments at the last two evaluations (older first).
+        let mut history: [Vec<(usize, usize)>; 2] = [Vec::new(), Vec::new()];
         for iteration in 0..MAX_NEWTON {
             for i in 0..n {
                 pseudo[i] =
@@ -483,6 +508,28 @@ impl<'a> Run<'a> {
                     self.omega[i] + dt * ((1.0 - gamma) * self.pseudo[i] + gamma * pseudo[i]);
             }
             self.evaluate(t1, &theta, &omega, &a_true);
+            // A foot that alternates between the two sides of a node (segment c, c + 1, c, …) is
+            // kept on its segment's line from then on.
+            let feet: Vec<(usize, usize)> = self
+                .pushes
+                .iter()
+                .map(|p| (p.pole, p.foot.segment))
+                .collect();
+            if iteration >= LOCK_AFTER {
+                for &(j, c) in &feet {
+                    let seen = |h: &Vec<(usize, usize)>| h.iter().find(|f| f.0 == j).map(|f| f.1);
+                    if let (Some(a), Some(b)) = (seen(&history[0]), seen(&history[1]))
+                        && a == c
+                        && b != c
+                        && b.abs_diff(c) == 1
+                        && self.poles[j].lock.is_none()
+                    {
+                        self.poles[j].lock = Some(c);
+                    }
+                }
+            }
+            history.swap(0, 1);
+            history[1] = feet;
             let gaps: Vec<f64> = self.pushes.iter().map(|p| p.foot.gap).collect();
             if iteration > 0
                 && x.iter().all(|d| d.abs() <= ANGLE_TOLERANCE)
@@ -501,6 +548,7 @@ impl<'a> Run<'a> {
                 });
                 self.acc = a_true;
                 self.pseudo = pseudo;
+                self.unlock();
                 return Ok(());
             }
             // B: the joint springs and the geometric term −h eᵢ·Fᵢ.
@@ -538,12 +586,20 @@ impl<'a> Run<'a> {
                 a_true[i] += x[i] / cq;
             }
         }
+        self.unlock();
         Err(Error::Numerical {
             context: "exact simulator",
             detail: format!(
                 "Newton's iteration did not converge at t = {t1} s (try more substeps)"
             ),
         })
+    }
+
+    /// Lets every contact's foot go back to the nearest point ([`LOCK_AFTER`]).
+    fn unlock(&mut self) {
+        for p in &mut self.poles {
+            p.lock = None;
+        }
     }
 
     /// The contacts' part of the Newton step. With J the Newton matrix, x₀ = J⁻¹(−R) and
