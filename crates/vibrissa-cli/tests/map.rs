@@ -488,7 +488,7 @@ fn the_exact_engine_gives_the_fem_thresholds_at_small_amplitude() {
 /// next segment, and steps too long for the snap; docs/simulator.md). It runs now, and its filtered
 /// detection delay — reached about 1 ms after the touch, when the whisker has turned only ~3° past
 /// it — is the fem engine's (linear geometry, another simulator) within 0.1 ms. At 50 kHz, the
-/// map's default: at 25 kHz the same cell still stops after the detection, when the whisker slips
+/// map's default: at 25 kHz the same cell still stops, when the whisker slips
 /// off past its tip (docs/simulator.md).
 #[test]
 fn the_exact_engine_follows_a_hard_pressed_whisker_at_30_degrees() {
