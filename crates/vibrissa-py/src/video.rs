@@ -10,7 +10,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
 use vibrissa::trace::{
-    CurvatureTorque, LinkOptions, PadOptions, PadTracer, Seed, TraceOptions, Traced, Tracer,
+    AnyTracer, CurvatureTorque, LinkOptions, PadOptions, PadTracer, Seed, TraceOptions, Traced,
+    Tracer,
 };
 use vibrissa::track::{Frame, Pixels, Polarity, Roi};
 use vibrissa_io::traced::{Packing, TracedCurves};
@@ -540,29 +541,6 @@ impl PyVideo {
             out.extend(rows);
         }
         Ok(out)
-    }
-}
-
-/// A tracer of either mode of `vibrissa trace`: each whisker followed from its base, or the whole
-/// pad found on a seed line in every frame and linked across frames.
-enum AnyTracer {
-    Follow(Tracer),
-    Pad(PadTracer),
-}
-
-impl AnyTracer {
-    fn trace_batch(&mut self, frames: &[Frame]) -> vibrissa::Result<Vec<Vec<Traced>>> {
-        match self {
-            AnyTracer::Follow(t) => t.trace_batch(frames),
-            AnyTracer::Pad(t) => t.trace_batch(frames),
-        }
-    }
-
-    fn polarity(&self) -> Option<Polarity> {
-        match self {
-            AnyTracer::Follow(t) => t.polarity(),
-            AnyTracer::Pad(t) => t.polarity(),
-        }
     }
 }
 

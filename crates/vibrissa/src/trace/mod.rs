@@ -538,5 +538,34 @@ fn measure_curve(curve: Option<&Curve>, opt: &TraceOptions) -> Traced {
     t
 }
 
+/// Either mode of `vibrissa trace`: each whisker followed from its base ([`Tracer`]), or the whole
+/// pad found on a seed line in every frame and linked across frames ([`PadTracer`]); what the CLI
+/// and the Python package drive alike.
+#[derive(Debug, Clone)]
+pub enum AnyTracer {
+    /// Each whisker followed from its base point.
+    Follow(Tracer),
+    /// The whole pad, from a seed line.
+    Pad(PadTracer),
+}
+
+impl AnyTracer {
+    /// The next frames of the recording, in order: one row of whiskers per frame.
+    pub fn trace_batch(&mut self, frames: &[Frame]) -> Result<Vec<Vec<Traced>>> {
+        match self {
+            AnyTracer::Follow(t) => t.trace_batch(frames),
+            AnyTracer::Pad(t) => t.trace_batch(frames),
+        }
+    }
+
+    /// The polarity used, once known (chosen from the first frame when automatic).
+    pub fn polarity(&self) -> Option<Polarity> {
+        match self {
+            AnyTracer::Follow(t) => t.polarity(),
+            AnyTracer::Pad(t) => t.polarity(),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests;

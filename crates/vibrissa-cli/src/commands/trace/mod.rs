@@ -14,8 +14,8 @@ use crate::whisker_arg::WhiskerArgs;
 use serde_json::{Value, json};
 use std::path::PathBuf;
 use vibrissa::trace::{
-    CurvatureAt, CurvatureTorque, Interpolation, LinkOptions, MeasureOptions, PadOptions,
-    PadTracer, Seed, TraceOptions, Traced, Tracer,
+    AnyTracer, CurvatureAt, CurvatureTorque, Interpolation, LinkOptions, MeasureOptions,
+    PadOptions, PadTracer, Seed, TraceOptions, Traced, Tracer,
 };
 use vibrissa::track::{Polarity, Roi};
 use vibrissa_io::traced::{Packing, TracedCurves, traced_arrays};
@@ -354,32 +354,6 @@ struct Measured {
     summary: serde_json::Map<String, Value>,
     /// The first line of the text summary.
     headline: String,
-}
-
-/// A tracer of either mode: each whisker followed from its base (`--base`), or the whole pad found
-/// on a seed line in every frame and linked across frames (`--seed-line`).
-enum AnyTracer {
-    Follow(Tracer),
-    Pad(PadTracer),
-}
-
-impl AnyTracer {
-    fn trace_batch(
-        &mut self,
-        frames: &[vibrissa::track::Frame],
-    ) -> vibrissa::Result<Vec<Vec<Traced>>> {
-        match self {
-            AnyTracer::Follow(t) => t.trace_batch(frames),
-            AnyTracer::Pad(t) => t.trace_batch(frames),
-        }
-    }
-
-    fn polarity(&self) -> Option<Polarity> {
-        match self {
-            AnyTracer::Follow(t) => t.polarity(),
-            AnyTracer::Pad(t) => t.polarity(),
-        }
-    }
 }
 
 /// `--seed-line` and `--max-motion` (with `--direction` given once, the outward direction).
