@@ -590,7 +590,10 @@ impl<'a> Run<'a> {
         Err(Error::Numerical {
             context: "exact simulator",
             detail: format!(
-                "Newton's iteration did not converge at t = {t1} s (try more substeps)"
+                "Newton's iteration did not converge at t = {t1} s, even in steps of 1/64: try \
+                 more numerical dissipation (model.spectral_radius below 0.8, e.g. 0.5), a \
+                 damping ratio ζ > 0, or more substeps (docs/simulator.md, \"Hard-pressed \
+                 whiskers\")"
             ),
         })
     }
