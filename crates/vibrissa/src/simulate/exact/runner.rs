@@ -26,12 +26,13 @@ const MAX_NEWTON: usize = 30;
 const MIN_STEP_FRACTION: f64 = 1.0 / 64.0;
 
 /// Newton iterations after which a contact's foot that alternates between two neighbouring
-/// segments is kept on the line of its current one for the rest of the iteration. At a corner of the chain (a pole in the wedge of a node, or just
-/// past it) the nearest point jumps between the node, with its mean normal, and the next segment:
-/// the gap's gradient is discontinuous there and the iteration can cycle between the two without
-/// converging (seen at 30° whisking against a pole at 70 % of the length, where the whisker is
-/// bent hard). On one segment's line the gap is smooth; the foot it converges to is within the
-/// corner's kink angle of the nearest point. Iterations that converge before it are unchanged.
+/// segments is kept on the line of its current one for the rest of the iteration. At a corner of
+/// the chain (a pole in the wedge of a node, or just past it) the nearest point jumps between the
+/// node, with its mean normal, and the next segment: the gap's gradient is discontinuous there and
+/// the iteration can cycle between the two without converging (seen at 30° whisking against a
+/// pole at 70 % of the length, where the whisker is bent hard). On one segment's line the gap is
+/// smooth; the foot it converges to is within the corner's kink angle of the nearest point.
+/// Iterations that converge before it, or with no foot alternating, are unchanged.
 const LOCK_AFTER: usize = 4;
 
 /// Convergence of Newton's iteration: the largest angle correction (rad).
