@@ -391,8 +391,9 @@ fn free_vibration_is_the_cosserat_rods() {
 
 /// The large-amplitude push shared with PyElastica: the base fixed, a dead load of 20 µN normal to
 /// the rest whisker at 0.8 of its length, rising over 20 ms and held; the tip moves by 18 mm
-/// (about 40 % of the length). Torque and tip within 1 % of the peak (the two codes move by less
-/// than 0.2 % from 50 to 100 elements here: a smooth, mostly quasi-static motion).
+/// (about 40 % of the length). Torque and tip within 1 % of the peak (from 50 to 100 elements
+/// vibrissa's torque moves by 0.1 % and PyElastica's by 0.26 % here: a smooth, mostly
+/// quasi-static motion; measured 0.12 %).
 #[test]
 fn a_large_push_is_the_cosserat_rods() {
     let w = Whisker::rat_c1();
