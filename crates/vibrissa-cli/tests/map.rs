@@ -471,6 +471,11 @@ fn the_exact_engine_gives_the_fem_thresholds_at_small_amplitude() {
             "--rest-curvature",
         ),
         (&["--engine", "exact", "--noise", "1e-8"][..], "--noise"),
+        (&["--spectral-radius", "0.5"][..], "--spectral-radius"),
+        (
+            &["--engine", "exact", "--spectral-radius", "1.5"][..],
+            "spectral-radius",
+        ),
         (&["--engine", "exact", "--elements", "1"][..], "elements"),
         (
             &["--engine", "exact", "--rest-curvature", "nan"][..],
@@ -517,4 +522,28 @@ fn the_exact_engine_follows_a_hard_pressed_whisker_at_30_degrees() {
     let (_, fem) = summary_and_rows(d, "fem", &with("fem"));
     let (e, f) = (exact[0].1.unwrap(), fem[0].1.unwrap());
     assert!(e > 0.0 && (e - f).abs() < 1e-4, "exact {e} s, fem {f} s");
+    // At 25 kHz it still stops, with an error that names the remedy; --spectral-radius 0.5 runs it,
+    // and the detection (before the slip-off) is still the fem engine's.
+    let at_25k = |extra: &[&'static str]| -> Vec<&str> {
+        let mut a = with("exact");
+        a.retain(|x| *x != "50kHz");
+        let i = a.iter().position(|x| *x == "--rate").unwrap();
+        a.insert(i + 1, "25kHz");
+        a.extend(extra.iter().copied());
+        a
+    };
+    let stops = run_map(&d.join("stops.csv"), &at_25k(&[]));
+    assert!(
+        stops.code != 0 && !stops.stderr.contains("panicked"),
+        "{stops:?}"
+    );
+    assert!(stops.stderr.contains("spectral_radius"), "{}", stops.stderr);
+    let (v, damped) = summary_and_rows(d, "damped", &at_25k(&["--spectral-radius", "0.5"]));
+    let settings = v["settings"].as_str().unwrap();
+    assert!(settings.contains("spectral_radius=0.5"), "{settings}");
+    let e = damped[0].1.unwrap();
+    assert!(
+        (e - f).abs() < 1e-4,
+        "exact at 25 kHz, rho 0.5: {e} s, fem {f} s"
+    );
 }

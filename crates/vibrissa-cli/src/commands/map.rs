@@ -10,8 +10,8 @@
 //! settings of its run (`# settings: whisker=…;contact=…;…`, everything a cell's result depends on):
 //! a sidecar written with other settings, or without that line, is refused (exit status 2, naming
 //! the settings that differ), and so is an `--out` file holding a row outside the current grid.
-//! `--engine exact` adds `rest_curvature` to the settings line (the other engines' lines are as
-//! before).
+//! `--engine exact` adds `rest_curvature` to the settings line, and `spectral_radius` when given (the
+//! other engines' lines are as before).
 
 use crate::cli_error::usage;
 use crate::output::{emit, num};
@@ -25,6 +25,7 @@ use vibrissa::map::exact::ExactDetectionMap;
 use vibrissa::map::fem::FemDetectionMap;
 use vibrissa::map::{Cell, CellResult, DetectionEngine, DetectionMap, Grid, MapConfig, TauSummary};
 use vibrissa::numeric::grid::linspace;
+use vibrissa::simulate::ExactOptions;
 use vibrissa_io::map_table;
 use vibrissa_io::plot::{Heatmap, save_heatmap};
 use vibrissa_io::table::format_number;
@@ -96,6 +97,11 @@ pub struct Args {
     /// (straight).
     #[arg(long, value_name = "A", value_parser = crate::units::number, allow_hyphen_values = true)]
     rest_curvature: Option<f64>,
+    /// Numerical dissipation ρ∞ of the exact engine's time integrator, in [0, 1], as
+    /// `spectral_radius` of experiment files (default 0.8). Lower it (0.5) where a hard-pressed
+    /// whisker slipping off the pole stops a cell (docs/simulator.md, "Hard-pressed whiskers").
+    #[arg(long, value_name = "RHO", value_parser = crate::units::number)]
+    spectral_radius: Option<f64>,
     /// Sampling rate of the torque (Hz; `50kHz`).
     #[arg(long, default_value = "50kHz", value_parser = crate::units::frequency)]
     rate: f64,
@@ -163,6 +169,10 @@ fn settings(a: &Args, w: &vibrissa::Whisker) -> String {
     // their checkpoints stay valid).
     if a.engine == "exact" {
         pairs.push(("rest_curvature", f(a.rest_curvature.unwrap_or(0.0))));
+        // Only when given, so that the checkpoints of the default stay valid.
+        if let Some(rho) = a.spectral_radius {
+            pairs.push(("spectral_radius", f(rho)));
+        }
     }
     map_table::settings_line(&pairs)
 }
@@ -208,6 +218,12 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             a.engine
         )));
     }
+    if a.spectral_radius.is_some() && a.engine != "exact" {
+        return Err(usage(format!(
+            "--spectral-radius applies to --engine exact only (not {})",
+            a.engine
+        )));
+    }
     if a.engine != "modal" && a.noise != 0.0 {
         return Err(usage(format!(
             "--noise is only modelled by the modal engine (not with --engine {})",
@@ -239,7 +255,19 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
                     a.rest_curvature.unwrap_or(0.0)
                 ))
             })?;
-            Box::new(ExactDetectionMap::new(&w, config, a.elements, rest)?)
+            let defaults = ExactOptions::default();
+            let spectral_radius = a.spectral_radius.unwrap_or(defaults.spectral_radius);
+            if !(0.0..=1.0).contains(&spectral_radius) {
+                return Err(usage(format!(
+                    "invalid spectral-radius = {spectral_radius}: must be in [0, 1]"
+                )));
+            }
+            let options = ExactOptions {
+                rest,
+                spectral_radius,
+                ..defaults
+            };
+            Box::new(ExactDetectionMap::new(&w, config, a.elements, options)?)
         }
         _ => Box::new(DetectionMap::new(&w, config)?),
     };

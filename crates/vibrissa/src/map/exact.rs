@@ -22,7 +22,6 @@
 //! Cells are computed in parallel (rayon), each on its own, and returned in the order given.
 
 use crate::detect::Contact;
-use crate::elastica::RestShape;
 use crate::error::{Error, Result};
 use crate::map::config::{check_phase, contact_span};
 use crate::map::simulated::SimulatedDetector;
@@ -39,13 +38,14 @@ use rayon::prelude::*;
 pub struct ExactDetectionMap {
     whisker: Whisker,
     elements: usize,
-    rest: RestShape,
+    options: ExactOptions,
     detector: SimulatedDetector,
 }
 
 impl ExactDetectionMap {
     /// Validates the settings (noise must be 0), and computes the steady free whisking of the exact
-    /// simulator with `elements` segments and the rest shape `rest`, and the thresholds from it.
+    /// simulator with `elements` segments and `options` (the rest shape, the integrator's ρ∞ and
+    /// substeps; their poles are replaced by the map's), and the thresholds from it.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] for bad settings, sensor noise or an element count outside the
@@ -54,12 +54,16 @@ impl ExactDetectionMap {
         whisker: &Whisker,
         config: MapConfig,
         elements: usize,
-        rest: RestShape,
+        options: ExactOptions,
     ) -> Result<Self> {
+        let free = ExactOptions {
+            poles: Some(Vec::new()),
+            ..options.clone()
+        };
         let map = ExactDetectionMap {
             whisker: *whisker,
             elements,
-            rest,
+            options: options.clone(),
             detector: SimulatedDetector::new(config, "exact", |c| {
                 let w = c.whisking;
                 let mut one_period = Experiment::new(
@@ -70,11 +74,7 @@ impl ExactDetectionMap {
                     c.rate,
                 );
                 one_period.model.elements = elements;
-                one_period.model.geometry = Geometry::Exact(ExactOptions {
-                    rest,
-                    poles: Some(Vec::new()),
-                    ..ExactOptions::default()
-                });
+                one_period.model.geometry = Geometry::Exact(free.clone());
                 simulate(&one_period)
             })?,
         };
@@ -117,7 +117,7 @@ impl ExactDetectionMap {
             .distance_from_contact(self.whisker.check_contact(contact)?);
         check_phase(phase)?;
         let phi = phase * self.detector.config.whisking.amplitude;
-        let [x, y] = self.rest.point(sigma);
+        let [x, y] = self.options.rest.point(sigma);
         let (s, c) = phi.sin_cos();
         Ok([c * x - s * y, s * x + c * y])
     }
@@ -146,9 +146,8 @@ impl ExactDetectionMap {
         );
         exp.model.elements = self.elements;
         exp.model.geometry = Geometry::Exact(ExactOptions {
-            rest: self.rest,
             poles: Some(vec![Pole::fixed(position, Side::Protraction)]),
-            ..ExactOptions::default()
+            ..self.options.clone()
         });
         Ok(exp)
     }
@@ -257,6 +256,7 @@ impl DetectionEngine for ExactDetectionMap {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::elastica::RestShape;
     use crate::map::Grid;
     use crate::map::fem::FemDetectionMap;
     use crate::simulate::Object;
@@ -287,7 +287,7 @@ mod tests {
     fn at_small_amplitude_the_exact_map_is_the_fem_map() {
         let w = Whisker::rat_c1();
         let config = small_amplitude();
-        let exact = ExactDetectionMap::new(&w, config, 40, RestShape::Straight).unwrap();
+        let exact = ExactDetectionMap::new(&w, config, 40, ExactOptions::default()).unwrap();
         let fem = FemDetectionMap::new(&w, config, 30).unwrap();
         assert!((exact.sigma_w() / fem.sigma_w() - 1.0).abs() < 5e-3);
         assert!((exact.sigma_filtered() / fem.sigma_filtered() - 1.0).abs() < 5e-3);
@@ -334,7 +334,8 @@ mod tests {
     #[test]
     fn shortened_runs_give_the_full_runs_result() {
         let w = Whisker::rat_c1();
-        let exact = ExactDetectionMap::new(&w, small_amplitude(), 16, RestShape::Straight).unwrap();
+        let exact =
+            ExactDetectionMap::new(&w, small_amplitude(), 16, ExactOptions::default()).unwrap();
         for (contact, phase) in [(0.6, 0.0), (0.3, 0.8)] {
             let cell = Cell {
                 contact,
@@ -359,7 +360,7 @@ mod tests {
         let w = Whisker::rat_c1();
         let mut config = small_amplitude();
         let phi = 0.3 * config.whisking.amplitude;
-        let straight = ExactDetectionMap::new(&w, config, 16, RestShape::Straight).unwrap();
+        let straight = ExactDetectionMap::new(&w, config, 16, ExactOptions::default()).unwrap();
         let d = w.distance_from_contact(0.5);
         let from_object = Pole::from_object(&Object::fixed_at_angle(d, phi)).unwrap();
         let p = straight.pole_position(0.5, 0.3).unwrap();
@@ -368,7 +369,16 @@ mod tests {
         }
         config.whisking.frequency = 2.0;
         let rest = RestShape::parabola(20.0).unwrap();
-        let curved = ExactDetectionMap::new(&w, config, 64, rest).unwrap();
+        let curved = ExactDetectionMap::new(
+            &w,
+            config,
+            64,
+            ExactOptions {
+                rest,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         let p = curved.pole_position(0.5, 0.3).unwrap();
         let r0 = rest.point(d);
         assert!((p[0].hypot(p[1]) / r0[0].hypot(r0[1]) - 1.0).abs() < 1e-12);
@@ -393,12 +403,13 @@ mod tests {
             noise_rms: 1e-9,
             ..small_amplitude()
         };
-        let err = ExactDetectionMap::new(&w, noisy, 16, RestShape::Straight).unwrap_err();
+        let err = ExactDetectionMap::new(&w, noisy, 16, ExactOptions::default()).unwrap_err();
         assert!(err.to_string().contains("noise"), "{err}");
         let err =
-            ExactDetectionMap::new(&w, small_amplitude(), 1, RestShape::Straight).unwrap_err();
+            ExactDetectionMap::new(&w, small_amplitude(), 1, ExactOptions::default()).unwrap_err();
         assert!(err.to_string().contains("elements"), "{err}");
-        let map = ExactDetectionMap::new(&w, small_amplitude(), 16, RestShape::Straight).unwrap();
+        let map =
+            ExactDetectionMap::new(&w, small_amplitude(), 16, ExactOptions::default()).unwrap();
         assert!(
             map.check_cell(1.0, 0.0)
                 .unwrap_err()
@@ -417,6 +428,7 @@ mod tests {
 #[cfg(test)]
 mod measure {
     use super::*;
+    use crate::elastica::RestShape;
     use crate::map::fem::FemDetectionMap;
     use crate::map::{DetectionMap, Grid};
 
@@ -438,7 +450,16 @@ mod measure {
         };
         config.whisking.amplitude = amp.to_radians();
         let t = std::time::Instant::now();
-        let exact = ExactDetectionMap::new(&w, config, n, RestShape::parabola(a).unwrap()).unwrap();
+        let exact = ExactDetectionMap::new(
+            &w,
+            config,
+            n,
+            ExactOptions {
+                rest: RestShape::parabola(a).unwrap(),
+                ..Default::default()
+            },
+        )
+        .unwrap();
         println!("exact thresholds {:?}", t.elapsed());
         let fem = FemDetectionMap::new(&w, config, 30).unwrap();
         let modal = DetectionMap::new(&w, config).unwrap();

@@ -125,8 +125,15 @@ pub fn exact_detection(p: &Parameters) -> Result<ExactDetection> {
     let exact = [0.0, p.exact_rest_curvature]
         .into_iter()
         .map(|a| {
-            let map =
-                ExactDetectionMap::new(&w, config, p.exact_map_elements, RestShape::parabola(a)?)?;
+            let map = ExactDetectionMap::new(
+                &w,
+                config,
+                p.exact_map_elements,
+                crate::simulate::ExactOptions {
+                    rest: RestShape::parabola(a)?,
+                    ..Default::default()
+                },
+            )?;
             let results = map.compute(&cells, &|_| ())?;
             Ok(ExactMap {
                 rest_curvature: a,
