@@ -587,16 +587,19 @@ fn side(side: Option<&str>, key: &str, origin: &Path) -> Result<Side, IoError> {
     }
 }
 
+/// `v` when finite, else the error naming `key` (its unit in the valid range).
+fn finite(origin: &Path, key: &str, v: f64, unit: &str) -> Result<f64, IoError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(invalid(origin, key, v, &format!("finite ({unit})")))
+    }
+}
+
 /// A `[[load]]` entry; its arc is checked against the whisker's length when the run starts.
 fn load(l: &LoadSection, i: usize, origin: &Path) -> Result<PointLoad, IoError> {
     let key = |k: &str| format!("load[{}].{k}", i + 1);
-    let finite = |v: f64, k: &str, unit: &str| {
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(invalid(origin, &key(k), v, &format!("finite ({unit})")))
-        }
-    };
+    let finite = |v: f64, k: &str, unit: &str| finite(origin, &key(k), v, unit);
     if !(l.arc_m.is_finite() && l.arc_m > 0.0) {
         return Err(invalid(
             origin,
@@ -622,13 +625,7 @@ fn load(l: &LoadSection, i: usize, origin: &Path) -> Result<PointLoad, IoError> 
 fn pole(p: &PoleSection, i: usize, origin: &Path) -> Result<Pole, IoError> {
     let key = |k: &str| format!("pole[{}].{k}", i + 1);
     let side = side(p.side.as_deref(), &key("side"), origin)?;
-    let finite = |v: f64, k: &str, unit: &str| {
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(invalid(origin, &key(k), v, &format!("finite ({unit})")))
-        }
-    };
+    let finite = |v: f64, k: &str, unit: &str| finite(origin, &key(k), v, unit);
     let x = finite(p.x_m, "x_m", "m")?;
     let y = finite(p.y_m, "y_m", "m")?;
     let vx = finite(p.vx_m_per_s.unwrap_or(0.0), "vx_m_per_s", "m/s")?;

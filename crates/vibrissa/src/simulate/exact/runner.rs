@@ -510,27 +510,31 @@ impl<'a> Run<'a> {
             }
             self.evaluate(t1, &theta, &omega, &a_true);
             // A foot that alternates between the two sides of a node (segment c, c + 1, c, …) is
-            // kept on its segment's line from then on.
-            let feet: Vec<(usize, usize)> = self
-                .pushes
-                .iter()
-                .map(|p| (p.pole, p.foot.segment))
-                .collect();
-            if iteration >= LOCK_AFTER {
-                for &(j, c) in &feet {
-                    let seen = |h: &Vec<(usize, usize)>| h.iter().find(|f| f.0 == j).map(|f| f.1);
-                    if let (Some(a), Some(b)) = (seen(&history[0]), seen(&history[1]))
-                        && a == c
-                        && b != c
-                        && b.abs_diff(c) == 1
-                        && self.poles[j].lock.is_none()
-                    {
-                        self.poles[j].lock = Some(c);
+            // kept on its segment's line from then on (the feet are recorded only from the two
+            // iterations before the check: no work in the iterations that converge early).
+            if iteration + 2 >= LOCK_AFTER {
+                let feet: Vec<(usize, usize)> = self
+                    .pushes
+                    .iter()
+                    .map(|p| (p.pole, p.foot.segment))
+                    .collect();
+                if iteration >= LOCK_AFTER {
+                    for &(j, c) in &feet {
+                        let seen =
+                            |h: &Vec<(usize, usize)>| h.iter().find(|f| f.0 == j).map(|f| f.1);
+                        if let (Some(a), Some(b)) = (seen(&history[0]), seen(&history[1]))
+                            && a == c
+                            && b != c
+                            && b.abs_diff(c) == 1
+                            && self.poles[j].lock.is_none()
+                        {
+                            self.poles[j].lock = Some(c);
+                        }
                     }
                 }
+                history.swap(0, 1);
+                history[1] = feet;
             }
-            history.swap(0, 1);
-            history[1] = feet;
             let gaps: Vec<f64> = self.pushes.iter().map(|p| p.foot.gap).collect();
             if iteration > 0
                 && x.iter().all(|d| d.abs() <= ANGLE_TOLERANCE)
