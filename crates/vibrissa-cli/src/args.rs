@@ -5,7 +5,7 @@ use crate::cli_error::usage;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use vibrissa::signal::filter::{Band, FilterSpec};
-use vibrissa::track::{TrackedProfiles, WhiskingSettings};
+use vibrissa::track::{Roi, TrackedProfiles, WhiskingSettings};
 use vibrissa_io::tracked::read_tracked;
 use vibrissa_io::video::{self, FrameSource, OpenOptions};
 
@@ -40,6 +40,18 @@ impl FilterArgs {
             zero_phase: self.zero_phase,
         }
     }
+}
+
+/// `--roi X0,Y0,X1,Y1` (whole pixels) of a `width` × `height` recording (`track`, `trace`).
+pub(crate) fn roi(text: &str, width: usize, height: usize) -> anyhow::Result<Roi> {
+    let v: [f64; 4] = numbers("roi", text)?;
+    if v.iter().any(|x| *x < 0.0 || x.fract() != 0.0) {
+        return Err(usage(format!(
+            "invalid --roi '{text}': expected non-negative whole pixels"
+        )));
+    }
+    let [x0, y0, x1, y1] = v.map(|x| x as usize);
+    Ok(Roi::new(x0, y0, x1, y1, width, height)?)
 }
 
 /// N numbers separated by commas (a flag's value such as `--base 40,300`).

@@ -2,7 +2,7 @@
 //! whisker, the displacement U(s, t), the base curvature C(t) and the base torque M = K·C (§3.1).
 
 use crate::args::{VideoArg, parse_frame_range};
-use crate::args::{numbers, sibling};
+use crate::args::{numbers, roi, sibling};
 use crate::cli_error::usage;
 use crate::output::{emit, num};
 use crate::whisker_arg::WhiskerArgs;
@@ -106,17 +106,6 @@ pub struct Args {
     /// Print a JSON summary.
     #[arg(long)]
     json: bool,
-}
-
-fn roi(text: &str, width: usize, height: usize) -> anyhow::Result<Roi> {
-    let v: [f64; 4] = numbers("roi", text)?;
-    if v.iter().any(|x| *x < 0.0 || x.fract() != 0.0) {
-        return Err(usage(format!(
-            "invalid --roi '{text}': expected non-negative whole pixels"
-        )));
-    }
-    let [x0, y0, x1, y1] = v.map(|x| x as usize);
-    Ok(Roi::new(x0, y0, x1, y1, width, height)?)
 }
 
 /// The --plot files: the profiles (transverse position against arc length from the base), and

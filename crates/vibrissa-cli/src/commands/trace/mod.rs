@@ -7,7 +7,7 @@
 mod trackers;
 
 use crate::args::{VideoArg, parse_frame_range};
-use crate::args::{numbers, numbers_sep};
+use crate::args::{numbers, numbers_sep, roi};
 use crate::cli_error::usage;
 use crate::output::{emit, num};
 use crate::whisker_arg::WhiskerArgs;
@@ -17,7 +17,7 @@ use vibrissa::trace::{
     AnyTracer, CurvatureAt, CurvatureTorque, Interpolation, LinkOptions, MeasureOptions,
     PadOptions, PadTracer, Seed, TraceOptions, Traced, Tracer,
 };
-use vibrissa::track::{Polarity, Roi};
+use vibrissa::track::Polarity;
 use vibrissa_io::traced::{Packing, TracedCurves, traced_arrays};
 use vibrissa_io::video::FrameSource;
 use vibrissa_io::{Table, write_npz, write_table};
@@ -217,17 +217,6 @@ pub struct Args {
     /// Print a JSON summary.
     #[arg(long)]
     json: bool,
-}
-
-fn roi(text: &str, width: usize, height: usize) -> anyhow::Result<Roi> {
-    let v: [f64; 4] = numbers("roi", text)?;
-    if v.iter().any(|x| *x < 0.0 || x.fract() != 0.0) {
-        return Err(usage(format!(
-            "invalid --roi '{text}': expected non-negative whole pixels"
-        )));
-    }
-    let [x0, y0, x1, y1] = v.map(|x| x as usize);
-    Ok(Roi::new(x0, y0, x1, y1, width, height)?)
 }
 
 fn degrees(text: &str) -> anyhow::Result<f64> {
