@@ -488,62 +488,74 @@ fn the_exact_engine_gives_the_fem_thresholds_at_small_amplitude() {
 }
 
 /// At 30° of whisking, a pole at ε = 0.3 met at R = −0.6 bends rat C1 hard (48° of protraction are
-/// left after the touch) until it snaps along the pole toward its tip. The exact engine used to stop
-/// there ("Newton's iteration did not converge": the contact's foot cycling between a node and the
-/// next segment, and steps too long for the snap; docs/simulator.md). It runs now, and its filtered
-/// detection delay — reached about 1 ms after the touch, when the whisker has turned only ~3° past
-/// it — is the fem engine's (linear geometry, another simulator) within 0.1 ms. At 50 kHz, the
-/// map's default: at 25 kHz the same cell still stops, when the whisker slips
-/// off past its tip (docs/simulator.md).
+/// left after the touch) until it snaps along the pole toward its tip and slips off. With 40
+/// segments the tip folds there by more than 90° from one segment to the next (its bend is not
+/// resolved) and no step down to 1/64 conserves energy: the run stops with an error that names the
+/// remedies (docs/simulator.md, "Hard-pressed whiskers"). With 80 segments it runs with the default
+/// ρ∞, and so does 40 with `--spectral-radius 0.5`; in both the filtered detection delay — reached
+/// about 1 ms after the touch, when the whisker has turned only ~3° past it — is the fem engine's
+/// (linear geometry, another simulator) within 0.1 ms.
 #[test]
 fn the_exact_engine_follows_a_hard_pressed_whisker_at_30_degrees() {
     let d = temp_dir();
     let d = d.path();
-    let cell = [
-        "--amplitude",
-        "30deg",
-        "--contact",
-        "0.3:0.3:1",
-        "--phase",
-        "-0.6:-0.6:1",
-        "--elements",
-        "40",
-        "--rate",
-        "50kHz",
-    ];
-    let with = |engine: &'static str| -> Vec<&str> {
-        ["--engine", engine]
-            .iter()
-            .chain(cell.iter())
-            .copied()
-            .collect()
-    };
-    let (_, exact) = summary_and_rows(d, "exact", &with("exact"));
-    let (_, fem) = summary_and_rows(d, "fem", &with("fem"));
-    let (e, f) = (exact[0].1.unwrap(), fem[0].1.unwrap());
-    assert!(e > 0.0 && (e - f).abs() < 1e-4, "exact {e} s, fem {f} s");
-    // At 25 kHz it still stops, with an error that names the remedy; --spectral-radius 0.5 runs it,
-    // and the detection (before the slip-off) is still the fem engine's.
-    let at_25k = |extra: &[&'static str]| -> Vec<&str> {
-        let mut a = with("exact");
-        a.retain(|x| *x != "50kHz");
-        let i = a.iter().position(|x| *x == "--rate").unwrap();
-        a.insert(i + 1, "25kHz");
-        a.extend(extra.iter().copied());
+    let cell = |engine: &'static str, extra: &[&'static str]| -> Vec<&'static str> {
+        let mut a = vec![
+            "--engine",
+            engine,
+            "--amplitude",
+            "30deg",
+            "--contact",
+            "0.3:0.3:1",
+            "--phase",
+            "-0.6:-0.6:1",
+        ];
+        a.extend_from_slice(extra);
         a
     };
-    let stops = run_map(&d.join("stops.csv"), &at_25k(&[]));
-    assert!(
-        stops.code != 0 && !stops.stderr.contains("panicked"),
-        "{stops:?}"
+    let (_, fem) = summary_and_rows(
+        d,
+        "fem",
+        &cell("fem", &["--elements", "40", "--rate", "50kHz"]),
     );
-    assert!(stops.stderr.contains("spectral_radius"), "{}", stops.stderr);
-    let (v, damped) = summary_and_rows(d, "damped", &at_25k(&["--spectral-radius", "0.5"]));
-    let settings = v["settings"].as_str().unwrap();
-    assert!(settings.contains("spectral_radius=0.5"), "{settings}");
-    let e = damped[0].1.unwrap();
-    assert!(
-        (e - f).abs() < 1e-4,
-        "exact at 25 kHz, rho 0.5: {e} s, fem {f} s"
-    );
+    let f = fem[0].1.unwrap();
+    for rate in ["25kHz", "50kHz"] {
+        let stops = run_map(
+            &d.join(format!("stops-{rate}.csv")),
+            &cell("exact", &["--elements", "40", "--rate", rate]),
+        );
+        assert!(
+            stops.code != 0 && !stops.stderr.contains("panicked"),
+            "40 segments at {rate}: {stops:?}"
+        );
+        for remedy in ["more elements", "spectral_radius"] {
+            assert!(stops.stderr.contains(remedy), "{}", stops.stderr);
+        }
+    }
+    for (name, extra) in [
+        ("fine", &["--elements", "80", "--rate", "25kHz"][..]),
+        (
+            "damped",
+            &[
+                "--elements",
+                "40",
+                "--rate",
+                "25kHz",
+                "--spectral-radius",
+                "0.5",
+            ][..],
+        ),
+    ] {
+        let (v, rows) = summary_and_rows(d, name, &cell("exact", extra));
+        let settings = v["settings"].as_str().unwrap();
+        assert!(
+            !extra.contains(&"--spectral-radius") || settings.contains("spectral_radius=0.5"),
+            "{settings}"
+        );
+        let e = rows[0].1.unwrap();
+        assert!(
+            e > 0.0 && (e - f).abs() < 1e-4,
+            "{name}: exact {e} s, fem {f} s"
+        );
+    }
 }

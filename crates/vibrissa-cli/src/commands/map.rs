@@ -98,8 +98,9 @@ pub struct Args {
     #[arg(long, value_name = "A", value_parser = crate::units::number, allow_hyphen_values = true)]
     rest_curvature: Option<f64>,
     /// Numerical dissipation ρ∞ of the exact engine's time integrator, in [0, 1], as
-    /// `spectral_radius` of experiment files (default 0.8). Lower it (0.5) where a hard-pressed
-    /// whisker slipping off the pole stops a cell (docs/simulator.md, "Hard-pressed whiskers").
+    /// `spectral_radius` of experiment files (default 0.8). Where a hard-pressed whisker slipping
+    /// off the pole stops a cell, more `--elements` (80 at 30°) or a lower ρ∞ (0.5) runs it
+    /// (docs/simulator.md, "Hard-pressed whiskers").
     #[arg(long, value_name = "RHO", value_parser = crate::units::number)]
     spectral_radius: Option<f64>,
     /// Sampling rate of the torque (Hz; `50kHz`).

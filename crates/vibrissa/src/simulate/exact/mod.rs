@@ -54,8 +54,12 @@
 //! ρ∞ (`spectral_radius`, 0.8 by default) controlling the numerical dissipation of the modes that
 //! the step cannot resolve. Each step solves the equations of motion at the step's end by Newton's
 //! method on the accelerations; the Newton matrix β′M(θ) + K + (geometric terms) is solved in O(n)
-//! by an articulated-body sweep, and each active contact adds a rank-one term (Woodbury). The
-//! modal damping is left out of the Newton matrix (it only slows the iteration down).
+//! by an articulated-body sweep, each active contact adds a rank-one term and the modal damping a
+//! low-rank one (Woodbury). A step is accepted only if the iteration converges to a state that
+//! creates no energy (beyond 1 % of the step's start energy and work: another root of the step's
+//! equations, far from the start, is refused); a refused step is taken again as two half steps,
+//! down to 1/64 of the output step. A held contact keeps the small gap left by its located onset
+//! rather than closing it within one step (which would be an impulse that creates energy ∝ 1/dt).
 //!
 //! # Limits
 //! Planar only, no friction, point poles (no radius), one contact point per pole, Euler–Bernoulli

@@ -35,6 +35,20 @@ const MIN_STEP_FRACTION: f64 = 1.0 / 64.0;
 /// Iterations that converge before it, or with no foot alternating, are unchanged.
 const LOCK_AFTER: usize = 4;
 
+/// The most energy a step may create, as a fraction of the energy at its start plus the work done
+/// on the whisker during it (the base's, a moving pole's, the dead loads', by the trapezoidal
+/// rule). The equations of motion create none: the elastic and inertial forces conserve it, the
+/// damping and the integrator's ρ∞ take it away, a frictionless contact with a fixed pole does no
+/// work. A converged Newton iteration that creates more has found another root of the step's
+/// equations, far from the start (seen at 30° whisking and with ζ = 0: a whipping tip whose contact
+/// foot jumped 15 segments in one step, the energy up 10⁷-fold; a foot kept on a segment's line,
+/// [`LOCK_AFTER`], that hid a penetration of the next segment, released as +24 % of the energy in
+/// the next step); the step is then refused and taken in halves ([`Run::step`]). Not counted: the
+/// modal damping, which acts relative to the base's quasi-static motion and so exchanges some
+/// power with the base, and the trapezoidal rule's error; together they were at most 1.2·10⁻³ of
+/// the energy per step in `examples/whisking-pole-exact.toml`, 2.7·10⁻³ (either sign) with ζ = 0.
+const ENERGY_TOLERANCE: f64 = 1e-2;
+
 /// Convergence of Newton's iteration: the largest angle correction (rad).
 const ANGLE_TOLERANCE: f64 = 1e-12;
 
@@ -78,6 +92,11 @@ struct PoleState {
     /// During one Newton iteration: the segment whose line the foot is kept on, once the nearest
     /// point has been seen to alternate (see [`LOCK_AFTER`]); `None` otherwise.
     lock: Option<usize>,
+    /// The gap (m) that the held contact keeps: the residual one of its located onset (the onset's
+    /// state is left on the penetrating side, by at most a small fraction of a step's
+    /// penetration). Holding g = 0 instead would close it within the next step, at a speed
+    /// ∝ 1/dt: an impulse that creates energy, and more the shorter the step.
+    offset: f64,
 }
 
 /// A contact at one evaluation: where its foot is.
@@ -157,6 +176,9 @@ struct Run<'a> {
     residual: Vec<f64>,
     work: SweepWork,
     pushes: Vec<Push>,
+    /// The energy (J) and the power of the external forces (W) at the current state, once known
+    /// (the start of the next step's energy check, [`ENERGY_TOLERANCE`]).
+    start_energy: Option<(f64, f64)>,
     /// The dead loads with the segment and fraction of it where each acts.
     loads: Vec<(PointLoad, usize, f64)>,
 }
@@ -244,6 +266,7 @@ impl<'a> Run<'a> {
                 contact: false,
                 force: 0.0,
                 lock: None,
+                offset: 0.0,
             });
         }
         let base = exp.base.pieces()?;
@@ -278,6 +301,7 @@ impl<'a> Run<'a> {
             residual: vec![0.0; n],
             work: SweepWork::new(n),
             pushes: Vec::new(),
+            start_energy: None,
             loads: opts
                 .loads
                 .iter()
@@ -447,16 +471,29 @@ impl<'a> Run<'a> {
     /// whisker snaps along its pole toward the tip — the step is taken as two half steps, down to
     /// [`MIN_STEP_FRACTION`] of the output's step; an error beyond.
     fn step(&mut self, dt: f64) -> Result<()> {
+        let start = match self.start_energy {
+            Some(e) => e,
+            None => {
+                let (theta, omega, acc) =
+                    (self.theta.clone(), self.omega.clone(), self.acc.clone());
+                self.evaluate(self.t, &theta, &omega, &acc);
+                let [phi, ..] = base_at(&self.base, self.t);
+                (
+                    self.energy(&self.theta, phi),
+                    self.power(&self.theta, self.t),
+                )
+            }
+        };
         let forces: Vec<f64> = self.poles.iter().map(|p| p.force).collect();
         // From the extrapolated start; if that fails, from the last accelerations, as without a
         // trend (the multipliers reset to theirs).
-        if self.trend.is_some() && self.newton(dt, true).is_ok() {
+        if self.trend.is_some() && self.newton(dt, true, start).is_ok() {
             return Ok(());
         }
         for (p, f) in self.poles.iter_mut().zip(&forces) {
             p.force = *f;
         }
-        match self.newton(dt, false) {
+        match self.newton(dt, false, start) {
             Err(_) if dt > MIN_STEP_FRACTION * self.dt => {
                 for (p, f) in self.poles.iter_mut().zip(&forces) {
                     p.force = *f;
@@ -470,8 +507,9 @@ impl<'a> Run<'a> {
     }
 
     /// Newton's iteration of [`Run::step`], started from the last accelerations, or from their
-    /// linear extrapolation (`predict`).
-    fn newton(&mut self, dt: f64, predict: bool) -> Result<()> {
+    /// linear extrapolation (`predict`); `start` is the energy and the external power at the
+    /// step's start ([`ENERGY_TOLERANCE`]).
+    fn newton(&mut self, dt: f64, predict: bool, start: (f64, f64)) -> Result<()> {
         let Alpha {
             am,
             af,
@@ -535,11 +573,24 @@ impl<'a> Run<'a> {
                 history.swap(0, 1);
                 history[1] = feet;
             }
-            let gaps: Vec<f64> = self.pushes.iter().map(|p| p.foot.gap).collect();
+            let gaps: Vec<f64> = self
+                .pushes
+                .iter()
+                .map(|p| p.foot.gap - self.poles[p.pole].offset)
+                .collect();
             if iteration > 0
                 && x.iter().all(|d| d.abs() <= ANGLE_TOLERANCE)
                 && gaps.iter().all(|g| g.abs() <= GAP_TOLERANCE * h)
             {
+                let [phi1, ..] = base_at(&self.base, t1);
+                let (e1, p1) = (self.energy(&theta, phi1), self.power(&theta, t1));
+                let (e0, p0) = start;
+                let work = 0.5 * dt * (p0 + p1);
+                let created = e1 - e0 - work;
+                if created > ENERGY_TOLERANCE * (e0 + 0.5 * dt * (p0.abs() + p1.abs())) {
+                    break;
+                }
+                self.start_energy = Some((e1, p1));
                 self.t = t1;
                 self.theta = theta;
                 self.omega = omega;
@@ -595,10 +646,11 @@ impl<'a> Run<'a> {
         Err(Error::Numerical {
             context: "exact simulator",
             detail: format!(
-                "Newton's iteration did not converge at t = {t1} s, even in steps of 1/64: try \
-                 more numerical dissipation (model.spectral_radius below 0.8, e.g. 0.5), a \
-                 damping ratio ζ > 0, or more substeps (docs/simulator.md, \"Hard-pressed \
-                 whiskers\")"
+                "Newton's iteration found no solution (converged, creating no energy) at t = {t1} s, even \
+                 in steps of 1/64: try more elements (a whisker bent hard or slipping off a pole \
+                 needs its tip resolved), more numerical dissipation (model.spectral_radius below \
+                 0.8, e.g. 0.5), a damping ratio ζ > 0, or more substeps (docs/simulator.md, \
+                 \"Hard-pressed whiskers\")"
             ),
         })
     }
@@ -774,6 +826,7 @@ impl<'a> Run<'a> {
         self.pseudo.clone_from(&a0);
         self.trend = None;
         self.evaluate(self.t, &theta, &omega, &a0);
+        self.start_energy = None;
     }
 
     fn saved(&self) -> Saved {
@@ -796,6 +849,7 @@ impl<'a> Run<'a> {
         self.pseudo.clone_from(&s.pseudo);
         self.trend.clone_from(&s.trend);
         self.poles.clone_from(&s.poles);
+        self.start_energy = None;
     }
 
     /// Steps to `target` (s): each onset is located and made a plastic impact; a contact whose
@@ -907,7 +961,7 @@ impl<'a> Run<'a> {
         let g = self.gradient(&f);
         let nc = f.normal;
         let [phi, ..] = base_at(&self.base, self.t);
-        let before = self.energy(phi);
+        let before = self.energy(&self.theta, phi);
         // dg/dt = G·θ̇ + ν·Ṗ; the pole closes in while s·dg/dt < 0.
         let rate = dot(&g, &self.omega) + nc[0] * pole_velocity[0] + nc[1] * pole_velocity[1];
         if self.poles[j].side * rate < 0.0 {
@@ -932,8 +986,9 @@ impl<'a> Run<'a> {
             }
         }
         self.poles[j].contact = true;
+        self.poles[j].offset = f.gap;
         self.consistent_accelerations();
-        let after = self.energy(phi);
+        let after = self.energy(&self.theta, phi);
         self.record(j, EventKind::Contact, events);
         if let Some(e) = events.last_mut() {
             e.energy_change = after - before;
@@ -1020,40 +1075,19 @@ impl<'a> Run<'a> {
                 profiles[snapshots[next_snapshot].0] = self.profile(exp.profile_points);
                 next_snapshot += 1;
             }
-            let [phi, rate, _] = base_at(&self.base, t);
+            let [phi, ..] = base_at(&self.base, t);
             let torque = self.torque();
             out.time.push(t);
             out.angle.push(phi);
             out.torque.push(torque);
             out.curvature.push(torque / ei_base);
-            let mut power = torque * rate;
             for (j, f) in out.force.iter_mut().enumerate() {
-                let push = self.pushes.iter().find(|p| p.pole == j);
-                let force = self.poles[j].force;
-                f.push(if push.is_some() { force } else { 0.0 });
-                if let Some(p) = push {
-                    // The power of the pole's force −s·λ·ν on the moving pole's point.
-                    let nv = p.foot.normal;
-                    let (_, v) = self.poles[j].pole.at(t);
-                    power += -self.poles[j].side * force * (nv[0] * v[0] + nv[1] * v[1]);
-                }
-            }
-            for &(load, seg, frac) in &self.loads {
-                // The power of a dead load on its material point.
-                let f = load.at(t);
-                let v0 = if seg == 0 {
-                    [0.0, 0.0]
-                } else {
-                    self.kin.vel[seg - 1]
-                };
-                let v1 = self.kin.vel[seg];
-                for k in 0..2 {
-                    power += f[k] * ((1.0 - frac) * v0[k] + frac * v1[k]);
-                }
+                let held = self.pushes.iter().any(|p| p.pole == j);
+                f.push(if held { self.poles[j].force } else { 0.0 });
             }
             if exp.energy {
-                out.energy.push(self.energy(phi));
-                out.power.push(power);
+                out.energy.push(self.energy(&self.theta, phi));
+                out.power.push(self.power(&self.theta, t));
             }
         }
         if !exp.snapshots.is_empty() {
@@ -1070,15 +1104,43 @@ impl<'a> Run<'a> {
         Ok(out)
     }
 
-    /// Kinetic + bending energy (J) at the current state.
-    fn energy(&self, phi: f64) -> f64 {
+    /// The power (W) of the external forces on the whisker at the current state (the kinematics
+    /// and contacts of the last evaluation, at time `t`): the clamp's moment on the turning base,
+    /// each held pole's force −s·λ·ν on the moving pole's point, the dead loads on their material
+    /// points. The energy balance: d(kinetic + bending)/dt = this power − the damping's losses.
+    fn power(&self, theta: &[f64], t: f64) -> f64 {
+        let [phi, rate, _] = base_at(&self.base, t);
+        let mut power = self.chain.clamp_moment(theta, phi) * rate;
+        for p in &self.pushes {
+            let pole = &self.poles[p.pole];
+            let nv = p.foot.normal;
+            let (_, v) = pole.pole.at(t);
+            power += -pole.side * pole.force * (nv[0] * v[0] + nv[1] * v[1]);
+        }
+        for &(load, seg, frac) in &self.loads {
+            let f = load.at(t);
+            let v0 = if seg == 0 {
+                [0.0, 0.0]
+            } else {
+                self.kin.vel[seg - 1]
+            };
+            let v1 = self.kin.vel[seg];
+            for k in 0..2 {
+                power += f[k] * ((1.0 - frac) * v0[k] + frac * v1[k]);
+            }
+        }
+        power
+    }
+
+    /// Kinetic + bending energy (J) at the angles `theta` (the velocities of the last evaluation).
+    fn energy(&self, theta: &[f64], phi: f64) -> f64 {
         let kinetic: f64 = (0..self.chain.n)
             .map(|k| {
                 let v = self.kin.vel[k];
                 0.5 * self.chain.mass[k] * (v[0] * v[0] + v[1] * v[1])
             })
             .sum();
-        kinetic + self.chain.bending_energy(&self.theta, phi)
+        kinetic + self.chain.bending_energy(theta, phi)
     }
 
     /// U(s) at the current state: the displacement normal to the base's direction, in the base's
