@@ -452,3 +452,77 @@ fn a_dead_loads_work_is_the_whiskers_energy() {
     );
     assert!(peak > 0.0 && worst < 1e-4 * peak, "{worst} {peak}");
 }
+
+/// The energy created over an undamped run (ζ = 0), as a fraction of its largest energy, and its
+/// number of contacts. With nothing damped, the mechanical energy E(t) − E(0) equals the work done
+/// on the whisker (the trapezoidal integral of the recorded power) plus the energy changes of the
+/// plastic impacts (recorded at each onset, ≤ 0), less the integrator's numerical dissipation
+/// (ρ∞ = 0.8, ≥ 0): so E(t) − E(0) − W(t) − Σ impacts ≤ 0 up to the trapezoidal rule's error. The
+/// largest value over the samples.
+fn energy_created(mut exp: crate::simulate::Experiment) -> (f64, usize) {
+    use crate::simulate::{EventKind, simulate};
+    exp.energy = true;
+    let rate = exp.rate;
+    let sim = simulate(&exact(exp, ExactOptions::default())).unwrap();
+    let onsets: Vec<_> = sim
+        .events
+        .iter()
+        .filter(|e| e.kind == EventKind::Contact)
+        .collect();
+    let (e, p) = (&sim.energy, &sim.power);
+    let peak = e.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    assert!(peak > 0.0);
+    let (mut work, mut worst) = (0.0, f64::NEG_INFINITY);
+    for i in 1..e.len() {
+        work += 0.5 * (p[i] + p[i - 1]) / rate;
+        let t = sim.time[i];
+        let impacts: f64 = onsets
+            .iter()
+            .filter(|o| o.time <= t)
+            .map(|o| o.energy_change)
+            .sum();
+        worst = worst.max(e[i] - e[0] - work - impacts);
+    }
+    (worst / peak, onsets.len())
+}
+
+/// No energy is created through hard contacts, bounces and a slip-off, undamped (ζ = 0), within
+/// 10⁻³ of the largest energy at every sample:
+/// - rat C1 whisking 20° against a pole at 2.6 cm met at 10° (`examples/whisking-pole-exact.toml`,
+///   100 segments, 25 kHz) over 0.1 s: before the energy check and the onset gap of `runner.rs`
+///   this run stopped at 0.073 s, one step after a converged step had raised the energy 10⁷-fold;
+/// - whisking 30° against a pole at 70 % of the length met at φ_c = −18° (docs/simulator.md,
+///   "Hard-pressed whiskers"; 40 segments, 50 kHz, 50 ms): the whisker bends by ~48°, snaps along
+///   the pole, slips off past its tip and bounces back on it (this one conserved energy before too:
+///   measured 4·10⁻⁶).
+#[test]
+fn undamped_contacts_and_slip_offs_create_no_energy() {
+    use crate::simulate::{BaseMotion, Experiment, Object};
+    let w = Whisker::rat_c1().with_zeta(0.0).unwrap();
+    let twenty = Experiment::new(
+        w.clone(),
+        whisking(20f64.to_radians(), 15.0),
+        vec![Object::fixed_at_angle(0.026, 10f64.to_radians())],
+        0.1,
+        25_000.0,
+    );
+    let slip = {
+        let base = BaseMotion::Whisking(crate::dynamics::whisking::Whisking {
+            amplitude: 30f64.to_radians(),
+            frequency: 15.0,
+            phase: -std::f64::consts::FRAC_PI_2,
+        });
+        let object = Object::fixed_at_angle(0.03422, -18f64.to_radians());
+        let mut exp = Experiment::new(w, base, vec![object], 0.05, 50_000.0);
+        exp.model.elements = 40;
+        exp
+    };
+    for (name, exp, min_contacts) in [("20 deg", twenty, 10), ("30 deg slip-off", slip, 3)] {
+        let (created, contacts) = energy_created(exp);
+        eprintln!(
+            "{name}, zeta = 0: energy created at most {created:.2e} of the peak ({contacts} contacts)"
+        );
+        assert!(contacts >= min_contacts, "{name}: {contacts} contacts");
+        assert!(created < 1e-3, "{name}: {created}");
+    }
+}
