@@ -227,7 +227,8 @@ pub fn parse_frame_range(text: &str, n: usize) -> anyhow::Result<Range<usize>> {
     Ok(r)
 }
 
-/// Frames read and processed at once: memory holds this many frames, whatever the recording's length.
+/// Frames read and processed at once: memory holds two batches of this many frames (one processed,
+/// the next being read), whatever the recording's length.
 pub const FRAME_BATCH: usize = 64;
 
 /// Frame ranges longer than this have their progress shown (shorter ones end too soon to need it).
@@ -249,33 +250,12 @@ pub fn for_each_batch(
         "frames",
         range.len() > LONG_RUN_FRAMES,
     );
-    let mut frames = Vec::with_capacity(FRAME_BATCH);
-    let mut first = range.start;
-    let mut flush = |frames: &mut Vec<vibrissa::track::Frame>| -> anyhow::Result<()> {
+    // The next batch is decoded on a second thread while this one is processed.
+    video::for_each_batch(src, range, FRAME_BATCH, |first, frames| {
         batch(first, frames)?;
         bar.inc(frames.len() as u64);
-        first += frames.len();
-        frames.clear();
-        Ok(())
-    };
-    let mut failure = None;
-    vibrissa_io::video::for_each_frame(src, range, |_, f| {
-        frames.push(f.clone());
-        if frames.len() == FRAME_BATCH
-            && let Err(e) = flush(&mut frames)
-        {
-            failure = Some(e);
-            return Err(vibrissa_io::IoError::Format {
-                path: PathBuf::new(),
-                detail: "processing stopped".into(),
-            });
-        }
-        Ok(())
-    })
-    .map_err(|e| failure.take().unwrap_or_else(|| e.into()))?;
-    if !frames.is_empty() {
-        flush(&mut frames)?;
-    }
+        anyhow::Ok(())
+    })?;
     bar.finish();
     Ok(())
 }

@@ -227,8 +227,9 @@ impl VideoMetadata {
     }
 }
 
-/// A recording read frame by frame.
-pub trait FrameSource: std::fmt::Debug {
+/// A recording read frame by frame. `Send`, so that [`for_each_batch`] can read the next frames on
+/// a second thread.
+pub trait FrameSource: std::fmt::Debug + Send {
     /// Size, depth and timing of the recording.
     fn metadata(&self) -> &VideoMetadata;
     /// The file (or folder, or pattern) it reads.
@@ -411,6 +412,88 @@ pub fn for_each_frame(
         each(i, &frame)?;
     }
     Ok(())
+}
+
+/// Reads frames `range` of `source` in order, in batches of `batch` frames (the last may be
+/// shorter), calling `each(index of the first, frames)` on the calling thread while a second thread
+/// reads the next batch: decoding overlaps the work on the frames. Two batches of reused frame
+/// buffers are held, whatever the recording's length (no allocation per frame once they are
+/// filled). The first error — of the reader, as in [`for_each_frame`], or of `each` — stops both and
+/// is returned; a batch of 0 is read as 1.
+pub fn for_each_batch<E: From<IoError>>(
+    source: &mut dyn FrameSource,
+    range: std::ops::Range<usize>,
+    batch: usize,
+    mut each: impl FnMut(usize, &[Frame]) -> Result<(), E>,
+) -> Result<(), E> {
+    use std::sync::mpsc::sync_channel;
+    let n = source.metadata().frames;
+    if range.start > range.end || range.end > n {
+        return Err(IoError::Invalid {
+            path: source.path().to_path_buf(),
+            source: vibrissa::Error::invalid(
+                "frames",
+                format!("{}..{}", range.start, range.end),
+                format!("a range A..B with 0 ≤ A ≤ B ≤ {n}"),
+            ),
+        }
+        .into());
+    }
+    if range.is_empty() {
+        return Ok(());
+    }
+    let batch = batch.max(1);
+    // Full batches go to the caller, emptied ones back to the reader: two buffers in all.
+    let (full_tx, full_rx) = sync_channel::<Result<(usize, Vec<Frame>), IoError>>(1);
+    let (empty_tx, empty_rx) = sync_channel::<Vec<Frame>>(2);
+    for _ in 0..2 {
+        empty_tx
+            .send(Vec::with_capacity(batch))
+            .expect("the channel holds two buffers");
+    }
+    // Everything is moved into the scope: when the caller's work fails, its receiver and its
+    // sender of empty buffers are dropped at once, which stops a reader waiting on either.
+    std::thread::scope(move |scope| {
+        scope.spawn(move || {
+            let mut read = || -> Result<(), IoError> {
+                source.seek(range.start)?;
+                let mut first = range.start;
+                while first < range.end {
+                    let last = (first + batch).min(range.end);
+                    // The caller stopped (an error of its own): nothing more to read.
+                    let Ok(mut frames) = empty_rx.recv() else {
+                        return Ok(());
+                    };
+                    frames.resize_with(last - first, Frame::default);
+                    for (i, frame) in (first..last).zip(frames.iter_mut()) {
+                        if !source.read_frame(frame)? {
+                            return Err(format_error(
+                                source.path(),
+                                format!("frame {i} is missing (the recording ended early)"),
+                            ));
+                        }
+                    }
+                    if full_tx.send(Ok((first, frames))).is_err() {
+                        return Ok(());
+                    }
+                    first = last;
+                }
+                Ok(())
+            };
+            if let Err(e) = read() {
+                // The caller may have stopped already; then the error has no one to go to.
+                let _ = full_tx.send(Err(e));
+            }
+        });
+        // Ends when the reader has sent its last batch (or its error) and dropped its sender.
+        for got in full_rx.iter() {
+            let (first, frames) = got?;
+            each(first, &frames)?;
+            // The reader may be done; a buffer it no longer needs is dropped here.
+            let _ = empty_tx.send(frames);
+        }
+        Ok(())
+    })
 }
 
 /// Frames `range` of `source`, in order, as owned frames for a writer ([`write::write_video`]); an

@@ -109,11 +109,18 @@ impl FrameSource for MrawReader {
             return Ok(false);
         }
         let (start, end) = frame_bytes(m, self.next);
-        self.bytes.resize((end - start) as usize, 0);
+        // 8-bit frames are their bytes: read straight into the frame's buffer.
+        let direct = m.bit_depth == 8;
+        let buffer = if direct {
+            frame.reset_u8(m.width, m.height)
+        } else {
+            self.bytes.resize((end - start) as usize, 0);
+            &mut self.bytes
+        };
         let read = self
             .file
             .seek(SeekFrom::Start(start))
-            .and_then(|_| self.file.read_exact(&mut self.bytes));
+            .and_then(|_| self.file.read_exact(buffer));
         if let Err(e) = read {
             return Err(if e.kind() == std::io::ErrorKind::UnexpectedEof {
                 format_error(
@@ -124,7 +131,9 @@ impl FrameSource for MrawReader {
                 IoError::os(&self.mraw_path, e)
             });
         }
-        decode_frame(m, self.next, &self.bytes, frame);
+        if !direct {
+            decode_frame(m, self.next, &self.bytes, frame);
+        }
         self.next += 1;
         Ok(true)
     }

@@ -103,13 +103,18 @@ fn page_shape(
     Ok((w as usize, h as usize, bits))
 }
 
-/// Decodes the decoder's current page into `frame`.
+/// Decodes the decoder's current page into `frame`: an 8-bit page straight into the frame's
+/// buffer (reused from the previous frame), a 16-bit one through the decoder's own buffer.
 pub(crate) fn decode_page(
     path: &Path,
     d: &mut Decoder<BufReader<File>>,
     frame: &mut Frame,
 ) -> Result<(), IoError> {
     let (w, h) = d.dimensions().map_err(|e| tiff_error(path, e))?;
+    if d.colortype().map_err(|e| tiff_error(path, e))? == ColorType::Gray(8) {
+        let pixels = frame.reset_u8(w as usize, h as usize);
+        return d.read_image_bytes(pixels).map_err(|e| tiff_error(path, e));
+    }
     let img = d.read_image().map_err(|e| tiff_error(path, e))?;
     let n = w as usize * h as usize;
     let (w, h) = (w as usize, h as usize);

@@ -135,20 +135,30 @@ fn centred_centroid(
     peak: usize,
     lo: usize,
     hi: usize,
-    h: usize,
+    window: &GaussianWindow,
     level: f64,
 ) -> f64 {
-    let sw = (h as f64 / 2.0).max(0.5);
-    let reach = 3.0 * sw + 1.0;
-    let k = -0.5 / (sw * sw);
+    let GaussianWindow {
+        h,
+        reach,
+        k,
+        ref at_integers,
+    } = *window;
     let mut c = peak as f64;
-    for _ in 0..CENTRING_PASSES {
-        let first = (c - reach).ceil().max(lo as f64) as usize;
-        let last = ((c + reach).floor().min(hi as f64 - 1.0)).max(first as f64) as usize;
+    for pass in 0..CENTRING_PASSES {
+        let first = ceil(c - reach).max(lo as f64) as usize;
+        let last = (floor(c + reach).min(hi as f64 - 1.0)).max(first as f64) as usize;
         let (mut sum_w, mut sum_wd) = (0.0f64, 0.0f64);
         for i in first..=last {
             let d = i as f64 - c;
-            let w = (k * d * d).exp() * (signal(i) as f64 - level);
+            // The first pass starts on a pixel: d is a whole number there, and its weight the
+            // table's (the same expression, so the same bits).
+            let g = if pass == 0 {
+                at_integers[i.abs_diff(peak)]
+            } else {
+                (k * d * d).exp()
+            };
+            let w = g * (signal(i) as f64 - level);
             sum_w += w;
             sum_wd += w * d;
         }
@@ -168,14 +178,61 @@ fn centred_centroid(
     c
 }
 
+/// ⌈x⌉ for |x| < 2⁶³, in integer arithmetic: the baseline x86-64 target has no rounding
+/// instruction, and `f64::ceil` is a call into the C library there.
+#[inline(always)]
+fn ceil(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t < x { t + 1.0 } else { t }
+}
+
+/// ⌊x⌋ for |x| < 2⁶³, as [`ceil`].
+#[inline(always)]
+fn floor(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t > x { t - 1.0 } else { t }
+}
+
+/// The Gaussian weight of [`centred_centroid`] for a half-window `h`: standard deviation
+/// s = max(h/2, 0.5), taps within `reach` = 3s + 1 of the estimate, exp(`k`·d²) with k = −1/2s², and
+/// that weight at the whole distances 0, 1, …, ⌊reach⌋ (the first pass, which starts on a pixel).
+#[derive(Debug, Clone)]
+struct GaussianWindow {
+    h: usize,
+    reach: f64,
+    k: f64,
+    at_integers: Vec<f64>,
+}
+
+impl GaussianWindow {
+    fn new(h: usize) -> Self {
+        let sw = (h as f64 / 2.0).max(0.5);
+        let reach = 3.0 * sw + 1.0;
+        let k = -0.5 / (sw * sw);
+        let at_integers = (0..=reach.floor() as usize)
+            .map(|j| {
+                let d = j as f64;
+                (k * d * d).exp()
+            })
+            .collect();
+        GaussianWindow {
+            h,
+            reach,
+            k,
+            at_integers,
+        }
+    }
+}
+
 /// The position across one line: the barycenter around `peak` in `lo..hi` (the region's extent
-/// along the line) as `options` say, or NaN.
+/// along the line) as `options` say (`window` made for `options.half_window`), or NaN.
 fn locate(
     signal: impl Fn(usize) -> f32,
     peak: usize,
     lo: usize,
     hi: usize,
     options: &BarycenterOptions,
+    window: &GaussianWindow,
 ) -> f64 {
     let h = options.half_window;
     let wlo = peak.saturating_sub(h).max(lo);
@@ -186,12 +243,14 @@ fn locate(
         let right = whi..peak.saturating_add(2 * h + 3).min(hi);
         let n = left.len() + right.len();
         if n >= 2 {
-            let level = left.chain(right).map(|i| signal(i) as f64).sum::<f64>() / n as f64;
+            // The left flank, then the right one: the order of the additions of a chained sum.
+            let sum = left.map(|i| signal(i) as f64).sum::<f64>();
+            let level = right.fold(sum, |a, i| a + signal(i) as f64) / n as f64;
             let rise = signal(peak) as f64 - level;
             if rise.is_nan() || rise < options.min_contrast || rise <= 0.0 {
                 return f64::NAN;
             }
-            return centred_centroid(signal, peak, lo, hi, h, level);
+            return centred_centroid(signal, peak, lo, hi, window, level);
         }
     }
     centroid(signal, wlo, whi, options.min_contrast)
@@ -368,14 +427,39 @@ pub fn barycenters(
     out: &mut Vec<f64>,
 ) -> Result<()> {
     check_sizes(frame, background, roi)?;
+    let width = frame.width();
     match frame.pixels() {
-        Pixels::U8(p) => barycenters_in(p, frame.width(), background, roi, axis, options, out),
-        Pixels::U16(p) => barycenters_in(p, frame.width(), background, roi, axis, options, out),
+        Pixels::U8(p) => barycenters_in(
+            p,
+            width,
+            background,
+            roi,
+            axis,
+            options,
+            out,
+            column_peaks_u8,
+        ),
+        Pixels::U16(p) => barycenters_in(
+            p,
+            width,
+            background,
+            roi,
+            axis,
+            options,
+            out,
+            column_peaks_integer,
+        ),
     }
     Ok(())
 }
 
-/// [`barycenters`] on the checked pixels of a `width`-column frame, in either storage.
+/// The integer column-peak search of one storage (`column_peaks_integer`, or `column_peaks_u8` for
+/// bytes).
+type ColumnPeaks<P> = fn(&[P], usize, &Roi, Polarity, &mut [usize]);
+
+/// [`barycenters`] on the checked pixels of a `width`-column frame, in either storage, with the
+/// column-peak search `peaks` of that storage.
+#[allow(clippy::too_many_arguments)]
 fn barycenters_in<P: Sample>(
     pixels: &[P],
     width: usize,
@@ -384,7 +468,9 @@ fn barycenters_in<P: Sample>(
     axis: Axis,
     options: &BarycenterOptions,
     out: &mut Vec<f64>,
+    peaks: ColumnPeaks<P>,
 ) {
+    let window = GaussianWindow::new(options.half_window);
     let sign: f32 = match options.polarity {
         Polarity::Bright => 1.0,
         Polarity::Dark => -1.0,
@@ -402,13 +488,20 @@ fn barycenters_in<P: Sample>(
             match background {
                 // The usual case: stored integers compared as integers (no background to subtract).
                 None if roi.y1 - roi.y0 <= 1 << 16 => {
-                    column_peaks_integer(pixels, width, roi, options.polarity, &mut arg)
+                    peaks(pixels, width, roi, options.polarity, &mut arg)
                 }
                 _ => column_peaks_float(pixels, width, background, roi, sign, &mut arg),
             }
             for (i, &peak) in arg.iter().enumerate() {
                 let x = roi.x0 + i;
-                out.push(locate(|y| signal_at(x, y), peak, roi.y0, roi.y1, options));
+                out.push(locate(
+                    |y| signal_at(x, y),
+                    peak,
+                    roi.y0,
+                    roi.y1,
+                    options,
+                    &window,
+                ));
             }
         }
         Axis::Y => {
@@ -422,7 +515,14 @@ fn barycenters_in<P: Sample>(
                         peak = x;
                     }
                 }
-                out.push(locate(|x| signal_at(x, y), peak, roi.x0, roi.x1, options));
+                out.push(locate(
+                    |x| signal_at(x, y),
+                    peak,
+                    roi.x0,
+                    roi.x1,
+                    options,
+                    &window,
+                ));
             }
         }
     }
@@ -500,5 +600,159 @@ fn column_peaks_integer<P: Sample>(
     }
     for (a, &r) in arg.iter_mut().zip(&rel) {
         *a = roi.y0 + r as usize;
+    }
+}
+
+/// [`column_peaks_integer`] for 8-bit samples, in byte lanes (16 to a baseline x86-64 vector, twice
+/// as many as 16-bit lanes, and one byte read per pixel): the rows are taken in blocks of at most 256,
+/// each block's first maximum kept as a byte value and a byte row offset, and a block replaces the
+/// columns' best only where it is strictly brighter, so the row found is the first maximum of the
+/// whole column, as in 16 bits. `255 − v` (`v ^ 0xFF`) orders bytes as `!v` orders them widened.
+fn column_peaks_u8(pixels: &[u8], width: usize, roi: &Roi, polarity: Polarity, arg: &mut [usize]) {
+    let n = roi.x1 - roi.x0;
+    let flip: u8 = match polarity {
+        Polarity::Bright => 0,
+        Polarity::Dark => u8::MAX,
+    };
+    // The best so far and its row: row y0 with 0 to start, as in `column_peaks_integer`.
+    let mut best = vec![0u8; n];
+    arg[..n].fill(roi.y0);
+    let mut block_best = vec![0u8; n];
+    let mut block_rel = vec![0u8; n];
+    let mut start = roi.y0;
+    while start < roi.y1 {
+        let end = (start + 256).min(roi.y1);
+        block_best.fill(0);
+        block_rel.fill(0);
+        for (k, y) in (start..end).enumerate() {
+            let row = &pixels[y * width + roi.x0..y * width + roi.x1];
+            let k = k as u8;
+            for ((b, a), &v) in block_best.iter_mut().zip(block_rel.iter_mut()).zip(row) {
+                // max then compare (pmaxub, pcmpeqb): a mask of all ones where the sample is
+                // strictly brighter than the block's best.
+                let s = v ^ flip;
+                let m = s.max(*b);
+                let mask = ((m != *b) as u8).wrapping_neg();
+                *b = m;
+                *a = (*a & !mask) | (k & mask);
+            }
+        }
+        for ((b, a), (&bb, &br)) in best
+            .iter_mut()
+            .zip(arg.iter_mut())
+            .zip(block_best.iter().zip(&block_rel))
+        {
+            // A block that starts at row y0 with a best of 0 keeps offset 0: the same start.
+            if bb > *b || start == roi.y0 {
+                *b = bb;
+                *a = start + br as usize;
+            }
+        }
+        start = end;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// The first row of the largest `sign·v` in each column of `roi`, by its definition.
+    fn first_extreme(px: &[u8], width: usize, roi: &Roi, polarity: Polarity) -> Vec<usize> {
+        (roi.x0..roi.x1)
+            .map(|x| {
+                let key = |y: usize| {
+                    let v = px[y * width + x] as i32;
+                    if polarity == Polarity::Bright { v } else { -v }
+                };
+                let mut best = roi.y0;
+                for y in roi.y0..roi.y1 {
+                    if key(y) > key(best) {
+                        best = y;
+                    }
+                }
+                best
+            })
+            .collect()
+    }
+
+    #[test]
+    fn byte_lanes_find_the_first_extreme_of_each_column_across_row_blocks() {
+        // Heights around the 256-row block of the byte search, few grey levels (many ties, also
+        // between blocks), extremes in a late block only, and the full 0..=255 range.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for &(height, levels) in &[
+            (1usize, 256u16),
+            (255, 4),
+            (256, 3),
+            (257, 2),
+            (600, 5),
+            (700, 256),
+        ] {
+            let width = 53;
+            let mut px: Vec<u8> = (0..width * height)
+                .map(|_| rng.random_range(0..levels) as u8)
+                .collect();
+            // A column whose only extremes sit in the last block, and one that is flat.
+            for y in 0..height {
+                px[y * width + 7] = if y + 3 >= height { 255 } else { 100 };
+                px[y * width + 8] = 42;
+            }
+            for roi in [
+                Roi::new(0, 0, width, height, width, height).unwrap(),
+                Roi::new(5, height / 3, width - 2, height, width, height).unwrap(),
+            ] {
+                for polarity in [Polarity::Bright, Polarity::Dark] {
+                    let expected = first_extreme(&px, width, &roi, polarity);
+                    let mut got = vec![usize::MAX; roi.x1 - roi.x0];
+                    column_peaks_u8(&px, width, &roi, polarity, &mut got);
+                    assert_eq!(got, expected, "{height} rows, {polarity:?}, {roi:?}");
+                    // The 16-bit search on the same values agrees.
+                    let wide: Vec<u16> = px.iter().map(|&v| v as u16).collect();
+                    let mut wide_got = vec![usize::MAX; roi.x1 - roi.x0];
+                    column_peaks_integer(&wide, width, &roi, polarity, &mut wide_got);
+                    assert_eq!(wide_got, expected, "u16, {height} rows, {polarity:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn integer_ceil_and_floor_match_the_library() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let specials = [
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            3.0 - 1e-12,
+            1e15 + 0.5,
+            -7.25,
+        ];
+        let random = (0..20_000).map(|_| rng.random_range(-70_000.0..70_000.0));
+        for x in specials.into_iter().chain(random) {
+            // Equal values (±0 compare equal; a sign of zero is lost by the `as usize` after them).
+            assert_eq!(ceil(x), x.ceil(), "{x}");
+            assert_eq!(floor(x), x.floor(), "{x}");
+        }
+    }
+
+    #[test]
+    fn the_first_pass_table_is_the_weight_it_replaces() {
+        for h in [1, 2, 3, 5, 8, 27] {
+            let w = GaussianWindow::new(h);
+            let sw = (h as f64 / 2.0).max(0.5);
+            for (j, &g) in w.at_integers.iter().enumerate() {
+                // d = i − c at a pixel i, j pixels from the starting pixel c, on either side.
+                for (i, c) in [(500 + j, 500.0), (500 - j, 500.0)] {
+                    let d = i as f64 - c;
+                    let direct = (-0.5 / (sw * sw) * d * d).exp();
+                    assert_eq!(g.to_bits(), direct.to_bits(), "h {h}, j {j}");
+                }
+            }
+            assert_eq!(w.at_integers.len(), (3.0 * sw + 1.0).floor() as usize + 1);
+        }
     }
 }
