@@ -229,7 +229,7 @@ pub fn parse_frame_range(text: &str, n: usize) -> anyhow::Result<Range<usize>> {
 
 /// Frames read and processed at once: memory holds two batches of this many frames (one processed,
 /// the next being read), whatever the recording's length.
-pub const FRAME_BATCH: usize = 64;
+pub const FRAME_BATCH: usize = video::FRAME_BATCH;
 
 /// Frame ranges longer than this have their progress shown (shorter ones end too soon to need it).
 pub const LONG_RUN_FRAMES: usize = 4 * FRAME_BATCH;

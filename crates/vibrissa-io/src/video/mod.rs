@@ -383,6 +383,79 @@ pub fn open_video(path: &Path, options: &OpenOptions) -> Result<Box<dyn FrameSou
     }
 }
 
+/// Frames read and worked on at once by [`for_each_batch`]'s callers (`vibrissa track`, `trace`):
+/// memory holds two batches (one worked on, the next being read), whatever the recording's length.
+pub const FRAME_BATCH: usize = 64;
+
+/// A recording's file mapped into memory, read-only, for readers whose frames are stored bytes
+/// (8-bit MRAW, uncompressed 8-bit TIFF pages): frames view their bytes in the page cache
+/// ([`Frame::from_shared_u8`]) instead of copying them out.
+///
+/// The mapped pages are the page cache's own, but they count in the program's resident memory
+/// while mapped: as frames are read in order, the pages more than [`KEEP_MAPPED_FRAMES`] frames
+/// behind the one read are unmapped again (`MADV_DONTNEED`), so that the resident memory stays that
+/// of a few batches, whatever the file's length.
+pub(crate) struct MappedFile {
+    map: std::sync::Arc<memmap2::Mmap>,
+    /// The bytes before this offset have been unmapped from the process.
+    released: usize,
+}
+
+/// Frames kept mapped behind the one read last: the two batches of [`FRAME_BATCH`] that
+/// [`for_each_batch`] holds. An older frame still in use would only be mapped again when read (the
+/// same bytes, from the page cache): the choice costs time, never correctness.
+pub(crate) const KEEP_MAPPED_FRAMES: usize = 2 * FRAME_BATCH;
+
+impl MappedFile {
+    /// Maps `file`; None when it cannot be mapped (an empty file, a file system without mappings):
+    /// the reader then reads.
+    pub(crate) fn new(file: &std::fs::File) -> Option<Self> {
+        // SAFETY: the mapping is read-only and the frames only read it. What no mapping can prevent
+        // is another process changing the file while it is read: rewritten bytes would show in the
+        // frames, and a truncation would end the program with SIGBUS. A recording under analysis
+        // is not being rewritten (the readers check its size against its header when they open it).
+        let map = unsafe { memmap2::Mmap::map(file) }.ok()?;
+        #[cfg(unix)]
+        let _ = map.advise(memmap2::Advice::Sequential);
+        Some(MappedFile {
+            map: std::sync::Arc::new(map),
+            released: 0,
+        })
+    }
+
+    /// The `width × height` 8-bit frame whose bytes start at `start`, after unmapping the pages of
+    /// the frames more than [`KEEP_MAPPED_FRAMES`] before it.
+    pub(crate) fn frame(
+        &mut self,
+        width: usize,
+        height: usize,
+        start: usize,
+    ) -> Result<Frame, vibrissa::Error> {
+        let keep_from = start.saturating_sub(KEEP_MAPPED_FRAMES.saturating_mul(width * height));
+        if keep_from < self.released {
+            // A step back (a seek): what is read again is mapped again, and released again later.
+            self.released = keep_from;
+        } else if keep_from > self.released {
+            #[cfg(unix)]
+            {
+                // SAFETY: on a read-only shared file mapping, MADV_DONTNEED only drops the process's
+                // page table entries: reading those bytes again maps them again from the page cache,
+                // with the same content (and a frame still viewing them reads them as before).
+                let _ = unsafe {
+                    self.map.unchecked_advise_range(
+                        memmap2::UncheckedAdvice::DontNeed,
+                        self.released,
+                        keep_from - self.released,
+                    )
+                };
+            }
+            self.released = keep_from;
+        }
+        let bytes: vibrissa::track::SharedBytes = self.map.clone();
+        Frame::from_shared_u8(width, height, bytes, start)
+    }
+}
+
 /// Reads frames `range` of `source` in order, calling `each(index, frame)` with one reused buffer.
 pub fn for_each_frame(
     source: &mut dyn FrameSource,
@@ -544,5 +617,115 @@ pub(crate) fn format_error(path: &Path, detail: impl Into<String>) -> IoError {
     IoError::Format {
         path: path.to_path_buf(),
         detail: detail.into(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::PathBuf;
+
+    /// `frames` frames of 3×2 pixels whose first pixel is the frame's index; it stops after
+    /// `ends_after` of them (a recording shorter than its header says).
+    #[derive(Debug)]
+    struct Counting {
+        meta: VideoMetadata,
+        next: usize,
+        ends_after: usize,
+        path: PathBuf,
+    }
+
+    impl Counting {
+        fn new(frames: usize, ends_after: usize) -> Self {
+            Counting {
+                meta: VideoMetadata::new(VideoFormat::Tiff, 3, 2, frames, 8),
+                next: 0,
+                ends_after,
+                path: PathBuf::from("counting"),
+            }
+        }
+    }
+
+    impl FrameSource for Counting {
+        fn metadata(&self) -> &VideoMetadata {
+            &self.meta
+        }
+        fn path(&self) -> &Path {
+            &self.path
+        }
+        fn seek(&mut self, index: usize) -> Result<(), IoError> {
+            self.next = index;
+            Ok(())
+        }
+        fn read_frame(&mut self, frame: &mut Frame) -> Result<bool, IoError> {
+            if self.next >= self.ends_after.min(self.meta.frames) {
+                return Ok(false);
+            }
+            let px = frame.reset_u8(3, 2);
+            px.fill(0);
+            px[0] = self.next as u8;
+            self.next += 1;
+            Ok(true)
+        }
+    }
+
+    #[test]
+    fn batches_cover_the_range_in_order() {
+        for (range, batch) in [
+            (0..10, 3),
+            (4..9, 64),
+            (2..3, 1),
+            (0..12, 4),
+            (5..5, 2),
+            (0..4, 0),
+        ] {
+            let mut src = Counting::new(12, usize::MAX);
+            let mut seen = Vec::new();
+            for_each_batch(&mut src, range.clone(), batch, |first, frames| {
+                assert!(!frames.is_empty() && frames.len() <= batch.max(1));
+                for (k, f) in frames.iter().enumerate() {
+                    seen.push((first + k, f.get(0, 0) as usize));
+                }
+                Ok::<(), IoError>(())
+            })
+            .unwrap();
+            let expected: Vec<_> = range.clone().map(|i| (i, i)).collect();
+            assert_eq!(seen, expected, "{range:?} in batches of {batch}");
+        }
+        let e = for_each_batch(&mut Counting::new(12, 12), 3..13, 4, |_, _| {
+            Ok::<(), IoError>(())
+        });
+        assert!(e.unwrap_err().to_string().contains("3..13"));
+    }
+
+    #[test]
+    fn the_first_error_of_either_side_stops_both() {
+        // The recording ends early: the batches before the gap are handed over, then its error.
+        let mut src = Counting::new(20, 7);
+        let mut handed = Vec::new();
+        let e = for_each_batch(&mut src, 0..20, 3, |first, frames| {
+            handed.push((first, frames.len()));
+            Ok::<(), IoError>(())
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("frame 7 is missing"), "{e}");
+        assert_eq!(handed, [(0, 3), (3, 3)]);
+        // The caller fails on its second batch: that error comes back and the reader stops (the
+        // call returns at all, and with the caller's error).
+        let mut src = Counting::new(1000, usize::MAX);
+        let mut calls = 0;
+        let e = for_each_batch(&mut src, 0..1000, 2, |first, _| {
+            calls += 1;
+            if first == 2 {
+                Err(format_error(Path::new("x"), "stop here"))
+            } else {
+                Ok(())
+            }
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("stop here"), "{e}");
+        assert_eq!(calls, 2);
+        // It read at most the two batches in flight beyond the failing one.
+        assert!(src.next <= 10, "{}", src.next);
     }
 }

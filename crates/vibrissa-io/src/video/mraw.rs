@@ -21,14 +21,26 @@ pub fn byte_len(pixels: u64, bits: u32) -> Option<u64> {
     pixels.checked_mul(bits as u64).map(|b| b.div_ceil(8))
 }
 
-/// A Photron recording, read frame by frame.
-#[derive(Debug)]
+/// A Photron recording, read frame by frame. 8-bit frames are their bytes: the file is mapped
+/// into memory (`MappedFile`) and each frame views its bytes there, without a copy.
 pub struct MrawReader {
     pub(crate) meta: VideoMetadata,
     mraw_path: PathBuf,
     file: File,
     next: usize,
     bytes: Vec<u8>,
+    map: Option<super::MappedFile>,
+}
+
+impl std::fmt::Debug for MrawReader {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MrawReader")
+            .field("meta", &self.meta)
+            .field("mraw_path", &self.mraw_path)
+            .field("next", &self.next)
+            .field("mapped", &self.map.is_some())
+            .finish()
+    }
 }
 
 impl MrawReader {
@@ -79,12 +91,18 @@ impl MrawReader {
                 ),
             ));
         }
+        let map = if meta.bit_depth == 8 {
+            super::MappedFile::new(&file)
+        } else {
+            None
+        };
         Ok(MrawReader {
             meta,
             mraw_path,
             file,
             next: 0,
             bytes: Vec::new(),
+            map,
         })
     }
 }
@@ -109,6 +127,14 @@ impl FrameSource for MrawReader {
             return Ok(false);
         }
         let (start, end) = frame_bytes(m, self.next);
+        if let Some(map) = &mut self.map {
+            // The size was checked against the header when the file was opened.
+            *frame = map
+                .frame(m.width, m.height, start as usize)
+                .map_err(|e| format_error(&self.mraw_path, e.to_string()))?;
+            self.next += 1;
+            return Ok(true);
+        }
         // 8-bit frames are their bytes: read straight into the frame's buffer.
         let direct = m.bit_depth == 8;
         let buffer = if direct {

@@ -90,11 +90,34 @@ impl Iterator for Values<'_> {
 
 impl ExactSizeIterator for Values<'_> {}
 
+/// Bytes held elsewhere and shared by the frames that view them (a memory-mapped recording of
+/// 8-bit frames, say): [`Frame::from_shared_u8`]. The frames only read them.
+pub type SharedBytes = std::sync::Arc<dyn AsRef<[u8]> + Send + Sync>;
+
 /// The storage of a frame's pixels.
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 enum Buffer {
     U8(Vec<u8>),
     U16(Vec<u16>),
+    /// 8-bit pixels at `start..start + width·height` of shared bytes.
+    Shared {
+        bytes: SharedBytes,
+        start: usize,
+    },
+}
+
+impl std::fmt::Debug for Buffer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Buffer::U8(p) => f.debug_tuple("U8").field(p).finish(),
+            Buffer::U16(p) => f.debug_tuple("U16").field(p).finish(),
+            Buffer::Shared { bytes, start } => f
+                .debug_struct("Shared")
+                .field("bytes", &(**bytes).as_ref().len())
+                .field("start", start)
+                .finish(),
+        }
+    }
 }
 
 /// A `width × height` grey-level image, row by row: pixel (x, y) is column x (the image x axis) of
@@ -120,10 +143,10 @@ impl PartialEq for Frame {
         if (self.width, self.height) != (other.width, other.height) {
             return false;
         }
-        match (&self.pixels, &other.pixels) {
-            (Buffer::U8(a), Buffer::U8(b)) => a == b,
-            (Buffer::U16(a), Buffer::U16(b)) => a == b,
-            _ => self.pixels().iter().eq(other.pixels().iter()),
+        match (self.pixels(), other.pixels()) {
+            (Pixels::U8(a), Pixels::U8(b)) => a == b,
+            (Pixels::U16(a), Pixels::U16(b)) => a == b,
+            (a, b) => a.iter().eq(b.iter()),
         }
     }
 }
@@ -171,6 +194,36 @@ impl Frame {
         })
     }
 
+    /// An 8-bit frame that views `bytes[start..start + width·height]` without copying them (frames
+    /// of a memory-mapped recording); it reads as [`Frame::from_pixels_u8`] of those bytes would.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `pixels` when the bytes end before the frame does.
+    pub fn from_shared_u8(
+        width: usize,
+        height: usize,
+        bytes: SharedBytes,
+        start: usize,
+    ) -> Result<Self> {
+        let len = (*bytes).as_ref().len();
+        let fits = width
+            .checked_mul(height)
+            .and_then(|n| start.checked_add(n))
+            .is_some_and(|end| end <= len);
+        if !fits {
+            return Err(Error::invalid(
+                "pixels",
+                format!("{width}×{height} bytes from byte {start}"),
+                format!("within the {len} bytes shared"),
+            ));
+        }
+        Ok(Frame {
+            width,
+            height,
+            pixels: Buffer::Shared { bytes, start },
+        })
+    }
+
     /// Number of columns.
     pub fn width(&self) -> usize {
         self.width
@@ -184,6 +237,9 @@ impl Frame {
         match &self.pixels {
             Buffer::U8(p) => Pixels::U8(p),
             Buffer::U16(p) => Pixels::U16(p),
+            Buffer::Shared { bytes, start } => {
+                Pixels::U8(&(**bytes).as_ref()[*start..*start + self.width * self.height])
+            }
         }
     }
     /// The pixel at column `x`, row `y` (panics outside the frame).
@@ -192,7 +248,7 @@ impl Frame {
         self.pixels().at(y * self.width + x)
     }
     /// Makes the frame an 8-bit `width × height` frame, reusing its buffer when it already holds
-    /// 8-bit pixels, and returns its pixels for writing (their values are then unspecified).
+    /// 8-bit pixels of its own (a frame of [`Frame::from_shared_u8`] gets a buffer), and returns its pixels for writing (their values are then unspecified).
     pub fn reset_u8(&mut self, width: usize, height: usize) -> &mut [u8] {
         self.width = width;
         self.height = height;
@@ -204,7 +260,7 @@ impl Frame {
                 p.resize(width * height, 0);
                 p
             }
-            Buffer::U16(_) => unreachable!("made 8-bit above"),
+            Buffer::U16(_) | Buffer::Shared { .. } => unreachable!("made 8-bit above"),
         }
     }
     /// Makes the frame a 16-bit `width × height` frame, reusing its buffer when it already holds
@@ -220,7 +276,7 @@ impl Frame {
                 p.resize(width * height, 0);
                 p
             }
-            Buffer::U8(_) => unreachable!("made 16-bit above"),
+            Buffer::U8(_) | Buffer::Shared { .. } => unreachable!("made 16-bit above"),
         }
     }
 }
@@ -248,6 +304,34 @@ mod tests {
             Frame::from_pixels_u8(2, 3, vec![0, 1, 2, 253, 254, 255]).unwrap()
         );
         assert!(Frame::from_pixels_u8(3, 2, vec![0; 5]).is_err());
+    }
+
+    #[test]
+    fn shared_bytes_read_as_the_frame_they_hold() {
+        // Two 3×2 frames after a 1-byte header, viewed in place.
+        let bytes: Vec<u8> = vec![99, 0, 1, 2, 253, 254, 255, 9, 8, 7, 6, 5, 4];
+        let shared: SharedBytes = std::sync::Arc::new(bytes.clone());
+        let a = Frame::from_shared_u8(3, 2, shared.clone(), 1).unwrap();
+        let b = Frame::from_shared_u8(3, 2, shared.clone(), 7).unwrap();
+        assert!(matches!(a.pixels(), Pixels::U8(_)));
+        assert_eq!(
+            a,
+            Frame::from_pixels_u8(3, 2, bytes[1..7].to_vec()).unwrap()
+        );
+        assert_eq!(
+            a,
+            Frame::from_pixels(3, 2, vec![0, 1, 2, 253, 254, 255]).unwrap()
+        );
+        assert_eq!((b.get(0, 0), b.get(2, 1)), (9, 4));
+        assert_ne!(a, b);
+        // The last byte is the frame's end; one more is refused, as is an overflowing size.
+        assert!(Frame::from_shared_u8(3, 2, shared.clone(), 8).is_err());
+        assert!(Frame::from_shared_u8(usize::MAX, 2, shared.clone(), 0).is_err());
+        // Resetting a shared frame gives it a buffer of its own; the shared bytes are untouched.
+        let mut c = a.clone();
+        c.reset_u8(2, 1).copy_from_slice(&[5, 6]);
+        assert_eq!((c.width(), c.get(1, 0)), (2, 6));
+        assert_eq!(a.get(0, 1), 253);
     }
 
     #[test]

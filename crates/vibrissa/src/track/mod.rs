@@ -19,7 +19,7 @@ pub mod whisking;
 
 pub use background::{Background, Polarity};
 pub use barycenter::{Axis, BarycenterOptions, Direction, Roi, barycenters};
-pub use frame::{Frame, Pixels, Sample, Values};
+pub use frame::{Frame, Pixels, Sample, SharedBytes, Values};
 pub use profile::{ClampedCubic, WhiskerInImage, arc_profile, mean_profile, sliding_mean};
 pub use run::{BackgroundChoice, InMemory, TrackOutput, TrackRun, WhiskingReference};
 pub use tracked::{
