@@ -71,6 +71,8 @@ pub struct Kernel {
     taps: Option<Vec<f64>>,
     /// The window's columns weighed down the rows by g, g', g'' (vertical pass, one per column).
     cols: [Vec<f64>; 3],
+    /// The CPU has AVX2: the evaluation is also compiled for it ([`Kernel::eval_avx2`]).
+    avx2: bool,
 }
 
 impl Kernel {
@@ -97,6 +99,7 @@ impl Kernel {
             wy: [z(), z(), z()],
             taps,
             cols: [z(), z(), z()],
+            avx2: has_avx2(),
         }
     }
 
@@ -114,6 +117,7 @@ impl Kernel {
     /// `start` = round(c) − radius. The Gaussian of tap m = k − radius, at d = m − f from c
     /// (f = c − round(c)), is factored as exp(−f²/2σ²)·exp(f/σ²)^m·exp(−m²/2σ²): three
     /// exponentials per evaluation instead of one per tap (equal to a few ulp).
+    #[inline(always)]
     fn weights(&self, w: &mut [Vec<f64>; 3], start: i64, c: f64, derivatives: bool) {
         let sigma = self.sigma;
         let s2 = sigma * sigma;
@@ -195,41 +199,97 @@ impl Kernel {
     /// The derivatives of the smoothed `frame` at (x, y), or None when the window leaves `roi`.
     pub fn jet(&mut self, frame: &Frame, roi: &Roi, x: f64, y: f64) -> Option<Jet> {
         let (x0, y0) = self.window(roi, x, y)?;
-        let mut wx = std::mem::take(&mut self.wx);
-        let mut wy = std::mem::take(&mut self.wy);
-        self.weights(&mut wx, x0, x, true);
-        self.weights(&mut wy, y0, y, true);
-        self.wx = wx;
-        self.wy = wy;
-        Some(match frame.pixels() {
-            Pixels::U8(p) => self.convolve(p, frame.width(), x0 as usize, y0 as usize, 3),
-            Pixels::U16(p) => self.convolve(p, frame.width(), x0 as usize, y0 as usize, 3),
-        })
+        Some(self.eval(frame, x0, y0, x, y, true))
     }
 
     /// The smoothed level of `frame` at (x, y) alone (the `i` of [`Kernel::jet`], a third of the
     /// work), or None when the window leaves `roi`.
     pub fn level(&mut self, frame: &Frame, roi: &Roi, x: f64, y: f64) -> Option<f64> {
         let (x0, y0) = self.window(roi, x, y)?;
+        Some(self.eval(frame, x0, y0, x, y, false).i)
+    }
+
+    /// The jet (or the level alone, `derivatives` false) at (x, y), whose window starts at (x0, y0),
+    /// through the AVX2 build of the same code where the CPU has it.
+    fn eval(&mut self, frame: &Frame, x0: i64, y0: i64, x: f64, y: f64, derivatives: bool) -> Jet {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is set only when the CPU reports AVX2 (`has_avx2`).
+            return unsafe { self.eval_avx2(frame, x0, y0, x, y, derivatives) };
+        }
+        self.eval_inline(frame, x0, y0, x, y, derivatives)
+    }
+
+    /// [`Kernel::eval_inline`] compiled for AVX2: four f64 lanes instead of baseline x86-64's two.
+    /// No fused multiply-add (not enabled; Rust never contracts a·b + c by itself), and the
+    /// vectorised loops are lane by lane (one column, one tap each), so every value is the same
+    /// sequence of IEEE operations as in the baseline build: the same bits on every machine
+    /// (test `avx2_and_baseline_builds_agree_to_the_bit`).
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn eval_avx2(
+        &mut self,
+        frame: &Frame,
+        x0: i64,
+        y0: i64,
+        x: f64,
+        y: f64,
+        derivatives: bool,
+    ) -> Jet {
+        self.eval_inline(frame, x0, y0, x, y, derivatives)
+    }
+
+    #[inline(always)]
+    fn eval_inline(
+        &mut self,
+        frame: &Frame,
+        x0: i64,
+        y0: i64,
+        x: f64,
+        y: f64,
+        derivatives: bool,
+    ) -> Jet {
         let mut wx = std::mem::take(&mut self.wx);
         let mut wy = std::mem::take(&mut self.wy);
-        self.weights(&mut wx, x0, x, false);
-        self.weights(&mut wy, y0, y, false);
+        self.weights(&mut wx, x0, x, derivatives);
+        self.weights(&mut wy, y0, y, derivatives);
         self.wx = wx;
         self.wy = wy;
-        Some(
-            match frame.pixels() {
-                Pixels::U8(p) => self.convolve(p, frame.width(), x0 as usize, y0 as usize, 1),
-                Pixels::U16(p) => self.convolve(p, frame.width(), x0 as usize, y0 as usize, 1),
-            }
-            .i,
-        )
+        let orders = if derivatives { 3 } else { 1 };
+        let (x0, y0) = (x0 as usize, y0 as usize);
+        match frame.pixels() {
+            Pixels::U8(p) => self.convolve(p, frame.width(), x0, y0, orders),
+            Pixels::U16(p) => self.convolve(p, frame.width(), x0, y0, orders),
+        }
     }
 
     /// The separable convolution over the window from (x0, y0): down each column by the vertical
     /// weights first (`orders` of them: g, g', g''), the columns side by side so that the inner loop
     /// runs along a row of pixels, then across by the horizontal weights.
+    #[inline(always)]
     fn convolve<T: Sample>(
+        &mut self,
+        p: &[T],
+        width: usize,
+        x0: usize,
+        y0: usize,
+        orders: usize,
+    ) -> Jet {
+        let n = self.wx[0].len();
+        // The window's last row read LANES wide must stay inside the frame's buffer.
+        if n <= LANES && (y0 + n - 1) * width + x0 + LANES <= p.len() {
+            self.convolve_lanes(p, width, x0, y0, orders)
+        } else {
+            self.convolve_any(p, width, x0, y0, orders)
+        }
+    }
+
+    /// [`Kernel::convolve`] for any window.
+    #[inline(always)]
+    fn convolve_any<T: Sample>(
         &mut self,
         p: &[T],
         width: usize,
@@ -281,6 +341,83 @@ impl Kernel {
                 ..Jet::default()
             }
         }
+    }
+
+    /// [`Kernel::convolve`] for windows of at most `LANES` columns (σ ≤ 1.5 px: 13): the columns'
+    /// sums held in fixed arrays (registers, not memory) and every row read `LANES` pixels wide
+    /// (the columns past the window are summed and not used). The same operations in the same
+    /// order as the general loop: each column's sum is Σⱼ wⱼ·Iⱼ added row after row from 0, the
+    /// dot products across the columns are the same sequential sums.
+    #[inline(always)]
+    fn convolve_lanes<T: Sample>(
+        &self,
+        p: &[T],
+        width: usize,
+        x0: usize,
+        y0: usize,
+        orders: usize,
+    ) -> Jet {
+        let n = self.wx[0].len();
+        let [v0, v1, v2] = &self.wy;
+        let (mut c0, mut c1, mut c2) = ([0.0f64; LANES], [0.0f64; LANES], [0.0f64; LANES]);
+        for j in 0..n {
+            let start = (y0 + j) * width + x0;
+            let Some(row) = p.get(start..start + LANES) else {
+                // Unreachable: the caller checked the last row.
+                break;
+            };
+            let mut v = [0.0f64; LANES];
+            for (v, s) in v.iter_mut().zip(row) {
+                *v = s.value() as f64;
+            }
+            let a0 = v0[j];
+            if orders == 3 {
+                let (a1, a2) = (v1[j], v2[j]);
+                for k in 0..LANES {
+                    c0[k] += a0 * v[k];
+                    c1[k] += a1 * v[k];
+                    c2[k] += a2 * v[k];
+                }
+            } else {
+                for k in 0..LANES {
+                    c0[k] += a0 * v[k];
+                }
+            }
+        }
+        let [w0, w1, w2] = &self.wx;
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let (c0, c1, c2) = (&c0[..n], &c1[..n], &c2[..n]);
+        if orders == 3 {
+            Jet {
+                i: dot(w0, c0),
+                ix: dot(w1, c0),
+                ixx: dot(w2, c0),
+                iy: dot(w0, c1),
+                ixy: dot(w1, c1),
+                iyy: dot(w0, c2),
+            }
+        } else {
+            Jet {
+                i: dot(w0, c0),
+                ..Jet::default()
+            }
+        }
+    }
+}
+
+/// Columns of the fixed-width evaluation ([`Kernel::convolve_lanes`]): the 13 taps of σ ≤ 1.5 px
+/// (radius ⌈4σ⌉ = 6) and up to 16, four AVX2 or eight SSE2 registers of f64.
+const LANES: usize = 16;
+
+/// Whether the CPU has AVX2 (never on other architectures).
+fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
     }
 }
 
@@ -400,6 +537,56 @@ mod tests {
                 }
                 // The level alone is the jet's.
                 assert!((k.level(&f, &roi, x, y).unwrap() - e.i).abs() <= 1e-11 * 255.0);
+            }
+        }
+    }
+
+    /// The bits of a jet, for comparisons that must be exact.
+    fn bits(j: &Jet) -> [u64; 6] {
+        [j.i, j.ix, j.iy, j.ixx, j.ixy, j.iyy].map(f64::to_bits)
+    }
+
+    #[test]
+    fn fixed_width_and_avx2_paths_give_the_general_loops_bits() {
+        // The fixed-width columns and the AVX2 build are the same operations in the same order as
+        // the general loops over the window: equal to the bit, for 8- and 16-bit frames, σ whose
+        // window fits the lanes and σ whose window does not.
+        let (w, h) = (48, 40);
+        let a: Vec<u8> = (0..w * h)
+            .map(|i| ((i * 7919 + (i / w) * 104_729) % 251) as u8)
+            .collect();
+        let b: Vec<u16> = a.iter().map(|&v| v as u16 * 257 + 3).collect();
+        let frames = [
+            Frame::from_pixels_u8(w, h, a).unwrap(),
+            Frame::from_pixels(w, h, b).unwrap(),
+        ];
+        let roi = Roi::new(0, 0, w, h, w, h).unwrap();
+        for f in &frames {
+            for sigma in [0.7, 1.5, 1.9] {
+                let mut k = Kernel::new(sigma);
+                for &(x, y) in &[(20.0, 20.0), (19.37, 21.62), (24.5, 17.49)] {
+                    let (x0, y0) = k.window(&roi, x, y).unwrap();
+                    let mut general = |k: &mut Kernel, derivatives: bool| {
+                        let mut wx = std::mem::take(&mut k.wx);
+                        let mut wy = std::mem::take(&mut k.wy);
+                        k.weights(&mut wx, x0, x, derivatives);
+                        k.weights(&mut wy, y0, y, derivatives);
+                        k.wx = wx;
+                        k.wy = wy;
+                        let (x0, y0, o) = (x0 as usize, y0 as usize, 1 + 2 * derivatives as usize);
+                        match f.pixels() {
+                            Pixels::U8(p) => k.convolve_any(p, w, x0, y0, o),
+                            Pixels::U16(p) => k.convolve_any(p, w, x0, y0, o),
+                        }
+                    };
+                    let (jet, level) = (general(&mut k, true), general(&mut k, false).i);
+                    for avx2 in [false, has_avx2()] {
+                        k.avx2 = avx2;
+                        assert_eq!(bits(&k.jet(f, &roi, x, y).unwrap()), bits(&jet), "σ {sigma}");
+                        let l = k.level(f, &roi, x, y).unwrap();
+                        assert_eq!(l.to_bits(), level.to_bits(), "σ {sigma}");
+                    }
+                }
             }
         }
     }
