@@ -231,6 +231,8 @@ impl Follower<'_> {
         let mut gap_crowded = false;
         // The last good point from which a crowded gap was traced again (once each).
         let mut retraced: Option<usize> = None;
+        // The last neighbour check found the line calm (`crowded`): the next step skips it.
+        let mut calm = false;
         // Enough trace behind to coast on before a neighbour may stop the measurement.
         let settle = 2 * opt.chord_steps;
         let max_steps = (opt.max_length_px / h).ceil() as usize;
@@ -257,7 +259,22 @@ impl Follower<'_> {
             // Another whisker near the line (a crossing ahead, a neighbour alongside) pulls the
             // ridge toward it long before the junction: coast along the prediction instead. (Before
             // the correction, which starts from the jet at the same point, kept in `memo`.)
-            let crowded = c.x.len() > settle && self.crowded(qx, qy, pred_theta);
+            //
+            // A neighbour's bump grows over several steps as it comes within the levels' reach
+            // (they look 5–12 px out, and a crossing approaches by at most one step's length):
+            // after a step whose bumps were under half the threshold the next step takes it as
+            // calm and skips the check (six levels, over half the evaluations of a step), unless
+            // a gap is being bridged or a neighbour's pull tolerated. A neighbour is then seen one
+            // step later at worst, still far outside the ~7 px where its pull starts.
+            let skip = calm && gap_from.is_none() && !tolerate;
+            let crowded = if c.x.len() > settle && !skip {
+                let (crowded, quiet) = self.crowded(qx, qy, pred_theta);
+                calm = quiet;
+                crowded
+            } else {
+                calm = false;
+                false
+            };
             let step = self.correct(qx, qy, pred_theta, reach, true);
             gap_crowded = (gap_crowded && gap_from.is_some()) || crowded;
             if !crowded {
@@ -396,17 +413,19 @@ impl Follower<'_> {
         Some(c)
     }
 
-    /// Whether another line lies beside the predicted point (x, y). Across the normal of `theta`,
-    /// on each side, the smoothed levels at d₁ = 3σ + 1, d₂ = 5σ + 1 and d₃ = 7σ + 1 px, out of the
-    /// line's own blurred profile: on any background that varies linearly across the line (a
-    /// gradient, the edge of a vignette or of the face seen from afar) the middle one is the mean of
-    /// the other two, while a neighbour's blurred profile 2–15 px away bends them. Crowded when
-    /// |I(d₂) − ½(I(d₁) + I(d₃))| exceeds `max_asymmetry` of the line's contrast over I(±d₁).
-    fn crowded(&mut self, x: f64, y: f64, theta: f64) -> bool {
+    /// Whether another line lies beside the predicted point (x, y), and whether the line is calm
+    /// there: no bump over half the threshold (what lets the next step skip the check,
+    /// `follow`). Across the normal of `theta`, on each side, the smoothed levels at d₁ = 3σ + 1,
+    /// d₂ = 5σ + 1 and d₃ = 7σ + 1 px, out of the line's own blurred profile: on any background
+    /// that varies linearly across the line (a gradient, the edge of a vignette or of the face seen
+    /// from afar) the middle one is the mean of the other two, while a neighbour's blurred profile
+    /// 2–15 px away bends them. Crowded when |I(d₂) − ½(I(d₁) + I(d₃))| exceeds `max_asymmetry` of
+    /// the line's contrast over I(±d₁).
+    fn crowded(&mut self, x: f64, y: f64, theta: f64) -> (bool, bool) {
         let (nx, ny) = normal(theta);
         let s = self.kernel.sigma();
         let Some(on) = self.jet(x, y) else {
-            return false;
+            return (false, false);
         };
         let mut level = |d: f64| self.level(x + d * nx, y + d * ny);
         let mut bumps = [0.0; 2];
@@ -417,17 +436,20 @@ impl Follower<'_> {
                 level(side * (5.0 * s + 1.0)),
                 level(side * (7.0 * s + 1.0)),
             ) else {
-                return false;
+                return (false, false);
             };
             bumps[k] = l2 - 0.5 * (l1 + l3);
             near[k] = l1;
         }
-        // Past the tip (no contrast left) there is nothing to protect: not crowded.
+        // Past the tip (no contrast left) there is nothing to protect: not crowded (nor calm: the
+        // check goes on at every step).
         let contrast = -self.sign * (on.i - 0.5 * (near[0] + near[1]));
-        contrast >= 0.5 * self.opt.min_contrast
-            && bumps
-                .iter()
-                .any(|b| b.abs() > self.opt.max_asymmetry * contrast)
+        if contrast < 0.5 * self.opt.min_contrast {
+            return (false, false);
+        }
+        let bump = bumps[0].abs().max(bumps[1].abs());
+        let limit = self.opt.max_asymmetry * contrast;
+        (bump > limit, bump <= 0.5 * limit)
     }
 
     /// The contrast of the line at (x, y) across the normal of `theta`: the smoothed level on it
