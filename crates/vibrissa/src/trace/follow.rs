@@ -61,6 +61,13 @@ fn end_fit(c: &Curve, g: usize, span: usize) -> Option<(f64, f64)> {
     Some((phi + b.atan(), 2.0 * q / (1.0 + b * b).powf(1.5)))
 }
 
+/// Newton's last correction across the line (pixels) before it stops: the point is then within
+/// ~10⁻⁴ px of the ridge (after a correction d the error is of order d²·I‴/2I″ across the line,
+/// and I‴ ≈ 0 at the centre of a symmetric profile), and the line checks use the jet at most this
+/// far from it. 0.02 px rather than 10⁻³ px: most steps stop after the jet at the predicted point
+/// and its one correction, without a second jet.
+const NEWTON_TOL_PX: f64 = 0.02;
+
 fn unit(theta: f64) -> (f64, f64) {
     (theta.cos(), -theta.sin())
 }
@@ -137,7 +144,7 @@ impl Follower<'_> {
             if off.abs() > reach {
                 return Step::Refused;
             }
-            if d.abs() < 1e-3 {
+            if d.abs() < NEWTON_TOL_PX {
                 break;
             }
         }
