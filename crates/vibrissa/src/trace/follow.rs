@@ -434,20 +434,18 @@ impl Follower<'_> {
         let Some(on) = self.jet(x, y) else {
             return (false, false);
         };
-        let mut level = |d: f64| self.level(x + d * nx, y + d * ny);
-        let mut bumps = [0.0; 2];
-        let mut near = [0.0; 2];
+        let at = |d: f64| (x + d * nx, y + d * ny);
+        let mut points = [(0.0, 0.0); 6];
         for (k, side) in [1.0, -1.0].into_iter().enumerate() {
-            let (Some(l1), Some(l2), Some(l3)) = (
-                level(side * (3.0 * s + 1.0)),
-                level(side * (5.0 * s + 1.0)),
-                level(side * (7.0 * s + 1.0)),
-            ) else {
-                return (false, false);
-            };
-            bumps[k] = l2 - 0.5 * (l1 + l3);
-            near[k] = l1;
+            points[3 * k] = at(side * (3.0 * s + 1.0));
+            points[3 * k + 1] = at(side * (5.0 * s + 1.0));
+            points[3 * k + 2] = at(side * (7.0 * s + 1.0));
         }
+        let Some(l) = self.kernel.levels(self.frame, self.roi, points) else {
+            return (false, false);
+        };
+        let bumps = [l[1] - 0.5 * (l[0] + l[2]), l[4] - 0.5 * (l[3] + l[5])];
+        let near = [l[0], l[3]];
         // Past the tip (no contrast left) there is nothing to protect: not crowded (nor calm: the
         // check goes on at every step).
         let contrast = -self.sign * (on.i - 0.5 * (near[0] + near[1]));

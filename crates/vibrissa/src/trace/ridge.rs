@@ -209,6 +209,120 @@ impl Kernel {
         Some(self.eval(frame, x0, y0, x, y, false).i)
     }
 
+    /// The smoothed levels of `frame` at `N` ≤ 8 points at once (each the [`Kernel::level`] there,
+    /// to the bit), or None when a window leaves `roi`. The tap weights of the 2N axes are computed
+    /// side by side, one axis per vector lane (each lane the same operations in the same order as
+    /// `weights`), instead of one axis after the other in dependent chains of 13 multiplications and
+    /// additions: what the neighbour check's six levels per step cost most (`follow::crowded`).
+    pub fn levels<const N: usize>(
+        &mut self,
+        frame: &Frame,
+        roi: &Roi,
+        points: [(f64, f64); N],
+    ) -> Option<[f64; N]> {
+        let mut starts = [(0i64, 0i64); N];
+        for (s, &(x, y)) in starts.iter_mut().zip(&points) {
+            *s = self.window(roi, x, y)?;
+        }
+        if N > AXES / 2 || self.wx[0].len() > LANES || self.taps.is_none() {
+            let mut out = [0.0; N];
+            for (o, (&(x, y), &(x0, y0))) in out.iter_mut().zip(points.iter().zip(&starts)) {
+                *o = self.eval(frame, x0, y0, x, y, false).i;
+            }
+            return Some(out);
+        }
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is set only when the CPU reports AVX2 (`has_avx2`).
+            return Some(unsafe { self.levels_avx2(frame, &points, &starts) });
+        }
+        Some(self.levels_inline(frame, &points, &starts))
+    }
+
+    /// [`Kernel::levels_inline`] compiled for AVX2 (see [`Kernel::eval_avx2`]).
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn levels_avx2<const N: usize>(
+        &mut self,
+        frame: &Frame,
+        points: &[(f64, f64); N],
+        starts: &[(i64, i64); N],
+    ) -> [f64; N] {
+        self.levels_inline(frame, points, starts)
+    }
+
+    /// The levels at `points` whose windows start at `starts`: N ≤ AXES / 2, a window of at most
+    /// `LANES` taps, factored taps (checked by [`Kernel::levels`]).
+    #[inline(always)]
+    fn levels_inline<const N: usize>(
+        &mut self,
+        frame: &Frame,
+        points: &[(f64, f64); N],
+        starts: &[(i64, i64); N],
+    ) -> [f64; N] {
+        let n = self.wx[0].len();
+        let r = self.radius as usize;
+        let s2 = self.sigma * self.sigma;
+        let norm = 1.0 / ((2.0 * std::f64::consts::PI).sqrt() * self.sigma);
+        // Lane l < N: the x axis of point l; N + l: its y axis; the lanes past 2N are unused.
+        let mut f = [0.0f64; AXES];
+        for (l, (&(x, y), &(x0, y0))) in points.iter().zip(starts).enumerate() {
+            f[l] = x - (x0 + self.radius) as f64;
+            f[N + l] = y - (y0 + self.radius) as f64;
+        }
+        let (mut g0, mut up, mut down) = ([0.0f64; AXES], [0.0f64; AXES], [0.0f64; AXES]);
+        for l in 0..2 * N {
+            g0[l] = norm * (-0.5 * f[l] * f[l] / s2).exp();
+            up[l] = (f[l] / s2).exp();
+            down[l] = 1.0 / up[l];
+        }
+        // w[k][l]: tap k of axis l, as `weights` makes it.
+        let taps = self.taps.as_deref().unwrap_or(&[]);
+        let mut w = [[0.0f64; AXES]; LANES];
+        let mut e = g0;
+        for k in r..n {
+            for l in 0..AXES {
+                w[k][l] = e[l] * taps[k];
+                e[l] *= up[l];
+            }
+        }
+        for l in 0..AXES {
+            e[l] = g0[l] * down[l];
+        }
+        for k in (0..r).rev() {
+            for l in 0..AXES {
+                w[k][l] = e[l] * taps[k];
+                e[l] *= down[l];
+            }
+        }
+        let mut sum = [0.0f64; AXES];
+        for row in &w[..n] {
+            for l in 0..AXES {
+                sum[l] += row[l];
+            }
+        }
+        for l in 0..AXES {
+            sum[l] = 1.0 / sum[l];
+        }
+        let mut out = [0.0; N];
+        for (l, (o, &(x0, y0))) in out.iter_mut().zip(starts).enumerate() {
+            for (k, row) in w[..n].iter().enumerate() {
+                self.wx[0][k] = row[l] * sum[l];
+                self.wy[0][k] = row[N + l] * sum[N + l];
+            }
+            let (x0, y0) = (x0 as usize, y0 as usize);
+            *o = match frame.pixels() {
+                Pixels::U8(p) => self.convolve(p, frame.width(), x0, y0, 1),
+                Pixels::U16(p) => self.convolve(p, frame.width(), x0, y0, 1),
+            }
+            .i;
+        }
+        out
+    }
+
     /// The jet (or the level alone, `derivatives` false) at (x, y), whose window starts at (x0, y0),
     /// through the AVX2 build of the same code where the CPU has it.
     fn eval(&mut self, frame: &Frame, x0: i64, y0: i64, x: f64, y: f64, derivatives: bool) -> Jet {
@@ -409,6 +523,10 @@ impl Kernel {
 /// (radius ⌈4σ⌉ = 6) and up to 16, four AVX2 or eight SSE2 registers of f64.
 const LANES: usize = 16;
 
+/// Axes whose tap weights [`Kernel::levels`] computes side by side: two per point, up to 8 points
+/// (four AVX2 registers of f64 per tap).
+const AXES: usize = 16;
+
 /// Whether the CPU has AVX2 (never on other architectures).
 fn has_avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
@@ -566,7 +684,7 @@ mod tests {
                 let mut k = Kernel::new(sigma);
                 for &(x, y) in &[(20.0, 20.0), (19.37, 21.62), (24.5, 17.49)] {
                     let (x0, y0) = k.window(&roi, x, y).unwrap();
-                    let mut general = |k: &mut Kernel, derivatives: bool| {
+                    let general = |k: &mut Kernel, derivatives: bool| {
                         let mut wx = std::mem::take(&mut k.wx);
                         let mut wy = std::mem::take(&mut k.wy);
                         k.weights(&mut wx, x0, x, derivatives);
@@ -588,6 +706,40 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    #[test]
+    fn levels_at_once_are_each_levels_bits() {
+        let (w, h) = (48, 40);
+        let px: Vec<u8> = (0..w * h)
+            .map(|i| ((i * 7919 + (i / w) * 104_729) % 251) as u8)
+            .collect();
+        let f = Frame::from_pixels_u8(w, h, px).unwrap();
+        let roi = Roi::new(0, 0, w, h, w, h).unwrap();
+        let points = [
+            (20.0, 20.0),
+            (19.37, 21.62),
+            (24.5, 17.49),
+            (17.01, 22.98),
+            (22.6, 19.5),
+            (21.25, 20.75),
+        ];
+        // σ 1.5: the lanes; σ 1.9 (17 taps) and 0.04 (taps not factored): one level after another.
+        for sigma in [0.7, 1.5, 1.9, 0.04] {
+            let mut k = Kernel::new(sigma);
+            for avx2 in [false, has_avx2()] {
+                k.avx2 = avx2;
+                let all = k.levels(&f, &roi, points).unwrap();
+                for (&(x, y), l) in points.iter().zip(all) {
+                    let one = k.level(&f, &roi, x, y).unwrap();
+                    assert_eq!(l.to_bits(), one.to_bits(), "σ {sigma} at {x},{y}");
+                }
+            }
+            // One window outside the region: None, as `level` there.
+            let mut out = points;
+            out[3] = (0.0, 20.0);
+            assert!(k.levels(&f, &roi, out).is_none());
         }
     }
 
