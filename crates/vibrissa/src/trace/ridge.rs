@@ -700,7 +700,11 @@ mod tests {
                     let (jet, level) = (general(&mut k, true), general(&mut k, false).i);
                     for avx2 in [false, has_avx2()] {
                         k.avx2 = avx2;
-                        assert_eq!(bits(&k.jet(f, &roi, x, y).unwrap()), bits(&jet), "σ {sigma}");
+                        assert_eq!(
+                            bits(&k.jet(f, &roi, x, y).unwrap()),
+                            bits(&jet),
+                            "σ {sigma}"
+                        );
                         let l = k.level(f, &roi, x, y).unwrap();
                         assert_eq!(l.to_bits(), level.to_bits(), "σ {sigma}");
                     }
