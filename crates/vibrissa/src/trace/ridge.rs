@@ -304,8 +304,8 @@ impl Kernel {
                 sum[l] += row[l];
             }
         }
-        for l in 0..AXES {
-            sum[l] = 1.0 / sum[l];
+        for s in &mut sum {
+            *s = 1.0 / *s;
         }
         let mut out = [0.0; N];
         for (l, (o, &(x0, y0))) in out.iter_mut().zip(starts).enumerate() {
