@@ -61,6 +61,13 @@ fn end_fit(c: &Curve, g: usize, span: usize) -> Option<(f64, f64)> {
     Some((phi + b.atan(), 2.0 * q / (1.0 + b * b).powf(1.5)))
 }
 
+/// Newton's last correction across the line (pixels) before it stops: the point is then within
+/// ~10⁻⁴ px of the ridge (after a correction d the error is of order d²·I‴/2I″ across the line,
+/// and I‴ ≈ 0 at the centre of a symmetric profile), and the line checks use the jet at most this
+/// far from it. 0.02 px rather than 10⁻³ px: most steps stop after the jet at the predicted point
+/// and its one correction, without a second jet.
+const NEWTON_TOL_PX: f64 = 0.02;
+
 fn unit(theta: f64) -> (f64, f64) {
     (theta.cos(), -theta.sin())
 }
@@ -137,7 +144,7 @@ impl Follower<'_> {
             if off.abs() > reach {
                 return Step::Refused;
             }
-            if d.abs() < 1e-3 {
+            if d.abs() < NEWTON_TOL_PX {
                 break;
             }
         }
@@ -231,6 +238,8 @@ impl Follower<'_> {
         let mut gap_crowded = false;
         // The last good point from which a crowded gap was traced again (once each).
         let mut retraced: Option<usize> = None;
+        // The last neighbour check found the line calm (`crowded`): the next step skips it.
+        let mut calm = false;
         // Enough trace behind to coast on before a neighbour may stop the measurement.
         let settle = 2 * opt.chord_steps;
         let max_steps = (opt.max_length_px / h).ceil() as usize;
@@ -257,7 +266,22 @@ impl Follower<'_> {
             // Another whisker near the line (a crossing ahead, a neighbour alongside) pulls the
             // ridge toward it long before the junction: coast along the prediction instead. (Before
             // the correction, which starts from the jet at the same point, kept in `memo`.)
-            let crowded = c.x.len() > settle && self.crowded(qx, qy, pred_theta);
+            //
+            // A neighbour's bump grows over several steps as it comes within the levels' reach
+            // (they look 5–12 px out, and a crossing approaches by at most one step's length):
+            // after a step whose bumps were under half the threshold the next step takes it as
+            // calm and skips the check (six levels, over half the evaluations of a step), unless
+            // a gap is being bridged or a neighbour's pull tolerated. A neighbour is then seen one
+            // step later at worst, still far outside the ~7 px where its pull starts.
+            let skip = calm && gap_from.is_none() && !tolerate;
+            let crowded = if c.x.len() > settle && !skip {
+                let (crowded, quiet) = self.crowded(qx, qy, pred_theta);
+                calm = quiet;
+                crowded
+            } else {
+                calm = false;
+                false
+            };
             let step = self.correct(qx, qy, pred_theta, reach, true);
             gap_crowded = (gap_crowded && gap_from.is_some()) || crowded;
             if !crowded {
@@ -396,38 +420,41 @@ impl Follower<'_> {
         Some(c)
     }
 
-    /// Whether another line lies beside the predicted point (x, y). Across the normal of `theta`,
-    /// on each side, the smoothed levels at d₁ = 3σ + 1, d₂ = 5σ + 1 and d₃ = 7σ + 1 px, out of the
-    /// line's own blurred profile: on any background that varies linearly across the line (a
-    /// gradient, the edge of a vignette or of the face seen from afar) the middle one is the mean of
-    /// the other two, while a neighbour's blurred profile 2–15 px away bends them. Crowded when
-    /// |I(d₂) − ½(I(d₁) + I(d₃))| exceeds `max_asymmetry` of the line's contrast over I(±d₁).
-    fn crowded(&mut self, x: f64, y: f64, theta: f64) -> bool {
+    /// Whether another line lies beside the predicted point (x, y), and whether the line is calm
+    /// there: no bump over half the threshold (what lets the next step skip the check,
+    /// `follow`). Across the normal of `theta`, on each side, the smoothed levels at d₁ = 3σ + 1,
+    /// d₂ = 5σ + 1 and d₃ = 7σ + 1 px, out of the line's own blurred profile: on any background
+    /// that varies linearly across the line (a gradient, the edge of a vignette or of the face seen
+    /// from afar) the middle one is the mean of the other two, while a neighbour's blurred profile
+    /// 2–15 px away bends them. Crowded when |I(d₂) − ½(I(d₁) + I(d₃))| exceeds `max_asymmetry` of
+    /// the line's contrast over I(±d₁).
+    fn crowded(&mut self, x: f64, y: f64, theta: f64) -> (bool, bool) {
         let (nx, ny) = normal(theta);
         let s = self.kernel.sigma();
         let Some(on) = self.jet(x, y) else {
-            return false;
+            return (false, false);
         };
-        let mut level = |d: f64| self.level(x + d * nx, y + d * ny);
-        let mut bumps = [0.0; 2];
-        let mut near = [0.0; 2];
+        let at = |d: f64| (x + d * nx, y + d * ny);
+        let mut points = [(0.0, 0.0); 6];
         for (k, side) in [1.0, -1.0].into_iter().enumerate() {
-            let (Some(l1), Some(l2), Some(l3)) = (
-                level(side * (3.0 * s + 1.0)),
-                level(side * (5.0 * s + 1.0)),
-                level(side * (7.0 * s + 1.0)),
-            ) else {
-                return false;
-            };
-            bumps[k] = l2 - 0.5 * (l1 + l3);
-            near[k] = l1;
+            points[3 * k] = at(side * (3.0 * s + 1.0));
+            points[3 * k + 1] = at(side * (5.0 * s + 1.0));
+            points[3 * k + 2] = at(side * (7.0 * s + 1.0));
         }
-        // Past the tip (no contrast left) there is nothing to protect: not crowded.
+        let Some(l) = self.kernel.levels(self.frame, self.roi, points) else {
+            return (false, false);
+        };
+        let bumps = [l[1] - 0.5 * (l[0] + l[2]), l[4] - 0.5 * (l[3] + l[5])];
+        let near = [l[0], l[3]];
+        // Past the tip (no contrast left) there is nothing to protect: not crowded (nor calm: the
+        // check goes on at every step).
         let contrast = -self.sign * (on.i - 0.5 * (near[0] + near[1]));
-        contrast >= 0.5 * self.opt.min_contrast
-            && bumps
-                .iter()
-                .any(|b| b.abs() > self.opt.max_asymmetry * contrast)
+        if contrast < 0.5 * self.opt.min_contrast {
+            return (false, false);
+        }
+        let bump = bumps[0].abs().max(bumps[1].abs());
+        let limit = self.opt.max_asymmetry * contrast;
+        (bump > limit, bump <= 0.5 * limit)
     }
 
     /// The contrast of the line at (x, y) across the normal of `theta`: the smoothed level on it

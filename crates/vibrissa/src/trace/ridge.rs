@@ -71,6 +71,8 @@ pub struct Kernel {
     taps: Option<Vec<f64>>,
     /// The window's columns weighed down the rows by g, g', g'' (vertical pass, one per column).
     cols: [Vec<f64>; 3],
+    /// The CPU has AVX2: the evaluation is also compiled for it ([`Kernel::eval_avx2`]).
+    avx2: bool,
 }
 
 impl Kernel {
@@ -97,6 +99,7 @@ impl Kernel {
             wy: [z(), z(), z()],
             taps,
             cols: [z(), z(), z()],
+            avx2: has_avx2(),
         }
     }
 
@@ -114,6 +117,7 @@ impl Kernel {
     /// `start` = round(c) − radius. The Gaussian of tap m = k − radius, at d = m − f from c
     /// (f = c − round(c)), is factored as exp(−f²/2σ²)·exp(f/σ²)^m·exp(−m²/2σ²): three
     /// exponentials per evaluation instead of one per tap (equal to a few ulp).
+    #[inline(always)]
     fn weights(&self, w: &mut [Vec<f64>; 3], start: i64, c: f64, derivatives: bool) {
         let sigma = self.sigma;
         let s2 = sigma * sigma;
@@ -195,41 +199,211 @@ impl Kernel {
     /// The derivatives of the smoothed `frame` at (x, y), or None when the window leaves `roi`.
     pub fn jet(&mut self, frame: &Frame, roi: &Roi, x: f64, y: f64) -> Option<Jet> {
         let (x0, y0) = self.window(roi, x, y)?;
-        let mut wx = std::mem::take(&mut self.wx);
-        let mut wy = std::mem::take(&mut self.wy);
-        self.weights(&mut wx, x0, x, true);
-        self.weights(&mut wy, y0, y, true);
-        self.wx = wx;
-        self.wy = wy;
-        Some(match frame.pixels() {
-            Pixels::U8(p) => self.convolve(p, frame.width(), x0 as usize, y0 as usize, 3),
-            Pixels::U16(p) => self.convolve(p, frame.width(), x0 as usize, y0 as usize, 3),
-        })
+        Some(self.eval(frame, x0, y0, x, y, true))
     }
 
     /// The smoothed level of `frame` at (x, y) alone (the `i` of [`Kernel::jet`], a third of the
     /// work), or None when the window leaves `roi`.
     pub fn level(&mut self, frame: &Frame, roi: &Roi, x: f64, y: f64) -> Option<f64> {
         let (x0, y0) = self.window(roi, x, y)?;
+        Some(self.eval(frame, x0, y0, x, y, false).i)
+    }
+
+    /// The smoothed levels of `frame` at `N` ≤ 8 points at once (each the [`Kernel::level`] there,
+    /// to the bit), or None when a window leaves `roi`. The tap weights of the 2N axes are computed
+    /// side by side, one axis per vector lane (each lane the same operations in the same order as
+    /// `weights`), instead of one axis after the other in dependent chains of 13 multiplications and
+    /// additions: what the neighbour check's six levels per step cost most (`follow::crowded`).
+    pub fn levels<const N: usize>(
+        &mut self,
+        frame: &Frame,
+        roi: &Roi,
+        points: [(f64, f64); N],
+    ) -> Option<[f64; N]> {
+        let mut starts = [(0i64, 0i64); N];
+        for (s, &(x, y)) in starts.iter_mut().zip(&points) {
+            *s = self.window(roi, x, y)?;
+        }
+        if N > AXES / 2 || self.wx[0].len() > LANES || self.taps.is_none() {
+            let mut out = [0.0; N];
+            for (o, (&(x, y), &(x0, y0))) in out.iter_mut().zip(points.iter().zip(&starts)) {
+                *o = self.eval(frame, x0, y0, x, y, false).i;
+            }
+            return Some(out);
+        }
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is set only when the CPU reports AVX2 (`has_avx2`).
+            return Some(unsafe { self.levels_avx2(frame, &points, &starts) });
+        }
+        Some(self.levels_inline(frame, &points, &starts))
+    }
+
+    /// [`Kernel::levels_inline`] compiled for AVX2 (see [`Kernel::eval_avx2`]).
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn levels_avx2<const N: usize>(
+        &mut self,
+        frame: &Frame,
+        points: &[(f64, f64); N],
+        starts: &[(i64, i64); N],
+    ) -> [f64; N] {
+        self.levels_inline(frame, points, starts)
+    }
+
+    /// The levels at `points` whose windows start at `starts`: N ≤ AXES / 2, a window of at most
+    /// `LANES` taps, factored taps (checked by [`Kernel::levels`]).
+    #[inline(always)]
+    fn levels_inline<const N: usize>(
+        &mut self,
+        frame: &Frame,
+        points: &[(f64, f64); N],
+        starts: &[(i64, i64); N],
+    ) -> [f64; N] {
+        let n = self.wx[0].len();
+        let r = self.radius as usize;
+        let s2 = self.sigma * self.sigma;
+        let norm = 1.0 / ((2.0 * std::f64::consts::PI).sqrt() * self.sigma);
+        // Lane l < N: the x axis of point l; N + l: its y axis; the lanes past 2N are unused.
+        let mut f = [0.0f64; AXES];
+        for (l, (&(x, y), &(x0, y0))) in points.iter().zip(starts).enumerate() {
+            f[l] = x - (x0 + self.radius) as f64;
+            f[N + l] = y - (y0 + self.radius) as f64;
+        }
+        let (mut g0, mut up, mut down) = ([0.0f64; AXES], [0.0f64; AXES], [0.0f64; AXES]);
+        for l in 0..2 * N {
+            g0[l] = norm * (-0.5 * f[l] * f[l] / s2).exp();
+            up[l] = (f[l] / s2).exp();
+            down[l] = 1.0 / up[l];
+        }
+        // w[k][l]: tap k of axis l, as `weights` makes it.
+        let taps = self.taps.as_deref().unwrap_or(&[]);
+        let mut w = [[0.0f64; AXES]; LANES];
+        let mut e = g0;
+        for k in r..n {
+            for l in 0..AXES {
+                w[k][l] = e[l] * taps[k];
+                e[l] *= up[l];
+            }
+        }
+        for l in 0..AXES {
+            e[l] = g0[l] * down[l];
+        }
+        for k in (0..r).rev() {
+            for l in 0..AXES {
+                w[k][l] = e[l] * taps[k];
+                e[l] *= down[l];
+            }
+        }
+        let mut sum = [0.0f64; AXES];
+        for row in &w[..n] {
+            for l in 0..AXES {
+                sum[l] += row[l];
+            }
+        }
+        for s in &mut sum {
+            *s = 1.0 / *s;
+        }
+        let mut out = [0.0; N];
+        for (l, (o, &(x0, y0))) in out.iter_mut().zip(starts).enumerate() {
+            for (k, row) in w[..n].iter().enumerate() {
+                self.wx[0][k] = row[l] * sum[l];
+                self.wy[0][k] = row[N + l] * sum[N + l];
+            }
+            let (x0, y0) = (x0 as usize, y0 as usize);
+            *o = match frame.pixels() {
+                Pixels::U8(p) => self.convolve(p, frame.width(), x0, y0, 1),
+                Pixels::U16(p) => self.convolve(p, frame.width(), x0, y0, 1),
+            }
+            .i;
+        }
+        out
+    }
+
+    /// The jet (or the level alone, `derivatives` false) at (x, y), whose window starts at (x0, y0),
+    /// through the AVX2 build of the same code where the CPU has it.
+    fn eval(&mut self, frame: &Frame, x0: i64, y0: i64, x: f64, y: f64, derivatives: bool) -> Jet {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is set only when the CPU reports AVX2 (`has_avx2`).
+            return unsafe { self.eval_avx2(frame, x0, y0, x, y, derivatives) };
+        }
+        self.eval_inline(frame, x0, y0, x, y, derivatives)
+    }
+
+    /// [`Kernel::eval_inline`] compiled for AVX2: four f64 lanes instead of baseline x86-64's two.
+    /// No fused multiply-add (not enabled; Rust never contracts a·b + c by itself), and the
+    /// vectorised loops are lane by lane (one column, one tap each), so every value is the same
+    /// sequence of IEEE operations as in the baseline build: the same bits on every machine
+    /// (test `avx2_and_baseline_builds_agree_to_the_bit`).
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn eval_avx2(
+        &mut self,
+        frame: &Frame,
+        x0: i64,
+        y0: i64,
+        x: f64,
+        y: f64,
+        derivatives: bool,
+    ) -> Jet {
+        self.eval_inline(frame, x0, y0, x, y, derivatives)
+    }
+
+    #[inline(always)]
+    fn eval_inline(
+        &mut self,
+        frame: &Frame,
+        x0: i64,
+        y0: i64,
+        x: f64,
+        y: f64,
+        derivatives: bool,
+    ) -> Jet {
         let mut wx = std::mem::take(&mut self.wx);
         let mut wy = std::mem::take(&mut self.wy);
-        self.weights(&mut wx, x0, x, false);
-        self.weights(&mut wy, y0, y, false);
+        self.weights(&mut wx, x0, x, derivatives);
+        self.weights(&mut wy, y0, y, derivatives);
         self.wx = wx;
         self.wy = wy;
-        Some(
-            match frame.pixels() {
-                Pixels::U8(p) => self.convolve(p, frame.width(), x0 as usize, y0 as usize, 1),
-                Pixels::U16(p) => self.convolve(p, frame.width(), x0 as usize, y0 as usize, 1),
-            }
-            .i,
-        )
+        let orders = if derivatives { 3 } else { 1 };
+        let (x0, y0) = (x0 as usize, y0 as usize);
+        match frame.pixels() {
+            Pixels::U8(p) => self.convolve(p, frame.width(), x0, y0, orders),
+            Pixels::U16(p) => self.convolve(p, frame.width(), x0, y0, orders),
+        }
     }
 
     /// The separable convolution over the window from (x0, y0): down each column by the vertical
     /// weights first (`orders` of them: g, g', g''), the columns side by side so that the inner loop
     /// runs along a row of pixels, then across by the horizontal weights.
+    #[inline(always)]
     fn convolve<T: Sample>(
+        &mut self,
+        p: &[T],
+        width: usize,
+        x0: usize,
+        y0: usize,
+        orders: usize,
+    ) -> Jet {
+        let n = self.wx[0].len();
+        // The window's last row read LANES wide must stay inside the frame's buffer.
+        if n <= LANES && (y0 + n - 1) * width + x0 + LANES <= p.len() {
+            self.convolve_lanes(p, width, x0, y0, orders)
+        } else {
+            self.convolve_any(p, width, x0, y0, orders)
+        }
+    }
+
+    /// [`Kernel::convolve`] for any window.
+    #[inline(always)]
+    fn convolve_any<T: Sample>(
         &mut self,
         p: &[T],
         width: usize,
@@ -281,6 +455,87 @@ impl Kernel {
                 ..Jet::default()
             }
         }
+    }
+
+    /// [`Kernel::convolve`] for windows of at most `LANES` columns (σ ≤ 1.5 px: 13): the columns'
+    /// sums held in fixed arrays (registers, not memory) and every row read `LANES` pixels wide
+    /// (the columns past the window are summed and not used). The same operations in the same
+    /// order as the general loop: each column's sum is Σⱼ wⱼ·Iⱼ added row after row from 0, the
+    /// dot products across the columns are the same sequential sums.
+    #[inline(always)]
+    fn convolve_lanes<T: Sample>(
+        &self,
+        p: &[T],
+        width: usize,
+        x0: usize,
+        y0: usize,
+        orders: usize,
+    ) -> Jet {
+        let n = self.wx[0].len();
+        let [v0, v1, v2] = &self.wy;
+        let (mut c0, mut c1, mut c2) = ([0.0f64; LANES], [0.0f64; LANES], [0.0f64; LANES]);
+        for j in 0..n {
+            let start = (y0 + j) * width + x0;
+            let Some(row) = p.get(start..start + LANES) else {
+                // Unreachable: the caller checked the last row.
+                break;
+            };
+            let mut v = [0.0f64; LANES];
+            for (v, s) in v.iter_mut().zip(row) {
+                *v = s.value() as f64;
+            }
+            let a0 = v0[j];
+            if orders == 3 {
+                let (a1, a2) = (v1[j], v2[j]);
+                for k in 0..LANES {
+                    c0[k] += a0 * v[k];
+                    c1[k] += a1 * v[k];
+                    c2[k] += a2 * v[k];
+                }
+            } else {
+                for k in 0..LANES {
+                    c0[k] += a0 * v[k];
+                }
+            }
+        }
+        let [w0, w1, w2] = &self.wx;
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let (c0, c1, c2) = (&c0[..n], &c1[..n], &c2[..n]);
+        if orders == 3 {
+            Jet {
+                i: dot(w0, c0),
+                ix: dot(w1, c0),
+                ixx: dot(w2, c0),
+                iy: dot(w0, c1),
+                ixy: dot(w1, c1),
+                iyy: dot(w0, c2),
+            }
+        } else {
+            Jet {
+                i: dot(w0, c0),
+                ..Jet::default()
+            }
+        }
+    }
+}
+
+/// Columns of the fixed-width evaluation ([`Kernel::convolve_lanes`]): the 13 taps of σ ≤ 1.5 px
+/// (radius ⌈4σ⌉ = 6) and up to 16, four AVX2 or eight SSE2 registers of f64.
+const LANES: usize = 16;
+
+/// Axes whose tap weights [`Kernel::levels`] computes side by side: two per point, up to 8 points
+/// (four AVX2 registers of f64 per tap).
+const AXES: usize = 16;
+
+/// Whether the CPU has AVX2 (never on other architectures).
+fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
     }
 }
 
@@ -401,6 +656,94 @@ mod tests {
                 // The level alone is the jet's.
                 assert!((k.level(&f, &roi, x, y).unwrap() - e.i).abs() <= 1e-11 * 255.0);
             }
+        }
+    }
+
+    /// The bits of a jet, for comparisons that must be exact.
+    fn bits(j: &Jet) -> [u64; 6] {
+        [j.i, j.ix, j.iy, j.ixx, j.ixy, j.iyy].map(f64::to_bits)
+    }
+
+    #[test]
+    fn fixed_width_and_avx2_paths_give_the_general_loops_bits() {
+        // The fixed-width columns and the AVX2 build are the same operations in the same order as
+        // the general loops over the window: equal to the bit, for 8- and 16-bit frames, σ whose
+        // window fits the lanes and σ whose window does not.
+        let (w, h) = (48, 40);
+        let a: Vec<u8> = (0..w * h)
+            .map(|i| ((i * 7919 + (i / w) * 104_729) % 251) as u8)
+            .collect();
+        let b: Vec<u16> = a.iter().map(|&v| v as u16 * 257 + 3).collect();
+        let frames = [
+            Frame::from_pixels_u8(w, h, a).unwrap(),
+            Frame::from_pixels(w, h, b).unwrap(),
+        ];
+        let roi = Roi::new(0, 0, w, h, w, h).unwrap();
+        for f in &frames {
+            for sigma in [0.7, 1.5, 1.9] {
+                let mut k = Kernel::new(sigma);
+                for &(x, y) in &[(20.0, 20.0), (19.37, 21.62), (24.5, 17.49)] {
+                    let (x0, y0) = k.window(&roi, x, y).unwrap();
+                    let general = |k: &mut Kernel, derivatives: bool| {
+                        let mut wx = std::mem::take(&mut k.wx);
+                        let mut wy = std::mem::take(&mut k.wy);
+                        k.weights(&mut wx, x0, x, derivatives);
+                        k.weights(&mut wy, y0, y, derivatives);
+                        k.wx = wx;
+                        k.wy = wy;
+                        let (x0, y0, o) = (x0 as usize, y0 as usize, 1 + 2 * derivatives as usize);
+                        match f.pixels() {
+                            Pixels::U8(p) => k.convolve_any(p, w, x0, y0, o),
+                            Pixels::U16(p) => k.convolve_any(p, w, x0, y0, o),
+                        }
+                    };
+                    let (jet, level) = (general(&mut k, true), general(&mut k, false).i);
+                    for avx2 in [false, has_avx2()] {
+                        k.avx2 = avx2;
+                        assert_eq!(
+                            bits(&k.jet(f, &roi, x, y).unwrap()),
+                            bits(&jet),
+                            "σ {sigma}"
+                        );
+                        let l = k.level(f, &roi, x, y).unwrap();
+                        assert_eq!(l.to_bits(), level.to_bits(), "σ {sigma}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn levels_at_once_are_each_levels_bits() {
+        let (w, h) = (48, 40);
+        let px: Vec<u8> = (0..w * h)
+            .map(|i| ((i * 7919 + (i / w) * 104_729) % 251) as u8)
+            .collect();
+        let f = Frame::from_pixels_u8(w, h, px).unwrap();
+        let roi = Roi::new(0, 0, w, h, w, h).unwrap();
+        let points = [
+            (20.0, 20.0),
+            (19.37, 21.62),
+            (24.5, 17.49),
+            (17.01, 22.98),
+            (22.6, 19.5),
+            (21.25, 20.75),
+        ];
+        // σ 1.5: the lanes; σ 1.9 (17 taps) and 0.04 (taps not factored): one level after another.
+        for sigma in [0.7, 1.5, 1.9, 0.04] {
+            let mut k = Kernel::new(sigma);
+            for avx2 in [false, has_avx2()] {
+                k.avx2 = avx2;
+                let all = k.levels(&f, &roi, points).unwrap();
+                for (&(x, y), l) in points.iter().zip(all) {
+                    let one = k.level(&f, &roi, x, y).unwrap();
+                    assert_eq!(l.to_bits(), one.to_bits(), "σ {sigma} at {x},{y}");
+                }
+            }
+            // One window outside the region: None, as `level` there.
+            let mut out = points;
+            out[3] = (0.0, 20.0);
+            assert!(k.levels(&f, &roi, out).is_none());
         }
     }
 
