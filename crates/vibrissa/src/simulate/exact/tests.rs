@@ -500,7 +500,7 @@ fn undamped_contacts_and_slip_offs_create_no_energy() {
     use crate::simulate::{BaseMotion, Experiment, Object};
     let w = Whisker::rat_c1().with_zeta(0.0).unwrap();
     let twenty = Experiment::new(
-        w.clone(),
+        w,
         whisking(20f64.to_radians(), 15.0),
         vec![Object::fixed_at_angle(0.026, 10f64.to_radians())],
         0.1,
