@@ -456,12 +456,8 @@ impl MappedFile {
     }
 }
 
-/// Reads frames `range` of `source` in order, calling `each(index, frame)` with one reused buffer.
-pub fn for_each_frame(
-    source: &mut dyn FrameSource,
-    range: std::ops::Range<usize>,
-    mut each: impl FnMut(usize, &Frame) -> Result<(), IoError>,
-) -> Result<(), IoError> {
+/// `range` as frames of `source`: an error naming `frames` unless 0 ≤ A ≤ B ≤ its frame count.
+fn check_range(source: &dyn FrameSource, range: &std::ops::Range<usize>) -> Result<(), IoError> {
     let n = source.metadata().frames;
     if range.start > range.end || range.end > n {
         return Err(IoError::Invalid {
@@ -473,14 +469,29 @@ pub fn for_each_frame(
             ),
         });
     }
+    Ok(())
+}
+
+/// Frame `i` was not there to read: the recording ended before its header said.
+fn missing_frame(path: &Path, i: usize) -> IoError {
+    format_error(
+        path,
+        format!("frame {i} is missing (the recording ended early)"),
+    )
+}
+
+/// Reads frames `range` of `source` in order, calling `each(index, frame)` with one reused buffer.
+pub fn for_each_frame(
+    source: &mut dyn FrameSource,
+    range: std::ops::Range<usize>,
+    mut each: impl FnMut(usize, &Frame) -> Result<(), IoError>,
+) -> Result<(), IoError> {
+    check_range(source, &range)?;
     let mut frame = Frame::default();
     source.seek(range.start)?;
     for i in range {
         if !source.read_frame(&mut frame)? {
-            return Err(format_error(
-                source.path(),
-                format!("frame {i} is missing (the recording ended early)"),
-            ));
+            return Err(missing_frame(source.path(), i));
         }
         each(i, &frame)?;
     }
@@ -500,18 +511,7 @@ pub fn for_each_batch<E: From<IoError>>(
     mut each: impl FnMut(usize, &[Frame]) -> Result<(), E>,
 ) -> Result<(), E> {
     use std::sync::mpsc::sync_channel;
-    let n = source.metadata().frames;
-    if range.start > range.end || range.end > n {
-        return Err(IoError::Invalid {
-            path: source.path().to_path_buf(),
-            source: vibrissa::Error::invalid(
-                "frames",
-                format!("{}..{}", range.start, range.end),
-                format!("a range A..B with 0 ≤ A ≤ B ≤ {n}"),
-            ),
-        }
-        .into());
-    }
+    check_range(source, &range)?;
     if range.is_empty() {
         return Ok(());
     }
@@ -540,10 +540,7 @@ pub fn for_each_batch<E: From<IoError>>(
                     frames.resize_with(last - first, Frame::default);
                     for (i, frame) in (first..last).zip(frames.iter_mut()) {
                         if !source.read_frame(frame)? {
-                            return Err(format_error(
-                                source.path(),
-                                format!("frame {i} is missing (the recording ended early)"),
-                            ));
+                            return Err(missing_frame(source.path(), i));
                         }
                     }
                     if full_tx.send(Ok((first, frames))).is_err() {
@@ -575,18 +572,9 @@ pub fn frames_of(
     source: &mut dyn FrameSource,
     range: std::ops::Range<usize>,
 ) -> impl Iterator<Item = Result<Frame, IoError>> + '_ {
-    let n = source.metadata().frames;
-    let mut failed = if range.start > range.end || range.end > n {
-        Some(IoError::Invalid {
-            path: source.path().to_path_buf(),
-            source: vibrissa::Error::invalid(
-                "frames",
-                format!("{}..{}", range.start, range.end),
-                format!("a range A..B with 0 ≤ A ≤ B ≤ {n}"),
-            ),
-        })
-    } else {
-        source.seek(range.start).err()
+    let mut failed = match check_range(source, &range) {
+        Err(e) => Some(e),
+        Ok(()) => source.seek(range.start).err(),
     };
     let mut indices = range;
     let mut done = false;
@@ -602,10 +590,7 @@ pub fn frames_of(
         let mut frame = Frame::default();
         let r = match source.read_frame(&mut frame) {
             Ok(true) => Ok(frame),
-            Ok(false) => Err(format_error(
-                source.path(),
-                format!("frame {i} is missing (the recording ended early)"),
-            )),
+            Ok(false) => Err(missing_frame(source.path(), i)),
             Err(e) => Err(e),
         };
         done = r.is_err();

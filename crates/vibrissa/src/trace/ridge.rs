@@ -438,23 +438,7 @@ impl Kernel {
                 }
             }
         }
-        let [w0, w1, w2] = &self.wx;
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        if orders == 3 {
-            Jet {
-                i: dot(w0, c0),
-                ix: dot(w1, c0),
-                ixx: dot(w2, c0),
-                iy: dot(w0, c1),
-                ixy: dot(w1, c1),
-                iyy: dot(w0, c2),
-            }
-        } else {
-            Jet {
-                i: dot(w0, c0),
-                ..Jet::default()
-            }
-        }
+        jet_of_columns(&self.wx, c0, c1, c2, orders)
     }
 
     /// [`Kernel::convolve`] for windows of at most `LANES` columns (σ ≤ 1.5 px: 13): the columns'
@@ -498,24 +482,7 @@ impl Kernel {
                 }
             }
         }
-        let [w0, w1, w2] = &self.wx;
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let (c0, c1, c2) = (&c0[..n], &c1[..n], &c2[..n]);
-        if orders == 3 {
-            Jet {
-                i: dot(w0, c0),
-                ix: dot(w1, c0),
-                ixx: dot(w2, c0),
-                iy: dot(w0, c1),
-                ixy: dot(w1, c1),
-                iyy: dot(w0, c2),
-            }
-        } else {
-            Jet {
-                i: dot(w0, c0),
-                ..Jet::default()
-            }
-        }
+        jet_of_columns(&self.wx, &c0[..n], &c1[..n], &c2[..n], orders)
     }
 }
 
@@ -536,6 +503,28 @@ fn has_avx2() -> bool {
     #[cfg(not(target_arch = "x86_64"))]
     {
         false
+    }
+}
+
+/// The jet from the window's columns weighed down the rows by g, g', g'' (`c0`, `c1`, `c2`),
+/// across them by the horizontal weights `wx`: all six orders, or (`orders` 1) the level alone.
+fn jet_of_columns(wx: &[Vec<f64>; 3], c0: &[f64], c1: &[f64], c2: &[f64], orders: usize) -> Jet {
+    let [w0, w1, w2] = wx;
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    if orders == 3 {
+        Jet {
+            i: dot(w0, c0),
+            ix: dot(w1, c0),
+            ixx: dot(w2, c0),
+            iy: dot(w0, c1),
+            ixy: dot(w1, c1),
+            iyy: dot(w0, c2),
+        }
+    } else {
+        Jet {
+            i: dot(w0, c0),
+            ..Jet::default()
+        }
     }
 }
 
