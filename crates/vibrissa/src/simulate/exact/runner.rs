@@ -25,14 +25,17 @@ const MAX_NEWTON: usize = 30;
 /// The shortest step that a failed Newton iteration is halved to, as a fraction of the step.
 const MIN_STEP_FRACTION: f64 = 1.0 / 64.0;
 
-/// Newton iterations after which a contact's foot that alternates between two neighbouring
-/// segments is kept on the line of its current one for the rest of the iteration. At a corner of
-/// the chain (a pole in the wedge of a node, or just past it) the nearest point jumps between the
-/// node, with its mean normal, and the next segment: the gap's gradient is discontinuous there and
-/// the iteration can cycle between the two without converging (seen at 30° whisking against a
-/// pole at 70 % of the length, where the whisker is bent hard). On one segment's line the gap is
-/// smooth; the foot it converges to is within the corner's kink angle of the nearest point.
-/// Iterations that converge before it, or with no foot alternating, are unchanged.
+/// Newton iterations after which a contact's foot that alternates at a corner of the chain is kept
+/// on one segment's line for the rest of the iteration. At a corner (a pole in the wedge of a node,
+/// or just past it) the nearest point jumps between the node, with its mean normal, and a segment
+/// (the next one, or the inside of the node's own segment): the gap's gradient is discontinuous
+/// there and the iteration can cycle between the two without converging (seen at 30° whisking
+/// against a pole at 70 % of the length, where the whisker is bent hard, between node and next
+/// segment; with ζ = 0 in `examples/whisking-pole-exact.toml` at 0.1999 s, between node 49 and the
+/// inside of segment 49, where the run stopped before the own segment was counted). On one
+/// segment's line the gap is smooth; the foot it converges to is within the corner's kink angle of
+/// the nearest point. Iterations that converge before it, or with no foot alternating, are
+/// unchanged.
 const LOCK_AFTER: usize = 4;
 
 /// The most energy a step may create, as a fraction of the energy at its start plus the work done
@@ -534,8 +537,8 @@ impl<'a> Run<'a> {
             diag: vec![0.0; n],
             off: vec![0.0; n],
         };
-        // The feet's segments at the last two evaluations (older first).
-        let mut history: [Vec<(usize, usize)>; 2] = [Vec::new(), Vec::new()];
+        // The feet at the last two evaluations (older first): pole, segment, at its end node.
+        let mut history: [Vec<(usize, usize, bool)>; 2] = [Vec::new(), Vec::new()];
         for iteration in 0..MAX_NEWTON {
             for i in 0..n {
                 pseudo[i] =
@@ -547,26 +550,28 @@ impl<'a> Run<'a> {
                     self.omega[i] + dt * ((1.0 - gamma) * self.pseudo[i] + gamma * pseudo[i]);
             }
             self.evaluate(t1, &theta, &omega, &a_true);
-            // A foot that alternates between the two sides of a node (segment c, c + 1, c, …) is
-            // kept on its segment's line from then on (the feet are recorded only from the two
+            // A foot that alternates at a corner (node c and segment c + 1, or node c and the inside
+            // of its own segment c, …) is kept on a segment's line from then on: the segment of the
+            // foot inside one, or the current one (the feet are recorded only from the two
             // iterations before the check: no work in the iterations that converge early).
             if iteration + 2 >= LOCK_AFTER {
-                let feet: Vec<(usize, usize)> = self
+                let feet: Vec<(usize, usize, bool)> = self
                     .pushes
                     .iter()
-                    .map(|p| (p.pole, p.foot.segment))
+                    .map(|p| (p.pole, p.foot.segment, p.foot.t == 1.0))
                     .collect();
                 if iteration >= LOCK_AFTER {
-                    for &(j, c) in &feet {
-                        let seen =
-                            |h: &Vec<(usize, usize)>| h.iter().find(|f| f.0 == j).map(|f| f.1);
+                    for &(j, c, node) in &feet {
+                        let seen = |h: &Vec<(usize, usize, bool)>| {
+                            h.iter().find(|f| f.0 == j).map(|f| (f.1, f.2))
+                        };
                         if let (Some(a), Some(b)) = (seen(&history[0]), seen(&history[1]))
-                            && a == c
-                            && b != c
-                            && b.abs_diff(c) == 1
+                            && a == (c, node)
+                            && b != a
+                            && b.0.abs_diff(c) <= 1
                             && self.poles[j].lock.is_none()
                         {
-                            self.poles[j].lock = Some(c);
+                            self.poles[j].lock = Some(if node && !b.1 { b.0 } else { c });
                         }
                     }
                 }

@@ -489,8 +489,10 @@ fn energy_created(mut exp: crate::simulate::Experiment) -> (f64, usize) {
 /// No energy is created through hard contacts, bounces and a slip-off, undamped (ζ = 0), within
 /// 10⁻³ of the largest energy at every sample:
 /// - rat C1 whisking 20° against a pole at 2.6 cm met at 10° (`examples/whisking-pole-exact.toml`,
-///   100 segments, 25 kHz) over 0.1 s: before the energy check and the onset gap of `runner.rs`
-///   this run stopped at 0.073 s, one step after a converged step had raised the energy 10⁷-fold;
+///   100 segments, 25 kHz) over 0.25 s (1350 contacts, measured −6·10⁻⁹): before the energy check
+///   and the onset gap of `runner.rs` this run stopped at 0.073 s, one step after a converged step
+///   had raised the energy 10⁷-fold, and before a foot cycling between a node and the inside of its
+///   own segment was locked (`LOCK_AFTER`), at 0.1999 s;
 /// - whisking 30° against a pole at 70 % of the length met at φ_c = −18° (docs/simulator.md,
 ///   "Hard-pressed whiskers"; 40 segments, 50 kHz, 50 ms): the whisker bends by ~48°, snaps along
 ///   the pole, slips off past its tip and bounces back on it (this one conserved energy before too:
@@ -503,7 +505,7 @@ fn undamped_contacts_and_slip_offs_create_no_energy() {
         w,
         whisking(20f64.to_radians(), 15.0),
         vec![Object::fixed_at_angle(0.026, 10f64.to_radians())],
-        0.1,
+        0.25,
         25_000.0,
     );
     let slip = {
