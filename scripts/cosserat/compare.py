@@ -14,6 +14,13 @@ rho = 1100 kg/m^3, clamped at the base, undamped. The cases (all planar, in the 
   velocity pulse of 4 ms), straight or with the rest parabola y = a x^2, a = 15 /m; 60 ms by default (the records in results/ are of 30 ms).
 - `push`: base fixed; a dead force (0, F(t)) at the node at 0.8 l, F rising as a raised cosine
   from 0 to 20 uN over 20 ms and held; 30 ms; a large deflection (tens of degrees).
+- `contact`: the base rotates by 0.38 rad (raised-cosine velocity over 20 ms, the same C1 Hermite
+  interpolation of the table `ramp_table()` as vibrissa's) and is held, against a fixed
+  frictionless pole at (32 mm, 0), on the rest whisker (touching at t = 0, at zero speed): the
+  whisker is pressed and slides along the pole by about 1.8 mm toward the tip; 30 ms. The pole is
+  vibrissa's: a point, the contact on the centreline (`PointPole`, a penalty on the nearest point
+  of the polyline; see its docstring for the law, k and nu, and why not PyElastica's
+  RodCylinderContact as it is). The record has the contact force and its arc length too.
 
 The rod: n elements of length h over [0, l], plus a clamp element of length h/10 on [-h/10, 0]
 whose directors and both nodes follow the base, so that the first bending joint (Voronoi node)
@@ -32,6 +39,7 @@ import os
 import sys
 import time as clock
 
+import numba
 import numpy as np
 
 import elastica as ea
@@ -54,6 +62,9 @@ PUSH_FORCE = 20e-6 * 1e3  # 20 uN in mN
 PUSH_RAMP = 20.0  # ms
 PUSH_AT = 0.8  # of l
 SAMPLE = 0.04  # ms (25 kHz)
+CONTACT_ANGLE = 0.38  # rad
+CONTACT_RAMP = 20.0  # ms
+POLE = (32.0, 0.0)  # mm
 
 
 def pulse_table():
@@ -65,6 +76,18 @@ def pulse_table():
     dt = PULSE_TIME / n
     t += [PULSE_TIME + dt, PULSE_TIME + 2 * dt]
     phi += [PULSE, PULSE]
+    return t, phi
+
+
+def ramp_table():
+    """Times (ms) and angles (rad) of the contact case's base rotation: phi = P (t/T - sin(2 pi t/T)/(2 pi)),
+    P = 0.38 rad, T = 20 ms, sampled every 0.5 ms over [0, T], then two rows held at P."""
+    n = 40
+    t = [CONTACT_RAMP * i / n for i in range(n + 1)]
+    phi = [CONTACT_ANGLE * (x / CONTACT_RAMP - math.sin(2 * math.pi * x / CONTACT_RAMP) / (2 * math.pi)) for x in t]
+    dt = CONTACT_RAMP / n
+    t += [CONTACT_RAMP + dt, CONTACT_RAMP + 2 * dt]
+    phi += [CONTACT_ANGLE, CONTACT_ANGLE]
     return t, phi
 
 
@@ -118,7 +141,7 @@ def directors_of(psi):
     return np.array([[0.0, 0.0, 1.0], [s, -c, 0.0], [c, s, 0.0]])
 
 
-class Sim(ea.BaseSystemCollection, ea.Constraints, ea.Forcing):
+class Sim(ea.BaseSystemCollection, ea.Constraints, ea.Forcing, ea.Contact):
     pass
 
 
@@ -160,8 +183,84 @@ class NodeForce(NoForces):
         rod.external_forces[1, self.node] += f
 
 
-def build(n, a, stiff, base, push):
-    """The rod of n elements (+ the clamp element), rest parabola a (1/mm), its simulator."""
+@numba.njit(cache=True)
+def _nearest(pos, p):
+    """The nearest point to p (x, y) of the polyline of nodes 1.. (the clamp element 0 left out):
+    its segment j (nodes j, j + 1), the fraction t along it, the gap (p - q).n_left (>= 0 with the
+    pole on the whisker's counterclockwise side) and the distance |p - q|."""
+    best, bj, bt = 1e300, 1, 0.0
+    for j in range(1, pos.shape[1] - 1):
+        ex, ey = pos[0, j + 1] - pos[0, j], pos[1, j + 1] - pos[1, j]
+        t = ((p[0] - pos[0, j]) * ex + (p[1] - pos[1, j]) * ey) / (ex * ex + ey * ey)
+        t = min(max(t, 0.0), 1.0)
+        dx, dy = p[0] - pos[0, j] - t * ex, p[1] - pos[1, j] - t * ey
+        d2 = dx * dx + dy * dy
+        if d2 < best:
+            best, bj, bt = d2, j, t
+    ex, ey = pos[0, bj + 1] - pos[0, bj], pos[1, bj + 1] - pos[1, bj]
+    dx, dy = p[0] - pos[0, bj] - bt * ex, p[1] - pos[1, bj] - bt * ey
+    gap = (-ey * dx + ex * dy) / math.sqrt(ex * ex + ey * ey)
+    return bj, bt, gap, math.sqrt(best)
+
+
+@numba.njit(cache=True)
+def _pole_force(pos, vel, p, k, nu, out):
+    """Adds the pole's penalty force to `out` (nodes); returns (force, segment, t)."""
+    j, t, gap, d = _nearest(pos, p)
+    if gap >= 0.0:
+        return 0.0, j, t
+    ux, uy = (p[0] - pos[0, j] - t * (pos[0, j + 1] - pos[0, j])) / d, \
+        (p[1] - pos[1, j] - t * (pos[1, j + 1] - pos[1, j])) / d
+    vn = ((1 - t) * vel[0, j] + t * vel[0, j + 1]) * ux + ((1 - t) * vel[1, j] + t * vel[1, j + 1]) * uy
+    f = max(k * d - nu * vn, 0.0)
+    out[0, j] += (1 - t) * f * ux
+    out[1, j] += (1 - t) * f * uy
+    out[0, j + 1] += t * f * ux
+    out[1, j + 1] += t * f * uy
+    return f, j, t
+
+
+class PointPole(NoForces):
+    """A fixed frictionless point pole at p = (x, y) (mm), as vibrissa's (a point on the centreline,
+    no radius), by a penalty on the nearest point q of the rod's centreline polyline (the clamp
+    element left out). When the whisker has passed the pole (gap (p - q).n_left < 0, n_left the
+    segment's normal toward +y at rest), the force f = max(k |p - q| - nu v_n, 0) acts on the rod
+    along (p - q)/|p - q| at q, split between the segment's two nodes in the ratio of the arcs
+    (1 - t, t: the virtual work of a point force on the straight segment), v_n the normal velocity
+    of the rod at q toward the pole side; no friction, no pull.
+
+    Why not PyElastica's RodCylinderContact (elastica/contact_forces.py and _contact_functions.py,
+    1.0.0) as it is: (1) its gap is the distance between the rod element's segment and the
+    cylinder's axis minus (rod radius + cylinder radius), the rod radius the element's (the cone's,
+    changing along the whisker as the contact slides); vibrissa's pole is a point on the centreline;
+    (2) it takes each element's segment from the element's *midpoint* along its edge (x1 = midpoint,
+    e1 = edge), i.e. half an element toward the tip of where the element is; (3) it puts half of
+    each element's force on each of its two nodes whatever the foot's position, which moves the
+    force's point of application by up to h/2 along the whisker (an error of the lever, up to
+    h/(2 s_c) of the base moment, 0.7 % at 100 elements here, in a sawtooth as the contact slides
+    over the nodes). The law here keeps its penalty form (k times the penetration, a normal damping
+    nu, only while penetrating) and removes the three."""
+
+    def __init__(self, position, k, nu):
+        super().__init__()
+        self.p, self.k, self.nu = np.array(position, dtype=np.float64), float(k), float(nu)
+
+    def apply_forces(self, system, time=0.0):
+        _pole_force(system.position_collection, system.velocity_collection, self.p, self.k, self.nu,
+                    system.external_forces)
+
+    def state(self, rod):
+        """(force (mN), arc length of the foot (mm) or nan) at the rod's current state."""
+        scratch = np.zeros_like(rod.position_collection)
+        f, j, t = _pole_force(rod.position_collection, rod.velocity_collection, self.p, self.k, self.nu,
+                              scratch)
+        h = float(rod.rest_lengths[1])
+        return f, ((j - 1 + t) * h if f > 0.0 else math.nan)
+
+
+def build(n, a, stiff, base, push, pole=None):
+    """The rod of n elements (+ the clamp element), rest parabola a (1/mm), its simulator; `pole`
+    a PointPole or None."""
     h = ELL / n
     h0 = h / 10
     pts = [(-h0, 0.0, 0.0)] + [parabola_point(a, k * h) for k in range(n + 1)]
@@ -183,6 +282,20 @@ def build(n, a, stiff, base, push):
     if push:
         node = round(PUSH_AT * n) + 1
         sim.add_forcing_to(rod).using(NodeForce, node=node, force=PUSH_FORCE, ramp=PUSH_RAMP)
+    if isinstance(pole, PointPole):
+        sim.add_forcing_to(rod).using(PointPole, position=pole.p, k=pole.k, nu=pole.nu)
+    elif pole is not None:
+        # PyElastica's own RodCylinderContact (`--law cylinder`): a rigid cylinder of radius
+        # r_pole along z, its axis at the pole's x and at r_rod(pole) + r_pole above the rest
+        # centreline (touching it at t = 0), held fixed.
+        k, nu, r_pole = pole
+        r_rod = B * (1.0 - POLE[0] / L)
+        cyl = ea.Cylinder(np.array([POLE[0], POLE[1] + r_rod + r_pole, -0.5]), np.array([0.0, 0.0, 1.0]),
+                          np.array([1.0, 0.0, 0.0]), 1.0, r_pole, 1e6)
+        sim.append(cyl)
+        sim.constrain(cyl).using(ea.FixedConstraint, constrained_position_idx=(0,),
+                                 constrained_director_idx=(0,))
+        sim.detect_contact_between(rod, cyl).using(ea.RodCylinderContact, k=k, nu=nu)
     sim.finalize()
     # Rigid with the base at t = 0 (angle 0, rate phi'(0)), as vibrissa's initial state.
     _, rate, _ = base(0.0)
@@ -232,28 +345,45 @@ def fit_frequencies(t, u, count):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("case", choices=["free", "curved", "push"])
+    p.add_argument("case", choices=["free", "curved", "push", "contact"])
     p.add_argument("--elements", type=int, default=100)
     p.add_argument("--stiff", type=float, default=1.0, help="factor on the shear and stretch stiffness")
     p.add_argument("--dt", type=float, default=4e-9, help="time step (s) at --stiff 1; divided by sqrt(stiff)")
     p.add_argument("--duration", type=float, default=None, help="simulated time (s)")
     p.add_argument("--curvature", type=float, default=15.0, help="a of the rest parabola (1/m), case curved")
+    p.add_argument("--k", type=float, default=50.0, help="the pole's penalty stiffness (N/m), case contact")
+    p.add_argument("--nu", type=float, default=2e-4, help="the pole's normal damping (N s/m), case contact")
+    p.add_argument("--law", choices=["point", "cylinder"], default="point",
+                   help="case contact: the point pole (PointPole) or PyElastica's RodCylinderContact")
+    p.add_argument("--pole-radius", type=float, default=10e-6, help="the cylinder's radius (m), --law cylinder")
     p.add_argument("--save-every", type=int, default=25, help="samples (of 40 us) between partial saves")
     p.add_argument("--out", required=True)
     args = p.parse_args()
 
     a = args.curvature * 1e-3 if args.case == "curved" else 0.0
     push = args.case == "push"
-    base = (lambda t: (0.0, 0.0, 0.0)) if push else Hermite(*pulse_table())
-    duration = (args.duration or (0.03 if push else 0.06)) * 1e3
+    contact = args.case == "contact"
+    if push:
+        base = lambda t: (0.0, 0.0, 0.0)  # noqa: E731
+    else:
+        base = Hermite(*(ramp_table() if contact else pulse_table()))
+    duration = (args.duration or (0.03 if push or contact else 0.06)) * 1e3
     dt = args.dt * 1e3 / math.sqrt(args.stiff)
-    sim, rod = build(args.elements, a, args.stiff, base, push)
+    # k: N/m = mN/mm; nu: N s/m = 1e-3 mN/(mm/ms).
+    pole = None
+    if contact and args.law == "point":
+        pole = PointPole(POLE, args.k, args.nu * 1e3)
+    elif contact:
+        pole = (args.k, args.nu * 1e3, args.pole_radius * 1e3)
+    sim, rod = build(args.elements, a, args.stiff, base, push, pole)
     rest_tip = rod.position_collection[:2, -1].copy()
     per_sample = round(SAMPLE / dt)
     dt = SAMPLE / per_sample
     samples = round(duration / SAMPLE)
     stepper = PositionVerlet()
     rec = {"time_s": [], "angle_rad": [], "torque_Nm": [], "tip_u_m": [], "tip_x_m": [], "tip_y_m": []}
+    if contact and args.law == "point":
+        rec.update({"contact_force_N": [], "contact_arc_m": []})
 
     def record(t):
         phi = base(t)[0]
@@ -265,6 +395,10 @@ def main():
         rec["tip_u_m"].append(tip_u(rod, rest_tip, phi) * 1e-3)
         rec["tip_x_m"].append(float(rod.position_collection[0, -1]) * 1e-3)
         rec["tip_y_m"].append(float(rod.position_collection[1, -1]) * 1e-3)
+        if contact and args.law == "point":
+            f, arc = pole.state(rod)
+            rec["contact_force_N"].append(f * 1e-3)
+            rec["contact_arc_m"].append(arc * 1e-3)
 
     def result(cpu, done):
         simulated = rec["time_s"][-1] * 1e3
@@ -279,12 +413,16 @@ def main():
             "dt_s": dt * 1e-3,
             "steps": (len(rec["time_s"]) - 1) * per_sample,
             "rest_curvature_per_m": a * 1e3,
+            **({"pole_m": [POLE[0] * 1e-3, POLE[1] * 1e-3], "contact_k_N_per_m": args.k,
+                "contact_nu_Ns_per_m": args.nu, "angle_rad_held": CONTACT_ANGLE,
+                "ramp_s": CONTACT_RAMP * 1e-3, "contact_law": args.law,
+                **({"pole_radius_m": args.pole_radius} if args.law == "cylinder" else {})} if contact else {}),
             "cpu_s": cpu,
             "cpu_s_per_simulated_ms": cpu / simulated if simulated > 0 else None,
             "command": " ".join(sys.argv),
             **rec,
         }
-        if done and not push and simulated > 20.0:
+        if done and not push and not contact and simulated > 20.0:
             tt = np.array(rec["time_s"])
             keep = tt > 5e-3
             f3, fall, rms = fit_frequencies(tt[keep], np.array(rec["tip_u_m"])[keep], 3)

@@ -10,6 +10,8 @@ import argparse
 import json
 
 KEYS = ["time_s", "angle_rad", "torque_Nm", "tip_u_m", "tip_x_m", "tip_y_m"]
+# Case contact: the pole's force (N) and the arc length of its foot from the base (m; nan when free).
+CONTACT_KEYS = ["contact_force_N", "contact_arc_m"]
 
 
 def main():
@@ -28,12 +30,17 @@ def main():
              f"# command: {d['command']}",
              f"# elements {d['elements']}, dt {d['dt_s']:.3e} s, stiff {d['stiff']}, "
              f"rest curvature {d['rest_curvature_per_m']} /m, CPU {d['cpu_s']:.0f} s"]
+    keys = KEYS + (CONTACT_KEYS if "contact_force_N" in d else [])
+    if "contact_k_N_per_m" in d:
+        lines.append(f"# pole at ({d['pole_m'][0]}, {d['pole_m'][1]}) m, penalty k {d['contact_k_N_per_m']} N/m, "
+                     f"nu {d['contact_nu_Ns_per_m']} N s/m; base to {d['angle_rad_held']} rad over "
+                     f"{d['ramp_s']} s, held")
     if "frequencies_hz" in d:
         lines.append("# fitted frequencies (Hz) of tip_u after 5 ms: "
                      + ", ".join(f"{f:.4f}" for f in d["fitted_frequencies_hz"]))
-    lines.append(",".join(KEYS))
+    lines.append(",".join(keys))
     for i in range(0, len(d["time_s"]), stride):
-        lines.append(",".join(f"{d[k][i]:.9e}" for k in KEYS))
+        lines.append(",".join(f"{d[k][i]:.9e}" for k in keys))
     with open(a.csv + ".tmp", "w") as fh:
         fh.write("\n".join(lines) + "\n")
     import os
