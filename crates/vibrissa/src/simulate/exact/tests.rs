@@ -526,3 +526,292 @@ fn undamped_contacts_and_slip_offs_create_no_energy() {
         assert!(created < 1e-3, "{name}: {created}");
     }
 }
+
+/// The pole of the contact case shared with PyElastica (`compare.py contact`): fixed at
+/// (32 mm, 0), on the rest whisker (at 0.69 of its length), ahead of it in protraction.
+const CONTACT_POLE: [f64; 2] = [0.032, 0.0];
+
+/// The base rotation of the contact case (`ramp_table()` of compare.py): 0.38 rad with a
+/// raised-cosine velocity over 20 ms, tabulated every 0.5 ms, then two rows held.
+fn contact_ramp() -> crate::simulate::BaseMotion {
+    let (p, t_end, n) = (0.38, 0.02, 40);
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let mut time: Vec<f64> = (0..=n).map(|i| t_end * i as f64 / n as f64).collect();
+    let mut angle: Vec<f64> = time
+        .iter()
+        .map(|&t| p * (t / t_end - (two_pi * t / t_end).sin() / two_pi))
+        .collect();
+    let dt = t_end / n as f64;
+    time.extend([t_end + dt, t_end + 2.0 * dt]);
+    angle.extend([p, p]);
+    crate::simulate::BaseMotion::Table { time, angle }
+}
+
+/// A contact record of PyElastica: the six columns of [`pyelastica`], then the pole's force (N)
+/// and the arc length of its foot on the centreline (m; NaN while the whisker is off the pole).
+fn pyelastica_contact(text: &str) -> Vec<[f64; 8]> {
+    text.lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("time_s"))
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.trim().parse().unwrap()).collect();
+            std::array::from_fn(|i| v[i])
+        })
+        .collect()
+}
+
+/// The arc length from the base of the nearest point to `pole` on the exact simulator's chain,
+/// rebuilt from a profile snapshot taken at its n + 1 nodes (U at s from the tip to the base,
+/// straight rest whisker): in the base frame the node k is at y_k = −U, and the segment of length
+/// h from node k − 1 to node k advances x by √(h² − Δy²) (inextensible, |θ − φ| < π/2).
+fn foot_arc(u: &[f64], h: f64, phi: f64, pole: [f64; 2]) -> f64 {
+    let n = u.len() - 1;
+    let (s, c) = phi.sin_cos();
+    let p = [c * pole[0] + s * pole[1], -s * pole[0] + c * pole[1]];
+    let (mut x0, mut y0) = (0.0, -u[n]);
+    let (mut best, mut arc) = (f64::INFINITY, f64::NAN);
+    for k in 1..=n {
+        let y1 = -u[n - k];
+        let x1 = x0 + (h * h - (y1 - y0).powi(2)).sqrt();
+        let (ex, ey) = (x1 - x0, y1 - y0);
+        let t = (((p[0] - x0) * ex + (p[1] - y0) * ey) / (h * h)).clamp(0.0, 1.0);
+        let d = (p[0] - x0 - t * ex).hypot(p[1] - y0 - t * ey);
+        if d < best {
+            (best, arc) = (d, (k as f64 - 1.0 + t) * h);
+        }
+        (x0, y0) = (x1, y1);
+    }
+    arc
+}
+
+/// The exact simulator on the contact case: rat C1 undamped, `elements` segments, 25 kHz, the
+/// pole of [`CONTACT_POLE`], profiles at the chain's nodes at every row time of the reference.
+fn contact_case(elements: usize, reference: &[[f64; 8]]) -> crate::simulate::Simulation {
+    use crate::simulate::{Experiment, Side, Start, simulate};
+    let w = Whisker::rat_c1().with_zeta(0.0).unwrap();
+    let duration = reference.last().unwrap()[0];
+    let mut exp = Experiment::new(w, contact_ramp(), Vec::new(), duration, 25_000.0);
+    exp.model.start = Start::Rest;
+    exp.model.elements = elements;
+    exp.snapshots = reference.iter().map(|r| r[0]).collect();
+    exp.profile_points = elements + 1;
+    exp.model.geometry = Geometry::Exact(ExactOptions {
+        poles: Some(vec![Pole::fixed(CONTACT_POLE, Side::Protraction)]),
+        ..Default::default()
+    });
+    simulate(&exp).unwrap()
+}
+
+/// The centred means of `y` over windows of 2·half + 1 samples (the first and last `half` left out).
+fn window_means(y: &[f64], half: usize) -> Vec<f64> {
+    y.windows(2 * half + 1)
+        .map(|w| w.iter().sum::<f64>() / w.len() as f64)
+        .collect()
+}
+
+/// How far the exact simulator is from a contact record of PyElastica (every 40 µs), at the same
+/// resolution: [0] the largest torque difference over the rows, [1] the same of the 1 ms means
+/// (25 rows, centred), both as fractions of PyElastica's peak torque; from `settled` on, [2] the
+/// largest difference of the 1 ms means of the contact force, as a fraction of PyElastica's
+/// peak force, and [3] the largest difference of the foot's arc length, as a fraction of
+/// PyElastica's slide along the pole (its largest arc less the pole's distance).
+fn contact_against_pyelastica(elements: usize, name: &str, text: &str, settled: f64) -> [f64; 4] {
+    let theirs = pyelastica_contact(text);
+    let sim = contact_case(elements, &theirs);
+    let at = |t: f64| (t * 25_000.0).round() as usize;
+    let col = |k: usize| -> Vec<f64> { theirs.iter().map(|r| r[k]).collect() };
+    let our_torque: Vec<f64> = theirs.iter().map(|r| sim.torque[at(r[0])]).collect();
+    let torque = worst_relative(our_torque.iter().copied(), col(2).into_iter());
+    let half = 12;
+    let smooth = worst_relative(
+        window_means(&our_torque, half).into_iter(),
+        window_means(&col(2), half).into_iter(),
+    );
+    let first = theirs.iter().position(|r| r[0] >= settled).unwrap();
+    let our_force: Vec<f64> = theirs[first..]
+        .iter()
+        .map(|r| sim.force[0][at(r[0])])
+        .collect();
+    let force = worst_relative(
+        window_means(&our_force, half).into_iter(),
+        window_means(&col(6)[first..], half).into_iter(),
+    );
+    let h = Whisker::rat_c1().real_length() / elements as f64;
+    let d = CONTACT_POLE[0].hypot(CONTACT_POLE[1]);
+    let slide = col(7)[first..].iter().map(|a| a - d).fold(0.0, f64::max);
+    let arc = (first..theirs.len())
+        .map(|i| {
+            let ours = foot_arc(
+                &sim.profiles.displacement[i],
+                h,
+                sim.angle[at(theirs[i][0])],
+                CONTACT_POLE,
+            );
+            (ours - theirs[i][7]).abs()
+        })
+        .fold(0.0, f64::max)
+        / slide;
+    eprintln!(
+        "contact, {elements} elements, vs PyElastica {name}: torque within {torque:.4} of the peak (1 ms \
+         means {smooth:.4}); from {settled} s: 1 ms means of the force within {force:.4} of the \
+         peak, foot within {arc:.4} of the slide {slide:e} m"
+    );
+    [torque, smooth, force, arc]
+}
+
+/// The contact case shared with PyElastica (`compare.py contact`, docs/simulator.md): rat C1
+/// undamped, the base turned by 0.38 rad (raised-cosine velocity over 20 ms) and held for 10 ms,
+/// against a fixed frictionless pole on the rest whisker at 32 mm. The whisker leaves the pole for
+/// a few milliseconds (its distal part lags behind the base), meets it again gently at 5.4 ms and
+/// slides along it by up to 2.1 mm toward the tip, at a deflection of 0.38 rad — past the largest base
+/// moment of the quasi-static path, where the linear model is far off. PyElastica's pole is a
+/// penalty on the centreline (k = 50 N/m, a normal damping 2·10⁻⁴ N·s/m), vibrissa's a constraint
+/// with plastic onsets. At equal resolution, every 40 µs (measured at 50 / 100 elements):
+/// - the base moment, within 2.5 % / 2.6 % of the peak (bound 4 %): the difference is all at
+///   1–4 kHz, the ripple of the contact sliding over the chains' nodes and ringing after the
+///   onsets, which the plastic constraint and the damped penalty excite and dissipate differently;
+/// - its 1 ms means (25 samples), within 0.88 % / 0.38 % (bounds 1.5 % / 1 %);
+/// - from 7 ms on (after the second onset), the 1 ms means of the contact force within
+///   1.3 % / 1.0 % of the peak force (bounds 2.5 % / 2 %), and the foot's arc length within
+///   0.88 % / 0.28 % of the 2.1 mm slide (bounds 2 % / 1 %; 19 µm / 6 µm).
+///
+/// The penalty's k: PyElastica's record at k = 200 N/m (100 elements) is held to the 100-element
+/// bounds too (measured 2.6 %, 0.41 %, 1.6 %, 0.30 %); from k = 50 to 200 its torque moves by
+/// 1.8 % of the peak sample by sample (the penalty's ringing) and 0.14 % in 1 ms means, its
+/// force's 1 ms means by 1.8 % (that ringing, √(k/m_node)/2π ≈ 30–60 kHz by estimate, above
+/// the record's 12.5 kHz Nyquist frequency, aliased into them), its foot by 0.6 µm.
+#[test]
+fn a_pressed_sliding_contact_is_the_cosserat_rods() {
+    for (elements, name, text, bounds) in [
+        (
+            50,
+            "contact-50",
+            include_str!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../scripts/cosserat/results/contact-50.csv"
+            )),
+            [0.04, 0.015, 0.025, 0.02],
+        ),
+        (
+            100,
+            "contact-100",
+            include_str!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../scripts/cosserat/results/contact-100.csv"
+            )),
+            [0.04, 0.01, 0.02, 0.01],
+        ),
+        (
+            100,
+            "contact-100-k200",
+            include_str!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../scripts/cosserat/results/contact-100-k200.csv"
+            )),
+            [0.04, 0.01, 0.02, 0.01],
+        ),
+    ] {
+        let found = contact_against_pyelastica(elements, name, text, 7e-3);
+        assert!(
+            found.iter().zip(bounds).all(|(f, b)| *f < b),
+            "{name}: {found:?}"
+        );
+    }
+}
+
+/// The trapezoidal mean of `y` over the rows of times `t` from `from` on.
+fn mean_from(t: &[f64], y: &[f64], from: f64) -> f64 {
+    let (mut area, mut span) = (0.0, 0.0);
+    for i in 1..t.len() {
+        if t[i - 1] >= from - 1e-12 {
+            area += 0.5 * (y[i] + y[i - 1]) * (t[i] - t[i - 1]);
+            span += t[i] - t[i - 1];
+        }
+    }
+    area / span
+}
+
+/// The held state of the contact case against a third, independent reference: the quasi-static
+/// elastica ([`Rod::rotation`], a boundary-value solver) at the held base angle of 0.38 rad.
+/// Undamped, both dynamic codes oscillate about it through the 10 ms hold (the torque by up to a
+/// quarter, in about half a period of the pressed whisker's slowest motion), so the means over
+/// the hold are not the equilibrium: measured +3.46 % (vibrissa) and +3.54 % (PyElastica) of the
+/// elastica's torque, −1.96 % and −2.18 % of the slide for the foot's arc; but they are the same
+/// in both (within 0.08 % and 0.22 % of the slide: bounded by 0.5 % and 1 %). And the exact simulator with the
+/// whisker damped (ζ = 0.1) and the base held for 200 ms settles on the elastica: torque within
+/// 2·10⁻³ (measured 4.6·10⁻⁴, the chain's h² error at 100 segments) and the foot within 2 % of
+/// the slide.
+#[test]
+fn the_held_sliding_contact_is_the_quasi_static_elastica() {
+    use crate::elastica::ElasticaOptions;
+    let w = Whisker::rat_c1();
+    let rod = Rod::whisker(&w, Modulus::Uniform, RestShape::Straight).unwrap();
+    let path = rod
+        .rotation(CONTACT_POLE, &[0.38], &ElasticaOptions::default())
+        .unwrap();
+    let pose = &path.poses[0];
+    let contact = pose.contact.unwrap();
+    let slide = contact.arc - CONTACT_POLE[0];
+    let h = w.real_length() / 100.0;
+    let theirs = pyelastica_contact(include_str!(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scripts/cosserat/results/contact-100.csv"
+    )));
+    let sim = contact_case(100, &theirs);
+    let at = |t: f64| (t * 25_000.0).round() as usize;
+    let t: Vec<f64> = theirs.iter().map(|r| r[0]).collect();
+    let our_torque: Vec<f64> = t.iter().map(|&x| sim.torque[at(x)]).collect();
+    let our_arc: Vec<f64> = (0..t.len())
+        .map(|i| {
+            foot_arc(
+                &sim.profiles.displacement[i],
+                h,
+                sim.angle[at(t[i])],
+                CONTACT_POLE,
+            )
+        })
+        .collect();
+    let their_torque: Vec<f64> = theirs.iter().map(|r| r[2]).collect();
+    let their_arc: Vec<f64> = theirs.iter().map(|r| r[7]).collect();
+    let hold = 0.02;
+    let m = [
+        mean_from(&t, &our_torque, hold) / pose.torque - 1.0,
+        mean_from(&t, &their_torque, hold) / pose.torque - 1.0,
+    ];
+    let a = [
+        (mean_from(&t, &our_arc, hold) - contact.arc) / slide,
+        (mean_from(&t, &their_arc, hold) - contact.arc) / slide,
+    ];
+    eprintln!(
+        "held contact vs the elastica (M {:e} N·m, arc {:e} m, slide {slide:e} m), means over the \
+         hold: torque vibrissa {:+.4}, PyElastica {:+.4}; arc vibrissa {:+.4}, PyElastica {:+.4} \
+         of the slide",
+        pose.torque, contact.arc, m[0], m[1], a[0], a[1]
+    );
+    assert!(
+        (m[0] - m[1]).abs() < 0.005 && (a[0] - a[1]).abs() < 0.01,
+        "{m:?} {a:?}"
+    );
+    // Damped and held: the end state.
+    use crate::simulate::{Experiment, Side, Start, simulate};
+    let end = 0.2;
+    let mut exp = Experiment::new(
+        w.with_zeta(0.1).unwrap(),
+        contact_ramp(),
+        Vec::new(),
+        end,
+        25_000.0,
+    );
+    exp.model.start = Start::Rest;
+    exp.snapshots = vec![end];
+    exp.profile_points = 101;
+    exp.model.geometry = Geometry::Exact(ExactOptions {
+        poles: Some(vec![Pole::fixed(CONTACT_POLE, Side::Protraction)]),
+        ..Default::default()
+    });
+    let damped = simulate(&exp).unwrap();
+    let torque = damped.torque.last().unwrap() / pose.torque - 1.0;
+    let arc =
+        (foot_arc(&damped.profiles.displacement[0], h, 0.38, CONTACT_POLE) - contact.arc) / slide;
+    eprintln!("damped, after {end} s: torque {torque:+.2e}, foot {arc:+.2e} of the slide");
+    assert!(torque.abs() < 2e-3 && arc.abs() < 0.02, "{torque} {arc}");
+}
