@@ -35,6 +35,9 @@ def main():
         lines.append(f"# pole at ({d['pole_m'][0]}, {d['pole_m'][1]}) m, penalty k {d['contact_k_N_per_m']} N/m, "
                      f"nu {d['contact_nu_Ns_per_m']} N s/m; base to {d['angle_rad_held']} rad over "
                      f"{d['ramp_s']} s, held")
+        if d.get("contact_law") == "cylinder":
+            lines.append(f"# law cylinder: PyElastica's RodCylinderContact, cylinder radius {d['pole_radius_m']} m, "
+                         "its axis above the pole by the rod's radius there plus its own (touching the surface)")
     if "frequencies_hz" in d:
         lines.append("# fitted frequencies (Hz) of tip_u after 5 ms: "
                      + ", ".join(f"{f:.4f}" for f in d["fitted_frequencies_hz"]))

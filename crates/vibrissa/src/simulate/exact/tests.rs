@@ -662,7 +662,7 @@ fn contact_against_pyelastica(elements: usize, name: &str, text: &str, settled: 
 /// undamped, the base turned by 0.38 rad (raised-cosine velocity over 20 ms) and held for 10 ms,
 /// against a fixed frictionless pole on the rest whisker at 32 mm. The whisker leaves the pole for
 /// a few milliseconds (its distal part lags behind the base), meets it again gently at 5.4 ms and
-/// slides along it by up to 2.1 mm toward the tip, at a deflection of 0.38 rad — past the largest base
+/// slides along it by up to 2.1 mm toward the tip, at a deflection of 0.38 rad — at the largest base
 /// moment of the quasi-static path, where the linear model is far off. PyElastica's pole is a
 /// penalty on the centreline (k = 50 N/m, a normal damping 2·10⁻⁴ N·s/m), vibrissa's a constraint
 /// with plastic onsets. At equal resolution, every 40 µs (measured at 50 / 100 elements):
