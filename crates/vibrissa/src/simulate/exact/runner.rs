@@ -2,7 +2,7 @@
 //! iteration at each step, the contacts, the damping, and the sampled outputs.
 
 use super::chain::{Chain, Kinematics, SweepWork, Tridiagonal, solve};
-use super::contact::{Foot, foot, foot_on_segment, gap_velocity_term};
+use super::contact::{Foot, foot, foot_on_segment};
 use super::{ExactOptions, MAX_ELEMENTS, MAX_STEP, PointLoad, Pole, base_at};
 use crate::elastica::Rod;
 use crate::error::{Error, Result};
@@ -748,24 +748,10 @@ impl<'a> Run<'a> {
             .collect()
     }
 
-    /// The part of pole `pole`'s gap acceleration that does not depend on θ̈, at the current
-    /// kinematics ([`gap_velocity_term`]).
-    fn velocity_term(&self, foot: &Foot, pole: usize) -> f64 {
-        let (at, velocity) = self.poles[pole].pole.at(self.t);
-        gap_velocity_term(
-            at,
-            velocity,
-            &self.kin,
-            &self.omega,
-            self.chain.h,
-            foot.segment,
-        )
-    }
-
     /// θ̈ (and the contact forces) that satisfy the equations of motion at the current (t, θ, θ̇):
-    /// M θ̈ = −R(θ̈ = 0) + Σ sⱼλⱼGⱼ with Gⱼ·θ̈ + qⱼ = 0 for the held contacts (their gaps' accelerations
-    /// zero, [`Run::velocity_term`]), a contact that would pull let go; the generalized-α history
-    /// restarts from it.
+    /// M θ̈ = −R(θ̈ = 0) + Σ sⱼλⱼGⱼ with Gⱼ·θ̈ = 0 for the held contacts (their accelerations along
+    /// the constraint, the curvature terms neglected), a contact that would pull let go; the
+    /// generalized-α history restarts from it.
     fn consistent_accelerations(&mut self) {
         let n = self.chain.n;
         let h = self.chain.h;
@@ -827,9 +813,7 @@ impl<'a> Run<'a> {
                 );
             }
             let s = DMatrix::from_fn(m, m, |k, j| dot(&g[k], &w[j]));
-            let rhs = DVector::from_fn(m, |k, _| {
-                -dot(&g[k], &a0) - self.velocity_term(&self.pushes[k].foot, self.pushes[k].pole)
-            });
+            let rhs = DVector::from_fn(m, |k, _| -dot(&g[k], &a0));
             if let Some(mu) = s.lu().solve(&rhs) {
                 for j in 0..m {
                     let pole = &mut self.poles[self.pushes[j].pole];
@@ -912,24 +896,11 @@ impl<'a> Run<'a> {
                 let p = &self.poles[j];
                 p.contact && (p.pole.release && p.force < 0.0 || !self.foot_of(j).on_whisker)
             });
-            // The integrator's multiplier can swing through zero after an impact while the
-            // whisker stays pressed (seen with 400 segments: an onset and a release every 30 µs
-            // through a sustained contact); the contact is let go only when the force that the
-            // equations of motion need at the step's end also pulls ([`Run::consistent_accelerations`],
-            // which restarts the integrator's history from it when the contact holds).
-            let f1 = release.map(|j| self.poles[j].force);
-            let release = release.filter(|&j| {
-                if !self.foot_of(j).on_whisker {
-                    return true;
-                }
-                self.consistent_accelerations();
-                self.poles[j].force <= 0.0
-            });
-            if let (Some(j), Some(f1)) = (release, f1) {
+            if let Some(j) = release {
                 // Let go at the step's end (the event placed where the force, interpolated
                 // linearly between the steps, vanished); the step is not taken again, so a
                 // force that pulls lasts at most one step.
-                let f0 = saved.poles[j].force.max(0.0);
+                let (f0, f1) = (saved.poles[j].force.max(0.0), self.poles[j].force);
                 let frac = if f1 < 0.0 { f0 / (f0 - f1) } else { 1.0 };
                 self.record(j, EventKind::Detach, events);
                 if let Some(e) = events.last_mut() {
