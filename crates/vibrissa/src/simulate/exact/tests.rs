@@ -108,8 +108,12 @@ fn exact(mut exp: crate::simulate::Experiment, opts: ExactOptions) -> crate::sim
     exp
 }
 
-/// 1° of whisking against an object at 40 % of the whisker's length, by both simulators.
-fn small_whisking(release: bool) -> (crate::simulate::Simulation, crate::simulate::Simulation) {
+/// 1° of whisking against an object at 40 % of the whisker's length, by both simulators (the
+/// exact one with `elements` segments).
+fn small_whisking(
+    release: bool,
+    elements: usize,
+) -> (crate::simulate::Simulation, crate::simulate::Simulation) {
     use crate::simulate::{Experiment, Object, simulate};
     let w = Whisker::rat_c1();
     let mut object = Object::fixed_at_angle(0.4 * w.real_length(), 0.5f64.to_radians());
@@ -126,7 +130,9 @@ fn small_whisking(release: bool) -> (crate::simulate::Simulation, crate::simulat
         substeps: Some(4),
         ..Default::default()
     };
-    (linear, simulate(&exact(exp, opts)).unwrap())
+    let mut exp = exact(exp, opts);
+    exp.model.elements = elements;
+    (linear, simulate(&exp).unwrap())
 }
 
 /// The largest |exact − linear| torque over the samples that `keep` accepts, as a fraction of the
@@ -152,7 +158,7 @@ fn torque_error(
 /// 25 kHz (measured, docs/simulator.md); the two agree within 5 % there.
 #[test]
 fn small_whisking_with_a_pinned_contact_is_the_linear_model() {
-    let (linear, ex) = small_whisking(false);
+    let (linear, ex) = small_whisking(false, 100);
     let onset = linear.events[0].time;
     assert!((ex.events[0].time - onset).abs() < 40e-6, "{:?}", ex.events);
     let ring = torque_error(&linear, &ex, |t| t < onset + 3e-3);
@@ -164,12 +170,15 @@ fn small_whisking_with_a_pinned_contact_is_the_linear_model() {
 /// With unilateral contacts the whisker bounces after each impact (both simulators); the bounces'
 /// sequence depends on the unresolved high modes (docs/simulator.md). The first onset is the same
 /// instant, every sustained contact ends within 0.2 ms of the linear simulator's release, and away
-/// from the bounces (4 ms after any onset of the linear run) the torque is within 2 % of the peak
-/// (measured 1.7 %: the 1 % of the pinned case is not reached).
+/// from the bounces (4 ms after any onset of the linear run) the torque is within 1 % of the peak
+/// with 200 segments (measured 0.48 %; 1.74 % with 100). What is left there is the ringing of the
+/// pressed whisker after its last bounce (≈ 610 Hz), which both simulators carry with the same
+/// amplitude but the chain at a frequency off by O(h²): the difference falls 3.6-fold from 100 to
+/// 200 segments, while the linear simulator moves by ≤ 0.06 % from a 12.5 to a 100 kHz basis.
 #[test]
 fn small_whisking_with_bounces_follows_the_linear_simulator() {
     use crate::simulate::EventKind;
-    let (linear, ex) = small_whisking(true);
+    let (linear, ex) = small_whisking(true, 200);
     assert!((ex.events[0].time - linear.events[0].time).abs() < 40e-6);
     // Sustained contacts: those lasting more than 5 ms.
     let sustained = |s: &crate::simulate::Simulation| -> Vec<f64> {
@@ -196,8 +205,8 @@ fn small_whisking_with_bounces_follows_the_linear_simulator() {
     });
     let bounces = torque_error(&linear, &ex, |_| true);
     eprintln!("unilateral: away from the bounces {away:.4}, everywhere {bounces:.4} of the peak");
-    // The target is 1 %; measured 1.7 % (docs/simulator.md): not met, bounded here.
-    assert!(away < 0.02, "{away}");
+    // The target, 1 %.
+    assert!(away < 0.01, "{away}");
 }
 
 /// In slow motion the exact simulator is the quasi-static elastica ([`Rod::rotation`], an
