@@ -67,28 +67,28 @@ CONTACT_RAMP = 20.0  # ms
 POLE = (32.0, 0.0)  # mm
 
 
-def pulse_table():
-    """Times (ms) and angles (rad) of the base pulse: phi = P (t/T - sin(2 pi t/T)/(2 pi)) sampled
-    every 0.1 ms over [0, T], then two rows held at P (so the interpolant's end slope is 0)."""
+def raised_cosine(total, duration):
+    """Times (ms) and angles (rad) of a base rotation by `total` with a raised-cosine velocity over
+    `duration`: phi = P (t/T - sin(2 pi t/T)/(2 pi)) at 41 times over [0, T], then two rows held at P
+    (so the interpolant's end slope is 0)."""
     n = 40
-    t = [PULSE_TIME * i / n for i in range(n + 1)]
-    phi = [PULSE * (x / PULSE_TIME - math.sin(2 * math.pi * x / PULSE_TIME) / (2 * math.pi)) for x in t]
-    dt = PULSE_TIME / n
-    t += [PULSE_TIME + dt, PULSE_TIME + 2 * dt]
-    phi += [PULSE, PULSE]
+    t = [duration * i / n for i in range(n + 1)]
+    phi = [total * (x / duration - math.sin(2 * math.pi * x / duration) / (2 * math.pi)) for x in t]
+    dt = duration / n
+    t += [duration + dt, duration + 2 * dt]
+    phi += [total, total]
     return t, phi
+
+
+def pulse_table():
+    """The base pulse: PULSE rad over PULSE_TIME ms, tabulated every 0.1 ms."""
+    return raised_cosine(PULSE, PULSE_TIME)
 
 
 def ramp_table():
-    """Times (ms) and angles (rad) of the contact case's base rotation: phi = P (t/T - sin(2 pi t/T)/(2 pi)),
-    P = 0.38 rad, T = 20 ms, sampled every 0.5 ms over [0, T], then two rows held at P."""
-    n = 40
-    t = [CONTACT_RAMP * i / n for i in range(n + 1)]
-    phi = [CONTACT_ANGLE * (x / CONTACT_RAMP - math.sin(2 * math.pi * x / CONTACT_RAMP) / (2 * math.pi)) for x in t]
-    dt = CONTACT_RAMP / n
-    t += [CONTACT_RAMP + dt, CONTACT_RAMP + 2 * dt]
-    phi += [CONTACT_ANGLE, CONTACT_ANGLE]
-    return t, phi
+    """The contact case's base rotation: CONTACT_ANGLE = 0.38 rad over CONTACT_RAMP = 20 ms,
+    tabulated every 0.5 ms."""
+    return raised_cosine(CONTACT_ANGLE, CONTACT_RAMP)
 
 
 class Hermite:

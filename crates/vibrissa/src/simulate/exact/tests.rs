@@ -274,7 +274,14 @@ fn pyelastica(text: &str) -> Vec<[f64; 6]> {
 /// The base pulse of the shared free-vibration case (`pulse_table()` of compare.py): a rotation of
 /// 0.01 rad with a raised-cosine velocity over 4 ms, tabulated every 0.1 ms and held.
 fn pulse_table() -> crate::simulate::BaseMotion {
-    let (p, t_end, n) = (0.01, 4e-3, 40);
+    raised_cosine_table(0.01, 4e-3)
+}
+
+/// A base rotation by `p` (rad) with a raised-cosine velocity over `t_end` (s), as compare.py's
+/// `raised_cosine` tabulates it: φ = p(t/T − sin(2πt/T)/2π) at 41 times over [0, T], then two rows
+/// held at p (so that the interpolant's end slope is 0).
+fn raised_cosine_table(p: f64, t_end: f64) -> crate::simulate::BaseMotion {
+    let n = 40;
     let mut time: Vec<f64> = (0..=n).map(|i| t_end * i as f64 / n as f64).collect();
     let two_pi = 2.0 * std::f64::consts::PI;
     let mut angle: Vec<f64> = time
@@ -545,17 +552,7 @@ const CONTACT_POLE: [f64; 2] = [0.032, 0.0];
 /// The base rotation of the contact case (`ramp_table()` of compare.py): 0.38 rad with a
 /// raised-cosine velocity over 20 ms, tabulated every 0.5 ms, then two rows held.
 fn contact_ramp() -> crate::simulate::BaseMotion {
-    let (p, t_end, n) = (0.38, 0.02, 40);
-    let two_pi = 2.0 * std::f64::consts::PI;
-    let mut time: Vec<f64> = (0..=n).map(|i| t_end * i as f64 / n as f64).collect();
-    let mut angle: Vec<f64> = time
-        .iter()
-        .map(|&t| p * (t / t_end - (two_pi * t / t_end).sin() / two_pi))
-        .collect();
-    let dt = t_end / n as f64;
-    time.extend([t_end + dt, t_end + 2.0 * dt]);
-    angle.extend([p, p]);
-    crate::simulate::BaseMotion::Table { time, angle }
+    raised_cosine_table(0.38, 0.02)
 }
 
 /// A contact record of PyElastica: the six columns of [`pyelastica`], then the pole's force (N)
