@@ -181,6 +181,9 @@ pub(super) struct SweepWork {
     alpha: Vec<[f64; 2]>,
     gamma: Vec<f64>,
     delta: Vec<f64>,
+    /// The pivots and the coupling vectors of the sweep from the tip: what [`resolve`] reuses.
+    pivot: Vec<f64>,
+    coupling: Vec<[f64; 2]>,
 }
 
 impl SweepWork {
@@ -189,6 +192,8 @@ impl SweepWork {
             alpha: vec![[0.0; 2]; n],
             gamma: vec![0.0; n],
             delta: vec![0.0; n],
+            pivot: vec![0.0; n],
+            coupling: vec![[0.0; 2]; n],
         }
     }
 }
@@ -251,8 +256,44 @@ pub(super) fn solve(
         work.alpha[i] = alpha;
         work.gamma[i] = gamma;
         work.delta[i] = delta;
+        work.pivot[i] = dd;
+        work.coupling[i] = w;
         (a_next, g_next, d_next) = (alpha, gamma, delta);
     }
+    from_the_base(kin, h, work, x);
+}
+
+/// Solves the system of the last [`solve`] made with `work` (the same kinematics, masses, β′ and
+/// B) for another right-hand side `r`: only the sweep's affine parts depend on r, so the pivots and
+/// couplings are reused — the same operations on them, so the same bits as [`solve`]. Used for the
+/// contacts' columns J⁻¹G of a Newton step and of the consistent accelerations.
+pub(super) fn resolve(
+    kin: &Kinematics,
+    h: f64,
+    b: &Tridiagonal,
+    r: &[f64],
+    work: &mut SweepWork,
+    x: &mut [f64],
+) {
+    let n = r.len();
+    let mut c = [0.0; 2];
+    let mut d_next = 0.0;
+    for i in (0..n).rev() {
+        let nv = kin.normal(i);
+        let o = if i + 1 < n { b.off[i] } else { 0.0 };
+        let konst = h * (nv[0] * c[0] + nv[1] * c[1]) + o * d_next;
+        let delta = (r[i] - konst) / work.pivot[i];
+        let w = work.coupling[i];
+        c = [c[0] + w[0] * delta, c[1] + w[1] * delta];
+        work.delta[i] = delta;
+        d_next = delta;
+    }
+    from_the_base(kin, h, work, x);
+}
+
+/// The sweep from the base of [`solve`] (y₋₁ = 0, x₋₁ = 0).
+fn from_the_base(kin: &Kinematics, h: f64, work: &SweepWork, x: &mut [f64]) {
+    let n = x.len();
     let (mut y, mut xp) = ([0.0; 2], 0.0);
     for (i, xo) in x.iter_mut().enumerate().take(n) {
         let a = work.alpha[i];

@@ -1,7 +1,7 @@
 //! The time stepping of the exact-geometry simulator: the generalized-α method with Newton's
 //! iteration at each step, the contacts, the damping, and the sampled outputs.
 
-use super::chain::{Chain, Kinematics, SweepWork, Tridiagonal, solve};
+use super::chain::{Chain, Kinematics, SweepWork, Tridiagonal, resolve, solve};
 use super::contact::{Foot, foot, foot_on_segment};
 use super::{ExactOptions, MAX_ELEMENTS, MAX_STEP, PointLoad, Pole, base_at};
 use crate::elastica::Rod;
@@ -684,17 +684,9 @@ impl<'a> Run<'a> {
         let m = self.pushes.len();
         let g: Vec<Vec<f64>> = self.pushes.iter().map(|p| self.gradient(&p.foot)).collect();
         let mut v = vec![vec![0.0; n]; m];
+        // The Newton matrix of the step's own solve, just made (`newton`): its sweep is reused.
         for (gi, vi) in g.iter().zip(v.iter_mut()) {
-            solve(
-                &self.kin,
-                &self.chain.mass,
-                h,
-                1.0 / cq,
-                b,
-                gi,
-                &mut self.work,
-                vi,
-            );
+            resolve(&self.kin, h, b, gi, &mut self.work, vi);
             self.damping_correction(rate, cq, viscous, vi);
         }
         let s = DMatrix::from_fn(m, m, |k, j| dot(&g[k], &v[j]));
@@ -800,17 +792,9 @@ impl<'a> Run<'a> {
         if m > 0 {
             let g: Vec<Vec<f64>> = self.pushes.iter().map(|p| self.gradient(&p.foot)).collect();
             let mut w = vec![vec![0.0; n]; m];
+            // The mass matrix of the solve for a0 above: its sweep is reused.
             for (gi, wi) in g.iter().zip(w.iter_mut()) {
-                solve(
-                    &self.kin,
-                    &self.chain.mass,
-                    h,
-                    1.0,
-                    &zero,
-                    gi,
-                    &mut self.work,
-                    wi,
-                );
+                resolve(&self.kin, h, &zero, gi, &mut self.work, wi);
             }
             let s = DMatrix::from_fn(m, m, |k, j| dot(&g[k], &w[j]));
             let rhs = DVector::from_fn(m, |k, _| -dot(&g[k], &a0));

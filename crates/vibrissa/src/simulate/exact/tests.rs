@@ -1,6 +1,6 @@
 //! Checks of the exact-geometry simulator against independent references.
 
-use super::chain::{Chain, Kinematics, SweepWork, Tridiagonal, solve};
+use super::chain::{Chain, Kinematics, SweepWork, Tridiagonal, resolve, solve};
 use super::runner::modes_at_rest;
 use super::*;
 use crate::elastica::Rod;
@@ -14,7 +14,8 @@ fn chain(w: &Whisker, n: usize, rest: RestShape) -> Chain {
     Chain::new(&rod, |sigma| w.linear_density(1.0 - sigma / l), n)
 }
 
-/// The O(n) sweep against a dense solve of the same matrix β′M(θ) + B, M_ij = h² nᵢ·n_j Σ_{k≥max} m_k.
+/// The O(n) sweep against a dense solve of the same matrix β′M(θ) + B, M_ij = h² nᵢ·n_j Σ_{k≥max} m_k,
+/// and [`resolve`] (the sweep reused for another right-hand side) against the sweep.
 #[test]
 fn the_sweep_solves_the_dense_system() {
     let w = Whisker::rat_c1();
@@ -33,17 +34,15 @@ fn the_sweep_solves_the_dense_system() {
         off: (0..n).map(|i| -0.7 * ch.k[i]).collect(),
     };
     let r: Vec<f64> = (0..n).map(|i| ((i * 7 % 11) as f64 - 5.0) * 1e-6).collect();
-    let mut x = vec![0.0; n];
-    solve(
-        &kin,
-        &ch.mass,
-        ch.h,
-        beta,
-        &b,
-        &r,
-        &mut SweepWork::new(n),
-        &mut x,
-    );
+    // A first right-hand side solved, then r by reusing its sweep: the same bits as a solve.
+    let first: Vec<f64> = (0..n).map(|i| (i as f64 * 1.3).cos() * 1e-5).collect();
+    let (mut work, mut x, mut reused) = (SweepWork::new(n), vec![0.0; n], vec![0.0; n]);
+    solve(&kin, &ch.mass, ch.h, beta, &b, &first, &mut work, &mut x);
+    resolve(&kin, ch.h, &b, &r, &mut work, &mut reused);
+    solve(&kin, &ch.mass, ch.h, beta, &b, &r, &mut work, &mut x);
+    for (a, b) in x.iter().zip(&reused) {
+        assert_eq!(a.to_bits(), b.to_bits());
+    }
     let tail: Vec<f64> = (0..n).map(|k| ch.mass[k..].iter().sum()).collect();
     let a = DMatrix::from_fn(n, n, |i, j| {
         let m = ch.h * ch.h * (theta[i] - theta[j]).cos() * tail[i.max(j)];
