@@ -168,3 +168,49 @@ fn bad_experiment_files_exit_2_naming_the_key() {
         assert!(err.contains(key), "case {i}: {err}");
     }
 }
+
+/// A run whose contacts mostly last less than two samples says so on stderr: the undamped 20°
+/// example (`zeta = 0`), whose grazing contacts touch and let go at successive samples
+/// (docs/simulator.md), over 0.2 s (283 of its 402 contacts, most of them after 0.15 s); the
+/// damped example over the same time does not warn.
+#[test]
+fn contacts_that_chatter_are_warned_of() {
+    let text = std::fs::read_to_string(examples().join("whisking-pole-exact.toml")).unwrap();
+    let short = |zeta: bool| -> String {
+        text.lines()
+            .map(|l| {
+                if l.starts_with("duration_s") {
+                    "duration_s = 0.2".to_string()
+                } else if l.starts_with("plot") {
+                    "plot = false".to_string()
+                } else if zeta && l.starts_with("preset") {
+                    format!("{l}\nzeta = 0")
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    let dir = temp_dir();
+    let dir = dir.path();
+    for (undamped, warned) in [(true, true), (false, false)] {
+        let exp = dir.join("exp.toml");
+        std::fs::write(&exp, short(undamped)).unwrap();
+        let out = dir.join("out");
+        let run = vibrissa(&[
+            "simulate",
+            exp.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .ok();
+        assert_eq!(
+            run.stderr
+                .contains("contacts last less than two output samples"),
+            warned,
+            "undamped {undamped}: {}",
+            run.stderr
+        );
+    }
+}

@@ -206,6 +206,28 @@ pub struct Event {
     pub energy_change: f64,
 }
 
+/// How many contacts in `events` last less than `min_duration` (s) — touched and let go again at
+/// once, as a contact that chatters does (docs/simulator.md, "1° whisking": the exact engine at 400
+/// segments with the default ρ∞) — and how many contacts there are: (brief, all). A contact lasts
+/// from its onset to the next detachment of the same object; one never let go is not brief.
+pub fn brief_contacts(events: &[Event], min_duration: f64) -> (usize, usize) {
+    let mut all = 0;
+    let mut brief = 0;
+    for (i, e) in events.iter().enumerate() {
+        if e.kind != EventKind::Contact {
+            continue;
+        }
+        all += 1;
+        let end = events[i + 1..]
+            .iter()
+            .find(|d| d.object == e.object && d.kind == EventKind::Detach);
+        if end.is_some_and(|d| d.time - e.time < min_duration) {
+            brief += 1;
+        }
+    }
+    (brief, all)
+}
+
 /// Profiles U(s, t) at the snapshot times.
 #[derive(Debug, Clone, Default)]
 pub struct Profiles {

@@ -564,3 +564,32 @@ fn a_prepared_model_is_reused_and_checked() {
     same_profile.model.modulus = stiffer.model.modulus.clone();
     assert!(simulate_prepared(&prep_stiff, &same_profile).is_ok());
 }
+
+/// Brief contacts counted by their definition: onset to the same object's next detachment, two
+/// objects interleaved, one contact never let go.
+#[test]
+fn brief_contacts_are_those_let_go_within_the_duration() {
+    let ev = |kind, object, time| Event {
+        kind,
+        object,
+        time,
+        angle: 0.0,
+        distance: 0.0,
+        contact: 0.0,
+        position: 0.0,
+        energy_change: 0.0,
+    };
+    use EventKind::{Contact, Detach};
+    let events = [
+        ev(Contact, 0, 1.0),
+        ev(Contact, 1, 1.00001),
+        ev(Detach, 0, 1.00002), // object 0: 20 µs, brief
+        ev(Contact, 0, 1.5),
+        ev(Detach, 1, 1.6),     // object 1: 0.6 s
+        ev(Detach, 0, 1.50005), // object 0: 50 µs, brief at 80 µs, not at 40 µs
+        ev(Contact, 1, 2.0),    // never let go
+    ];
+    assert_eq!(brief_contacts(&events, 80e-6), (2, 4));
+    assert_eq!(brief_contacts(&events, 40e-6), (1, 4));
+    assert_eq!(brief_contacts(&[], 1.0), (0, 0));
+}
