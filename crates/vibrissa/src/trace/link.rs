@@ -17,8 +17,11 @@
 //!    common motion (δu within `max_pad_motion_px`, δθ within `max_pad_turn_deg`); under each, the
 //!    pairs cost the RMS distance, over the arc ℓ = `match_arc_px` beyond the crossing, between the
 //!    two curves' tangent lines, a = (δu_ij − δu)·sin φ across and b = δθ_ij − δθ in turn:
-//!    √(a² + a·b·ℓ + b²ℓ²/3); the candidate whose order-preserving assignment costs least is kept,
-//!    and the common motion becomes the median δu and δθ of its pairs;
+//!    √(a² + a·b·ℓ + b²ℓ²/3). To the total of each candidate's order-preserving assignment is added
+//!    the same distance between the candidate and the pad's motion of the frame before (a = δu −
+//!    δu′, b = δθ − δθ′, at most the gate): a pad whose motion changes costs as one whisker crossing
+//!    the line at right angles moving so, and a pad that kept moving is expected to move on. The
+//!    least total is kept, and the common motion becomes the median δu and δθ of its pairs;
 //! 2. under that motion, each pair costs the RMS distance from the detection's points (every 2 px
 //!    within ℓ of the crossing, on both sides) to the known curve moved by it (shifted along the seed
 //!    line by δu, turned about its crossing by δθ), and the final assignment is made on that cost.
@@ -149,6 +152,14 @@ struct Known {
     y: Vec<f64>,
 }
 
+/// The RMS distance, over the arc `ell` from a crossing, between a straight line and the same line
+/// moved by `a` across it and turned by `b` (radians) about the crossing: √(a² + a·b·ℓ + b²ℓ²/3).
+fn tangent_distance(a: f64, b: f64, ell: f64) -> f64 {
+    (a * a + a * b * ell + b * b * ell * ell / 3.0)
+        .max(0.0)
+        .sqrt()
+}
+
 fn wrap(a: f64) -> f64 {
     a.sin().atan2(a.cos())
 }
@@ -204,6 +215,9 @@ pub struct Linker {
     options: LinkOptions,
     seed: SeedLine,
     known: Vec<Known>,
+    /// The pad's common motion (δu, δθ) found between the last two frames: the prediction of the
+    /// next one.
+    last_motion: (f64, f64),
 }
 
 impl Linker {
@@ -221,6 +235,7 @@ impl Linker {
             options,
             seed: SeedLine::new(seed_line),
             known: Vec::new(),
+            last_motion: (0.0, 0.0),
         })
     }
 
@@ -260,6 +275,7 @@ impl Linker {
             (vec![None; n], None)
         };
         // A whisker not seen moves with the pad, so that it is looked for where the pad took it.
+        self.last_motion = motion.unwrap_or((0.0, 0.0));
         if let Some((du, dt)) = motion {
             for (a, j) in matching.iter().enumerate() {
                 if j.is_none() {
@@ -332,7 +348,8 @@ impl Linker {
             let sin_phi = (ex * ty - ey * tx).abs();
             (d.u - k.u, wrap(d.theta - k.theta), sin_phi)
         };
-        let mut candidates = vec![(0.0, 0.0)];
+        let (pu, pt) = self.last_motion;
+        let mut candidates = vec![(0.0, 0.0), (pu, pt)];
         for a in 0..n {
             for j in 0..m {
                 let (du, dt, _) = pair(a, j);
@@ -347,16 +364,22 @@ impl Linker {
         let linear = |du: f64, dt: f64| {
             move |a: usize, j: usize| {
                 let (u, t, s) = pair(a, j);
-                let (x, b) = ((u - du) * s, wrap(t - dt));
-                let c = (x * x + x * b * ell + b * b * ell * ell / 3.0)
-                    .max(0.0)
-                    .sqrt();
+                let c = tangent_distance((u - du) * s, wrap(t - dt), ell);
                 (c <= gate).then_some(c)
             }
         };
         let mut best: Option<(f64, Vec<Option<usize>>)> = None;
         for &(du, dt) in &candidates {
             let (mt, total) = order_matching(n, m, linear(du, dt), gate);
+            // A change of the pad's motion costs as one whisker's motion would (at most the gate).
+            // Without it, a pad of whiskers at a regular spacing is ambiguous: a shift by one
+            // spacing less pairs each whisker with its neighbour's detection as well, and when one
+            // whisker at each end goes undetected (one leaving the line, one entering) as many are
+            // left out. That alias won on a rendered whisking pad (8 frames a cycle) and on a real
+            // recording standing still (test_video2 of WhiskiWrap, one whisker detected of three):
+            // every name passed to a neighbour.
+            let change = tangent_distance(du - pu, wrap(dt - pt), ell).min(gate);
+            let total = total + change;
             if best.as_ref().is_none_or(|b| total < b.0) {
                 best = Some((total, mt));
             }
@@ -454,6 +477,51 @@ mod tests {
                 + unmatched * ((n - pairs.len()) + (m - pairs.len())) as f64;
             assert!((sum - total).abs() < 1e-9);
         }
+    }
+
+    #[test]
+    fn a_pad_that_stands_still_is_not_moved_onto_a_neighbour() {
+        // Three whiskers along +x crossing the seed line x = 70 at y = 193, 212 and 224 (frame 0 of
+        // the WhiskiWrap recording test_video2), then a frame where only the first is detected, where
+        // it was, with the gate wide (15 px). A shift of the pad by −19 px pairs whisker 1 with that
+        // detection at no cost, leaving as many whiskers out as no motion does; the detection is
+        // whisker 0's, and the whiskers not seen stay where they were.
+        let seed = [[70.0, 140.0], [70.0, 239.0]];
+        let options = LinkOptions {
+            max_motion_px: 15.0,
+            ..LinkOptions::default()
+        };
+        let mut l = Linker::new(&seed, options).unwrap();
+        let at = |y: f64| straight(70.0, y, 0.0, 60, 25);
+        assert_eq!(l.link(&[at(193.0), at(212.0), at(224.0)]), vec![0, 1, 2]);
+        assert_eq!(l.link(&[at(193.0)]), vec![0]);
+        assert_eq!(l.link(&[at(193.0), at(224.0)]), vec![0, 2]);
+        assert_eq!(l.link(&[at(193.0), at(212.0), at(224.0)]), vec![0, 1, 2]);
+        // Moving together by 6 px, the three keep their names.
+        assert_eq!(l.link(&[at(187.0), at(206.0), at(218.0)]), vec![0, 1, 2]);
+    }
+
+    #[test]
+    fn a_regular_pad_moving_by_more_than_half_its_spacing_keeps_its_names() {
+        // Ten straight whiskers 7 px apart along the seed line; the pad moves by +1.6 px, then by
+        // +4.4 px (more than half the spacing) while the last whisker leaves the line. Shifting by
+        // 4.4 − 7 = −2.6 px instead pairs each detection with the next whisker up as well, leaving
+        // one out as the true motion does; the motion of the frame before tells them apart.
+        let seed = [[60.0, 0.0], [60.0, 200.0]];
+        let options = LinkOptions {
+            max_motion_px: 15.0,
+            ..LinkOptions::default()
+        };
+        let mut l = Linker::new(&seed, options).unwrap();
+        let pad = |shift: f64, count: usize| -> Vec<Detection> {
+            (0..count)
+                .map(|k| straight(60.0, 30.0 + 7.0 * k as f64 + shift, 0.0, 60, 25))
+                .collect()
+        };
+        assert_eq!(l.link(&pad(0.0, 10)), (0..10).collect::<Vec<_>>());
+        assert_eq!(l.link(&pad(1.6, 10)), (0..10).collect::<Vec<_>>());
+        assert_eq!(l.link(&pad(6.0, 9)), (0..9).collect::<Vec<_>>());
+        assert_eq!(l.link(&pad(9.8, 10)), (0..10).collect::<Vec<_>>());
     }
 
     fn straight(x0: f64, y0: f64, angle_deg: f64, len: usize, crossing: usize) -> Detection {
