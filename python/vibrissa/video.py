@@ -318,7 +318,7 @@ def trace(video, bases: Optional[Sequence[Tuple[float, float]]] = None, *,
     …], a polyline drawn across the pad 10–30 px from the face, every whisker crossing it is found
     afresh in each frame, traced to its base and its tip, and linked to the whiskers of the frame
     before (the pad's common motion removed, the order along the line kept); a whisker that moved
-    more than ``max_motion`` px (RMS, in (0, 100], default 4) relative to the pad is lost (NaN) in
+    more than ``max_motion`` px (RMS, in (0, 100], default 15) relative to the pad is lost (NaN) in
     that frame. ``bases`` is optional there: it picks the detected whisker nearest each point in the
     first frame (within 10 px), else every whisker detected then is reported, in order along the
     line; ``base_px`` holds each one's inner end in the first frame. ``directions`` is then one

@@ -40,7 +40,7 @@ use crate::error::{Error, Result};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LinkOptions {
     /// The gate: the largest motion of a whisker relative to the pad between two frames, as the RMS
-    /// distance between its curves near the seed line (pixels); default 4.
+    /// distance between its curves near the seed line (pixels); default 15.
     pub max_motion_px: f64,
     /// The largest motion of the whole pad along the seed line between two frames (pixels);
     /// default 30.
@@ -54,7 +54,7 @@ pub struct LinkOptions {
 impl Default for LinkOptions {
     fn default() -> Self {
         LinkOptions {
-            max_motion_px: 4.0,
+            max_motion_px: 15.0,
             max_pad_motion_px: 30.0,
             max_pad_turn_deg: 30.0,
             match_arc_px: 30.0,

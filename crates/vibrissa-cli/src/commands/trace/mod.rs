@@ -80,7 +80,7 @@ pub struct Args {
     seed_line: Option<String>,
     /// With --seed-line: the largest motion of a whisker relative to the pad between frames (RMS
     /// distance of its curves near the line, pixels, in (0, 100]); farther, it is lost (NaN) there.
-    #[arg(long, value_name = "PX", default_value_t = 4.0, value_parser = crate::units::number, requires = "seed_line")]
+    #[arg(long, value_name = "PX", default_value_t = vibrissa::trace::link::LinkOptions::default().max_motion_px, value_parser = crate::units::number, requires = "seed_line")]
     max_motion: f64,
     /// Whiskers darker or brighter than the background.
     #[arg(long, value_enum, default_value = "auto")]
