@@ -483,15 +483,11 @@ mod tests {
     fn a_pad_that_stands_still_is_not_moved_onto_a_neighbour() {
         // Three whiskers along +x crossing the seed line x = 70 at y = 193, 212 and 224 (frame 0 of
         // the WhiskiWrap recording test_video2), then a frame where only the first is detected, where
-        // it was, with the gate wide (15 px). A shift of the pad by −19 px pairs whisker 1 with that
+        // it was, with the default gate (15 px). A shift of the pad by −19 px pairs whisker 1 with that
         // detection at no cost, leaving as many whiskers out as no motion does; the detection is
         // whisker 0's, and the whiskers not seen stay where they were.
         let seed = [[70.0, 140.0], [70.0, 239.0]];
-        let options = LinkOptions {
-            max_motion_px: 15.0,
-            ..LinkOptions::default()
-        };
-        let mut l = Linker::new(&seed, options).unwrap();
+        let mut l = Linker::new(&seed, LinkOptions::default()).unwrap();
         let at = |y: f64| straight(70.0, y, 0.0, 60, 25);
         assert_eq!(l.link(&[at(193.0), at(212.0), at(224.0)]), vec![0, 1, 2]);
         assert_eq!(l.link(&[at(193.0)]), vec![0]);
@@ -508,11 +504,7 @@ mod tests {
         // 4.4 − 7 = −2.6 px instead pairs each detection with the next whisker up as well, leaving
         // one out as the true motion does; the motion of the frame before tells them apart.
         let seed = [[60.0, 0.0], [60.0, 200.0]];
-        let options = LinkOptions {
-            max_motion_px: 15.0,
-            ..LinkOptions::default()
-        };
-        let mut l = Linker::new(&seed, options).unwrap();
+        let mut l = Linker::new(&seed, LinkOptions::default()).unwrap();
         let pad = |shift: f64, count: usize| -> Vec<Detection> {
             (0..count)
                 .map(|k| straight(60.0, 30.0 + 7.0 * k as f64 + shift, 0.0, 60, 25))
