@@ -179,6 +179,16 @@ struct Run<'a> {
     residual: Vec<f64>,
     work: SweepWork,
     pushes: Vec<Push>,
+    /// The external forces at the nodes (N) of the last evaluation's residual.
+    ext: Vec<[f64; 2]>,
+    /// The right-hand side −R of Newton's sweep.
+    rhs: Vec<f64>,
+    /// The modal damping's work vectors: θ̇ − φ̇Ψ₀ (n), its modal amplitudes and the Newton
+    /// correction's projections (kept modes), the modal forces (n).
+    relative: DVector<f64>,
+    modal: DVector<f64>,
+    projection: DVector<f64>,
+    modal_force: DVector<f64>,
     /// The energy (J) and the power of the external forces (W) at the current state, once known
     /// (the start of the next step's energy check, [`ENERGY_TOLERANCE`]).
     start_energy: Option<(f64, f64)>,
@@ -304,6 +314,12 @@ impl<'a> Run<'a> {
             residual: vec![0.0; n],
             work: SweepWork::new(n),
             pushes: Vec::new(),
+            ext: vec![[0.0; 2]; n],
+            rhs: vec![0.0; n],
+            relative: DVector::zeros(n),
+            modal: DVector::zeros(0),
+            projection: DVector::zeros(0),
+            modal_force: DVector::zeros(n),
             start_energy: None,
             loads: opts
                 .loads
@@ -408,12 +424,14 @@ impl<'a> Run<'a> {
     /// Fills the kinematics, the contacts and the residual at (t, θ, θ̇, θ̈), the contact forces
     /// being the poles' current multipliers.
     fn evaluate(&mut self, t: f64, theta: &[f64], omega: &[f64], acc: &[f64]) {
-        let n = self.chain.n;
-        let h = self.chain.h;
-        self.kin.update(h, theta, omega, acc);
-        let [phi, rate, _] = base_at(&self.base, t);
-        // External forces at the nodes: a pushing pole's −s·λ·n_c at its foot.
-        let mut ext = vec![[0.0; 2]; n];
+        self.locate(t, theta, omega, acc);
+        self.residual_at(t, theta, omega);
+    }
+
+    /// The first part of [`Run::evaluate`]: the kinematics and the held contacts' feet
+    /// (`self.pushes`), all that the convergence test and the energy check of a step read.
+    fn locate(&mut self, t: f64, theta: &[f64], omega: &[f64], acc: &[f64]) {
+        self.kin.update(self.chain.h, theta, omega, acc);
         self.pushes.clear();
         for j in 0..self.poles.len() {
             if !self.poles[j].contact {
@@ -423,26 +441,46 @@ impl<'a> Run<'a> {
             if !f.on_whisker {
                 continue;
             }
-            let p = &self.poles[j];
-            let nv = f.normal;
-            let push = [-p.side * p.force * nv[0], -p.side * p.force * nv[1]];
-            add_at(&mut ext, f.segment, f.t, push);
             self.pushes.push(Push { pole: j, foot: f });
         }
+    }
+
+    /// The second part of [`Run::evaluate`], after [`Run::locate`] at the same (t, θ, θ̇, θ̈): the
+    /// residual R (`self.residual`) and eᵢ·Fᵢ (`self.force`) for the geometric term, with the feet
+    /// that `locate` found.
+    fn residual_at(&mut self, t: f64, theta: &[f64], omega: &[f64]) {
+        let n = self.chain.n;
+        let h = self.chain.h;
+        let [phi, rate, _] = base_at(&self.base, t);
+        // External forces at the nodes: a pushing pole's −s·λ·n_c at its foot.
+        let ext = &mut self.ext;
+        ext.fill([0.0; 2]);
+        for push in &self.pushes {
+            let p = &self.poles[push.pole];
+            let f = push.foot;
+            let nv = f.normal;
+            let force = [-p.side * p.force * nv[0], -p.side * p.force * nv[1]];
+            add_at(ext, f.segment, f.t, force);
+        }
         for &(load, seg, frac) in &self.loads {
-            add_at(&mut ext, seg, frac, load.at(t));
+            add_at(ext, seg, frac, load.at(t));
         }
         let ch = &self.chain;
         ch.elastic_force(theta, phi, &mut self.force);
         if let Some(d) = &self.damping {
             // C (θ̇ − φ̇Ψ₀): Y (c ∘ Yᵀ(θ̇ − φ̇Ψ₀)).
-            let rel =
-                DVector::from_iterator(n, omega.iter().zip(&d.lift).map(|(w, l)| w - rate * l));
-            let mut modal = d.y.tr_mul(&rel);
-            for (m, c) in modal.iter_mut().zip(&d.c) {
+            for ((r, w), l) in self.relative.iter_mut().zip(omega).zip(&d.lift) {
+                *r = w - rate * l;
+            }
+            if self.modal.len() != d.c.len() {
+                self.modal = DVector::zeros(d.c.len());
+            }
+            d.y.tr_mul_to(&self.relative, &mut self.modal);
+            for (m, c) in self.modal.iter_mut().zip(&d.c) {
                 *m *= c;
             }
-            let f = &d.y * modal;
+            self.modal_force.gemm(1.0, &d.y, &self.modal, 0.0);
+            let f = &self.modal_force;
             // β_K K (θ̇ − φ̇1): joint j's moment rate k_j (θ̇_j − θ̇_{j−1}), θ̇₋₁ = φ̇.
             let rate_moment = |j: usize| {
                 let prev = if j == 0 { rate } else { omega[j - 1] };
@@ -456,6 +494,7 @@ impl<'a> Run<'a> {
             }
         }
         // Fᵢ = Σ_{k≥i} (m_k a_k − f_k); Rᵢ = h nᵢ·Fᵢ + ∂V/∂θᵢ + Dᵢ.
+        let ext = &self.ext;
         let mut tail = [0.0; 2];
         for i in (0..n).rev() {
             let m = ch.mass[i];
@@ -539,6 +578,10 @@ impl<'a> Run<'a> {
         };
         // The feet at the last two evaluations (older first): pole, segment, at its end node.
         let mut history: [Vec<(usize, usize, bool)>; 2] = [Vec::new(), Vec::new()];
+        let mut gaps: Vec<f64> = Vec::with_capacity(self.poles.len());
+        // The damping correction's factor per mode, the same for the whole step (made at the
+        // first solve: none for a step that converges at once).
+        let mut factors: Vec<f64> = Vec::new();
         for iteration in 0..MAX_NEWTON {
             for i in 0..n {
                 pseudo[i] =
@@ -549,7 +592,9 @@ impl<'a> Run<'a> {
                 omega[i] =
                     self.omega[i] + dt * ((1.0 - gamma) * self.pseudo[i] + gamma * pseudo[i]);
             }
-            self.evaluate(t1, &theta, &omega, &a_true);
+            // The kinematics and feet first: the convergence test needs no residual, so the
+            // step's last evaluation (at the accepted state) computes none.
+            self.locate(t1, &theta, &omega, &a_true);
             // A foot that alternates at a corner (node c and segment c + 1, or node c and the inside
             // of its own segment c, …) is kept on a segment's line from then on: the segment of the
             // foot inside one, or the current one (the feet are recorded only from the two
@@ -578,11 +623,12 @@ impl<'a> Run<'a> {
                 history.swap(0, 1);
                 history[1] = feet;
             }
-            let gaps: Vec<f64> = self
-                .pushes
-                .iter()
-                .map(|p| p.foot.gap - self.poles[p.pole].offset)
-                .collect();
+            gaps.clear();
+            gaps.extend(
+                self.pushes
+                    .iter()
+                    .map(|p| p.foot.gap - self.poles[p.pole].offset),
+            );
             if iteration > 0
                 && x.iter().all(|d| d.abs() <= ANGLE_TOLERANCE)
                 && gaps.iter().all(|g| g.abs() <= GAP_TOLERANCE * h)
@@ -612,6 +658,7 @@ impl<'a> Run<'a> {
                 self.unlock();
                 return Ok(());
             }
+            self.residual_at(t1, &theta, &omega);
             // B: the joint springs and the geometric term −h eᵢ·Fᵢ.
             let ch = &self.chain;
             // The stiffness-proportional damping's part, through θ̇ = θ̇(θ): × (1 + β_Kγ/(β dt)).
@@ -624,21 +671,25 @@ impl<'a> Run<'a> {
                 b.diag[i] = (1.0 + viscous) * (ch.k[i] + next) - h * self.force[i];
                 b.off[i] = -(1.0 + viscous) * next;
             }
-            let r: Vec<f64> = self.residual.iter().map(|r| -r).collect();
+            for (r, res) in self.rhs.iter_mut().zip(&self.residual) {
+                *r = -res;
+            }
             solve(
                 &self.kin,
                 &ch.mass,
                 h,
                 1.0 / cq,
                 &b,
-                &r,
+                &self.rhs,
                 &mut self.work,
                 &mut x,
             );
-            let rate = gamma / (beta * dt);
-            self.damping_correction(rate, cq, viscous, &mut x);
+            if factors.is_empty() {
+                factors = self.damping_factors(gamma / (beta * dt), cq, viscous);
+            }
+            self.damping_correction(&factors, &mut x);
             if !self.pushes.is_empty() {
-                self.contact_correction(&b, cq, rate, viscous, &gaps, &mut x);
+                self.contact_correction(&b, &factors, &gaps, &mut x);
             }
             if x.iter().any(|d| !d.is_finite()) {
                 break;
@@ -673,9 +724,7 @@ impl<'a> Run<'a> {
     fn contact_correction(
         &mut self,
         b: &Tridiagonal,
-        cq: f64,
-        rate: f64,
-        viscous: f64,
+        factors: &[f64],
         gaps: &[f64],
         x: &mut [f64],
     ) {
@@ -687,7 +736,7 @@ impl<'a> Run<'a> {
         // The Newton matrix of the step's own solve, just made (`newton`): its sweep is reused.
         for (gi, vi) in g.iter().zip(v.iter_mut()) {
             resolve(&self.kin, h, b, gi, &mut self.work, vi);
-            self.damping_correction(rate, cq, viscous, vi);
+            self.damping_correction(factors, vi);
         }
         let s = DMatrix::from_fn(m, m, |k, j| dot(&g[k], &v[j]));
         let rhs = DVector::from_fn(m, |k, _| -gaps[k] - dot(&g[k], x));
@@ -708,16 +757,35 @@ impl<'a> Run<'a> {
     /// computed (J Φ = MΦ/c_q + (1 + v)KΦ there, v the stiffness damping's factor): x ← x − Φ
     /// diag(zᵢ rcᵢ/(1 + zᵢ rcᵢ)) Yᵀx. Newton's iteration converges to the same solution with or
     /// without it (the residual is exact); with it, in fewer iterations, since the modal damping
-    /// is then no longer missing from the matrix.
-    fn damping_correction(&self, rate: f64, cq: f64, viscous: f64, x: &mut [f64]) {
+    /// is then no longer missing from the matrix. `factors` are the step's
+    /// zᵢ rcᵢ/(1 + zᵢ rcᵢ) ([`Run::damping_factors`]).
+    fn damping_correction(&mut self, factors: &[f64], x: &mut [f64]) {
         let Some(d) = &self.damping else { return };
         let n = x.len();
-        let mut proj = d.y.tr_mul(&nalgebra::DVectorView::from_slice(x, n));
-        for ((p, &c), &w2) in proj.iter_mut().zip(&d.c).zip(&d.omega2) {
-            let z = 1.0 / (1.0 / cq + (1.0 + viscous) * w2);
-            *p *= z * rate * c / (1.0 + z * rate * c);
+        let proj = &mut self.projection;
+        if proj.len() != d.c.len() {
+            *proj = DVector::zeros(d.c.len());
         }
-        nalgebra::DVectorViewMut::from_slice(x, n).gemv(-1.0, &d.phi, &proj, 1.0);
+        d.y.tr_mul_to(&nalgebra::DVectorView::from_slice(x, n), proj);
+        for (p, f) in proj.iter_mut().zip(factors) {
+            *p *= f;
+        }
+        nalgebra::DVectorViewMut::from_slice(x, n).gemv(-1.0, &d.phi, proj, 1.0);
+    }
+
+    /// The factors zᵢ rcᵢ/(1 + zᵢ rcᵢ) of [`Run::damping_correction`], one per damped mode, for the
+    /// step's r = γ/(β dt), c_q and stiffness damping factor v (none without damping).
+    fn damping_factors(&self, rate: f64, cq: f64, viscous: f64) -> Vec<f64> {
+        let Some(d) = &self.damping else {
+            return Vec::new();
+        };
+        d.c.iter()
+            .zip(&d.omega2)
+            .map(|(&c, &w2)| {
+                let z = 1.0 / (1.0 / cq + (1.0 + viscous) * w2);
+                z * rate * c / (1.0 + z * rate * c)
+            })
+            .collect()
     }
 
     /// The contact's constraint gradient G = ∂g/∂θ = −ν·∂r_foot/∂θ (the foot held at its material
