@@ -127,6 +127,9 @@ pub(super) struct Kinematics {
     pub pos: Vec<[f64; 2]>,
     pub vel: Vec<[f64; 2]>,
     pub acc: Vec<[f64; 2]>,
+    /// The vectors uᵢ of [`solve`]'s node displacements y_k = Σ_{i≤k} h uᵢ xᵢ: the normals nᵢ
+    /// after [`Kinematics::update`] (the mass matrix), or those of [`Kinematics::include_rates`].
+    pub lever: Vec<[f64; 2]>,
 }
 
 impl Kinematics {
@@ -137,6 +140,7 @@ impl Kinematics {
             pos: vec![[0.0; 2]; n],
             vel: vec![[0.0; 2]; n],
             acc: vec![[0.0; 2]; n],
+            lever: vec![[0.0; 2]; n],
         }
     }
 
@@ -158,6 +162,24 @@ impl Kinematics {
             self.pos[i] = p;
             self.vel[i] = v;
             self.acc[i] = a;
+            self.lever[i] = [-s, c];
+        }
+    }
+
+    /// Makes [`solve`]'s matrix the derivative of the inertial forces h nᵢ·Σ_{k≥i} m_k a_k along
+    /// a path on which θ̇ and θ̈ follow θ as in a generalized-α step (dθ̇ = r dθ, dθ̈ = dθ/c_q, at
+    /// the θ̇ = `omega`, θ̈ = `alpha` of the last [`Kinematics::update`]), divided by β′ = 1/c_q,
+    /// the derivative of the left nᵢ aside (the caller's geometric term −h eᵢ·Fᵢ): the node
+    /// accelerations a_k = Σ_{i≤k} h (nᵢθ̈ᵢ − eᵢθ̇ᵢ²) change by Σ_{i≤k} h uᵢ dθᵢ/c_q with
+    /// uᵢ = nᵢ(1 − c_q θ̇ᵢ²) − eᵢ c_q (2rθ̇ᵢ + θ̈ᵢ). The mass matrix alone (uᵢ = nᵢ) leaves out
+    /// the centripetal terms, a relative error ~2γ dt θ̇ᵢ that made Newton's iteration converge
+    /// linearly at that rate.
+    pub fn include_rates(&mut self, cq: f64, rate: f64, omega: &[f64], alpha: &[f64]) {
+        for i in 0..self.lever.len() {
+            let (c, s) = (self.cos[i], self.sin[i]);
+            let along = 1.0 - cq * omega[i] * omega[i];
+            let across = cq * (2.0 * rate * omega[i] + alpha[i]);
+            self.lever[i] = [-s * along - c * across, c * along - s * across];
         }
     }
 
@@ -198,12 +220,15 @@ impl SweepWork {
     }
 }
 
-/// Solves (β′M(θ) + B) x = r in O(n), M(θ) the chain's mass matrix M_ij = h² nᵢ·n_j Σ_{k≥max(i,j)} m_k.
+/// Solves (β′M(θ) + B) x = r in O(n), M(θ) the chain's mass matrix M_ij = h² nᵢ·n_j Σ_{k≥max(i,j)} m_k
+/// (or its generalization M_ij = h² nᵢ·u_j Σ_{k≥max(i,j)} m_k with the `kin.lever` vectors u_j of
+/// [`Kinematics::include_rates`]; u = n after [`Kinematics::update`]).
 ///
-/// M = Hᵀ m H, with (Hx)_k = Σ_{i≤k} h nᵢ xᵢ the node displacements; writing y = Hx and
-/// Zᵢ = Σ_{k≥i} β′m_k y_k, the system is h nᵢ·Zᵢ + (Bx)ᵢ = rᵢ with y_k = y_{k−1} + h n_k x_k and
-/// Zᵢ = Z_{i+1} + β′mᵢyᵢ. A sweep from the tip expresses Z_{i+1} and x_{i+1} as affine functions of
-/// (yᵢ, xᵢ) — the articulated-body recursion — and a sweep from the base (y₋₁ = 0, x₋₁ = 0) gives x.
+/// M = Hᵀ m U, with (Hx)_k = Σ_{i≤k} h nᵢ xᵢ and (Ux)_k = Σ_{i≤k} h uᵢ xᵢ the node displacements;
+/// writing y = Ux and Zᵢ = Σ_{k≥i} β′m_k y_k, the system is h nᵢ·Zᵢ + (Bx)ᵢ = rᵢ with
+/// y_k = y_{k−1} + h u_k x_k and Zᵢ = Z_{i+1} + β′mᵢyᵢ. A sweep from the tip expresses Z_{i+1} and
+/// x_{i+1} as affine functions of (yᵢ, xᵢ) — the articulated-body recursion — and a sweep from the
+/// base (y₋₁ = 0, x₋₁ = 0) gives x.
 // The sweep's inputs are distinct arrays of one solve; a struct would only rename them.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn solve(
@@ -224,13 +249,14 @@ pub(super) fn solve(
     let (mut a_next, mut g_next, mut d_next) = ([0.0; 2], 0.0, 0.0);
     for i in (0..n).rev() {
         let nv = kin.normal(i);
+        let uv = kin.lever[i];
         let bm = beta * mass[i];
         let pt = [[p[0][0] + bm, p[0][1]], [p[1][0], p[1][1] + bm]];
         let o = if i + 1 < n { b.off[i] } else { 0.0 };
-        // P̃ n and P̃ᵀ n.
+        // P̃ u and P̃ᵀ n.
         let ptn = [
-            pt[0][0] * nv[0] + pt[0][1] * nv[1],
-            pt[1][0] * nv[0] + pt[1][1] * nv[1],
+            pt[0][0] * uv[0] + pt[0][1] * uv[1],
+            pt[1][0] * uv[0] + pt[1][1] * uv[1],
         ];
         let pttn = [
             pt[0][0] * nv[0] + pt[1][0] * nv[1],
@@ -240,7 +266,7 @@ pub(super) fn solve(
             + h * (nv[0] * q[0] + nv[1] * q[1])
             + b.diag[i]
             + o * g_next
-            + o * h * (a_next[0] * nv[0] + a_next[1] * nv[1]);
+            + o * h * (a_next[0] * uv[0] + a_next[1] * uv[1]);
         let u = [h * pttn[0] + o * a_next[0], h * pttn[1] + o * a_next[1]];
         let konst = h * (nv[0] * c[0] + nv[1] * c[1]) + o * d_next;
         let alpha = [-u[0] / dd, -u[1] / dd];
@@ -291,15 +317,15 @@ pub(super) fn resolve(
     from_the_base(kin, h, work, x);
 }
 
-/// The sweep from the base of [`solve`] (y₋₁ = 0, x₋₁ = 0).
+/// The sweep from the base of [`solve`] (y₋₁ = 0, x₋₁ = 0, y_k = y_{k−1} + h u_k x_k).
 fn from_the_base(kin: &Kinematics, h: f64, work: &SweepWork, x: &mut [f64]) {
     let n = x.len();
     let (mut y, mut xp) = ([0.0; 2], 0.0);
     for (i, xo) in x.iter_mut().enumerate().take(n) {
         let a = work.alpha[i];
         let xi = a[0] * y[0] + a[1] * y[1] + work.gamma[i] * xp + work.delta[i];
-        let nv = kin.normal(i);
-        y = [y[0] + h * nv[0] * xi, y[1] + h * nv[1] * xi];
+        let uv = kin.lever[i];
+        y = [y[0] + h * uv[0] * xi, y[1] + h * uv[1] * xi];
         *xo = xi;
         xp = xi;
     }

@@ -528,14 +528,26 @@ impl<'a> Run<'a> {
         };
         let forces: Vec<f64> = self.poles.iter().map(|p| p.force).collect();
         // From the extrapolated start; if that fails, from the last accelerations, as without a
-        // trend (the multipliers reset to theirs).
-        if self.trend.is_some() && self.newton(dt, true, start).is_ok() {
+        // trend (the multipliers reset to theirs); if that fails too, with the mass matrix alone
+        // in Newton's matrix (`rates` false: a different path to the step's solution, which
+        // converged in some states of hard-pressed, undamped contacts where the full inertial
+        // derivative did not, and the other way round).
+        if self.trend.is_some() && self.newton(dt, true, true, start).is_ok() {
             return Ok(());
         }
         for (p, f) in self.poles.iter_mut().zip(&forces) {
             p.force = *f;
         }
-        match self.newton(dt, false, start) {
+        let result = match self.newton(dt, false, true, start) {
+            Err(_) => {
+                for (p, f) in self.poles.iter_mut().zip(&forces) {
+                    p.force = *f;
+                }
+                self.newton(dt, false, false, start)
+            }
+            ok => ok,
+        };
+        match result {
             Err(_) if dt > MIN_STEP_FRACTION * self.dt => {
                 for (p, f) in self.poles.iter_mut().zip(&forces) {
                     p.force = *f;
@@ -550,8 +562,10 @@ impl<'a> Run<'a> {
 
     /// Newton's iteration of [`Run::step`], started from the last accelerations, or from their
     /// linear extrapolation (`predict`); `start` is the energy and the external power at the
-    /// step's start ([`ENERGY_TOLERANCE`]).
-    fn newton(&mut self, dt: f64, predict: bool, start: (f64, f64)) -> Result<()> {
+    /// step's start ([`ENERGY_TOLERANCE`]). With `rates`, Newton's matrix holds the inertial
+    /// forces' whole derivative ([`Kinematics::include_rates`]), else the mass matrix alone:
+    /// the same solution, to the same tolerance.
+    fn newton(&mut self, dt: f64, predict: bool, rates: bool, start: (f64, f64)) -> Result<()> {
         let Alpha {
             am,
             af,
@@ -673,6 +687,12 @@ impl<'a> Run<'a> {
             }
             for (r, res) in self.rhs.iter_mut().zip(&self.residual) {
                 *r = -res;
+            }
+            // The inertial forces' derivative with θ̇ and θ̈ tied to θ by the step (their
+            // centripetal part too: Newton's iteration then converges faster than linearly).
+            if rates {
+                self.kin
+                    .include_rates(cq, gamma / (beta * dt), &omega, &a_true);
             }
             solve(
                 &self.kin,

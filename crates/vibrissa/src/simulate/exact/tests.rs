@@ -69,6 +69,86 @@ fn the_sweep_solves_the_dense_system() {
     }
 }
 
+/// With [`Kinematics::include_rates`], the sweep's matrix is the derivative of the inertial forces
+/// h nᵢ·Σ_{k≥i} m_k a_k along the path dθ̇ = r dθ, dθ̈ = dθ/c_q (plus the geometric term
+/// −h eᵢ·Fᵢ and springs B): checked by central differences of the node accelerations of
+/// [`Kinematics::update`], at velocities where the centripetal terms matter (2γ dt θ̇ ≈ 2 %), and
+/// [`resolve`] with the same bits as [`solve`] on the same matrix.
+#[test]
+fn the_sweep_with_rates_is_the_derivative_of_the_inertial_forces() {
+    let w = Whisker::rat_c1();
+    let ch = chain(&w, 29, RestShape::Straight);
+    let (n, h) = (ch.n, ch.h);
+    let theta0: Vec<f64> = (0..n).map(|i| 0.2 + 0.4 * (i as f64 * 0.3).sin()).collect();
+    let omega0: Vec<f64> = (0..n).map(|i| 300.0 * (i as f64 * 0.5).cos()).collect();
+    let alpha0: Vec<f64> = (0..n).map(|i| 2e5 * (i as f64 * 0.9).sin()).collect();
+    // A generalized-α step of 40 µs at ρ∞ = 0.8: c_q = β dt²(1 − α_f)/(1 − α_m), r = γ/(β dt).
+    let (dt, am, af) = (40e-6, 1.0 / 3.0, 4.0 / 9.0);
+    let gamma = 0.5 + af - am;
+    let beta = 0.25 * (gamma + 0.5) * (gamma + 0.5);
+    let (cq, rate) = (
+        beta * dt * dt * (1.0 - af) / (1.0 - am),
+        gamma / (beta * dt),
+    );
+    // The inertial forces at θ0 + εv, θ̇ and θ̈ moved with it.
+    let inertial = |v: &[f64], eps: f64| -> (Vec<f64>, Vec<f64>) {
+        let th: Vec<f64> = (0..n).map(|i| theta0[i] + eps * v[i]).collect();
+        let om: Vec<f64> = (0..n).map(|i| omega0[i] + eps * rate * v[i]).collect();
+        let al: Vec<f64> = (0..n).map(|i| alpha0[i] + eps * v[i] / cq).collect();
+        let mut kin = Kinematics::new(n);
+        kin.update(h, &th, &om, &al);
+        let (mut r, mut along) = (vec![0.0; n], vec![0.0; n]);
+        let mut tail = [0.0; 2];
+        for i in (0..n).rev() {
+            tail[0] += ch.mass[i] * kin.acc[i][0];
+            tail[1] += ch.mass[i] * kin.acc[i][1];
+            r[i] = h * (-kin.sin[i] * tail[0] + kin.cos[i] * tail[1]);
+            along[i] = kin.cos[i] * tail[0] + kin.sin[i] * tail[1];
+        }
+        (r, along)
+    };
+    let (_, along) = inertial(&vec![0.0; n], 0.0);
+    // The joint springs K, and B = K − diag(h eᵢ·Fᵢ) as in Newton's matrix.
+    let next = |i: usize| if i + 1 < n { ch.k[i + 1] } else { 0.0 };
+    let springs = Tridiagonal {
+        diag: (0..n).map(|i| ch.k[i] + next(i)).collect(),
+        off: (0..n).map(|i| -next(i)).collect(),
+    };
+    let b = Tridiagonal {
+        diag: (0..n).map(|i| springs.diag[i] - h * along[i]).collect(),
+        off: springs.off.clone(),
+    };
+    let mut kin = Kinematics::new(n);
+    kin.update(h, &theta0, &omega0, &alpha0);
+    kin.include_rates(cq, rate, &omega0, &alpha0);
+    let r: Vec<f64> = (0..n).map(|i| ((i * 5 % 7) as f64 - 3.0) * 1e-6).collect();
+    let (mut work, mut x, mut reused) = (SweepWork::new(n), vec![0.0; n], vec![0.0; n]);
+    solve(&kin, &ch.mass, h, 1.0 / cq, &b, &r, &mut work, &mut x);
+    resolve(&kin, h, &b, &r, &mut work, &mut reused);
+    for (a, b) in x.iter().zip(&reused) {
+        assert_eq!(a.to_bits(), b.to_bits());
+    }
+    // J x by central differences of the inertial forces (which hold the derivative of the left nᵢ,
+    // the geometric term), the springs' K x added: it must give back r.
+    let scale = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let eps = 1e-4 / scale;
+    let (plus, _) = inertial(&x, eps);
+    let (minus, _) = inertial(&x, -eps);
+    let rmax = r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let mut worst = 0.0_f64;
+    for i in 0..n {
+        let mut jx = (plus[i] - minus[i]) / (2.0 * eps) + springs.diag[i] * x[i];
+        if i > 0 {
+            jx += springs.off[i - 1] * x[i - 1];
+        }
+        if i + 1 < n {
+            jx += springs.off[i] * x[i + 1];
+        }
+        worst = worst.max((jx - r[i]).abs());
+    }
+    assert!(worst <= 1e-6 * rmax, "|Jx − r| = {worst:e}, |r| = {rmax:e}");
+}
+
 /// The chain's clamped-free frequencies converge to the truncated cone's exact eigenfrequencies
 /// (Eq. 5, Bessel functions, [`crate::modes`]) as h²: the error falls by about 4 when n doubles.
 #[test]
