@@ -117,6 +117,24 @@ impl Chain {
     }
 }
 
+/// The largest angle change (rad) that [`Kinematics::update`] turns the last cos θᵢ, sin θᵢ by
+/// ([`turned`]) instead of calling sin_cos: its series' first neglected terms, δ⁵/120 and δ⁶/720,
+/// are below 10⁻²² there, far under the rounding of the result (~10⁻¹⁶).
+const TURN_LIMIT: f64 = 1e-4;
+
+/// Turns in a row after which [`Kinematics::update`] computes cos θᵢ, sin θᵢ afresh, so that the
+/// rounding errors of [`turned`] (an ulp or two each) cannot add up.
+const TURNS_IN_A_ROW: u8 = 8;
+
+/// (sin(θ + δ), cos(θ + δ)) from s = sin θ, c = cos θ and a small δ (|δ| ≤ [`TURN_LIMIT`]), by the
+/// addition theorem with the Taylor series of sin δ and cos δ to δ⁴.
+pub(super) fn turned(s: f64, c: f64, d: f64) -> (f64, f64) {
+    let d2 = d * d;
+    let sd = d * (1.0 - d2 / 6.0);
+    let cd = 1.0 - d2 * (0.5 - d2 / 24.0);
+    (s * cd + c * sd, c * cd - s * sd)
+}
+
 /// The chain's configuration-dependent quantities at one (θ, θ̇, θ̈).
 #[derive(Debug, Clone, Default)]
 pub(super) struct Kinematics {
@@ -130,6 +148,10 @@ pub(super) struct Kinematics {
     /// The vectors uᵢ of [`solve`]'s node displacements y_k = Σ_{i≤k} h uᵢ xᵢ: the normals nᵢ
     /// after [`Kinematics::update`] (the mass matrix), or those of [`Kinematics::include_rates`].
     pub lever: Vec<[f64; 2]>,
+    /// The angles θᵢ of `cos`, `sin` (NaN before the first update), and how many times in a row
+    /// each pair was turned ([`turned`]) rather than computed.
+    angle: Vec<f64>,
+    turns: Vec<u8>,
 }
 
 impl Kinematics {
@@ -141,14 +163,26 @@ impl Kinematics {
             vel: vec![[0.0; 2]; n],
             acc: vec![[0.0; 2]; n],
             lever: vec![[0.0; 2]; n],
+            angle: vec![f64::NAN; n],
+            turns: vec![0; n],
         }
     }
 
-    /// Fills the positions, velocities and accelerations of the nodes.
+    /// Fills the positions, velocities and accelerations of the nodes. Where an angle moved by at
+    /// most [`TURN_LIMIT`] since the last update (the late iterations of Newton's method), its
+    /// cos and sin are turned by the change ([`turned`]) rather than computed again.
     pub fn update(&mut self, h: f64, theta: &[f64], omega: &[f64], alpha: &[f64]) {
         let (mut p, mut v, mut a) = ([0.0; 2], [0.0; 2], [0.0; 2]);
         for i in 0..theta.len() {
-            let (s, c) = theta[i].sin_cos();
+            let d = theta[i] - self.angle[i];
+            let (s, c) = if d.abs() <= TURN_LIMIT && self.turns[i] < TURNS_IN_A_ROW {
+                self.turns[i] += 1;
+                turned(self.sin[i], self.cos[i], d)
+            } else {
+                self.turns[i] = 0;
+                theta[i].sin_cos()
+            };
+            self.angle[i] = theta[i];
             self.cos[i] = c;
             self.sin[i] = s;
             // eᵢ = (c, s), nᵢ = (−s, c); ṙ gains h nᵢ θ̇ᵢ, r̈ gains h (nᵢ θ̈ᵢ − eᵢ θ̇ᵢ²).

@@ -149,6 +149,53 @@ fn the_sweep_with_rates_is_the_derivative_of_the_inertial_forces() {
     assert!(worst <= 1e-6 * rmax, "|Jx − r| = {worst:e}, |r| = {rmax:e}");
 }
 
+/// [`turned`] against sin_cos of the turned angle, over angles all around the circle and turns up
+/// to the largest that the kinematics use (10⁻⁴ rad) and down to 10⁻¹⁵: within 3·10⁻¹⁶ (an ulp or
+/// two of the values); and the kinematics' cos, sin after chains of small turns (and a fresh
+/// sin_cos after each 8 turns in a row) against sin_cos.
+#[test]
+fn a_small_turn_of_cos_and_sin_is_their_value_at_the_turned_angle() {
+    use super::chain::turned;
+    let mut worst = 0.0_f64;
+    for k in 0..400 {
+        let theta = -7.0 + 14.0 * k as f64 / 399.0;
+        let (s, c) = theta.sin_cos();
+        for d in [1e-4, -1e-4, 3.7e-5, -2e-6, 1e-8, -5e-11, 1e-15] {
+            // The turned angle as a float, and the turn that reaches it exactly (as in the
+            // kinematics, where δ is the difference of two nearby angles: exact).
+            let to = theta + d;
+            let (st, ct) = turned(s, c, to - theta);
+            let (se, ce) = to.sin_cos();
+            worst = worst.max((st - se).abs()).max((ct - ce).abs());
+        }
+    }
+    assert!(worst <= 3e-16, "{worst:e}");
+    // Through the kinematics: 40 updates with changes below the limit, then one above it.
+    let n = 5;
+    let mut kin = Kinematics::new(n);
+    let zero = vec![0.0; n];
+    let mut theta: Vec<f64> = (0..n).map(|i| 0.3 + i as f64).collect();
+    let mut drift = 0.0_f64;
+    for step in 0..41 {
+        let d = if step == 40 {
+            0.01
+        } else {
+            9e-5 * (step as f64 * 0.7).sin()
+        };
+        for t in theta.iter_mut() {
+            *t += d;
+        }
+        kin.update(1.0, &theta, &zero, &zero);
+        for i in 0..n {
+            let (s, c) = theta[i].sin_cos();
+            drift = drift
+                .max((kin.sin[i] - s).abs())
+                .max((kin.cos[i] - c).abs());
+        }
+    }
+    assert!(drift <= 2e-15, "{drift:e}");
+}
+
 /// The chain's clamped-free frequencies converge to the truncated cone's exact eigenfrequencies
 /// (Eq. 5, Bessel functions, [`crate::modes`]) as h²: the error falls by about 4 when n doubles.
 #[test]
