@@ -169,34 +169,42 @@ fn bad_experiment_files_exit_2_naming_the_key() {
     }
 }
 
-/// A run whose contacts mostly last less than two samples says so on stderr: the undamped 20°
-/// example (`zeta = 0`), whose grazing contacts touch and let go at successive samples
-/// (docs/simulator.md), over 0.2 s (283 of its 402 contacts, most of them after 0.15 s); the
-/// damped example over the same time does not warn.
+/// A run whose contacts mostly last less than two samples says so on stderr: 1° of whisking
+/// against a pole at 2 cm (about 0.4 ℓ) met at 0.5°, 400 segments, `substeps = 4`, the default ρ∞ = 0.8
+/// (docs/simulator.md, "1° whisking": the pressed contact is let go and met again at every step
+/// from the first onset at 5.6 ms; over 8 ms, 99 of its 100 contacts); the damped 20° example
+/// over 0.2 s does not warn. (The undamped 20° example chattered too, with the bits of the exact
+/// engine before the Newton matrix held the centripetal terms: its bounces are chaotic, and with
+/// other round-off half of its contacts are brief, not most.)
 #[test]
 fn contacts_that_chatter_are_warned_of() {
     let text = std::fs::read_to_string(examples().join("whisking-pole-exact.toml")).unwrap();
-    let short = |zeta: bool| -> String {
-        text.lines()
-            .map(|l| {
-                if l.starts_with("duration_s") {
-                    "duration_s = 0.2".to_string()
-                } else if l.starts_with("plot") {
-                    "plot = false".to_string()
-                } else if zeta && l.starts_with("preset") {
-                    format!("{l}\nzeta = 0")
-                } else {
-                    l.to_string()
-                }
-            })
-            .collect::<Vec<_>>()
-            .join("\n")
-    };
+    let damped: String = text
+        .lines()
+        .map(|l| {
+            if l.starts_with("duration_s") {
+                "duration_s = 0.2"
+            } else if l.starts_with("plot") {
+                "plot = false"
+            } else {
+                l
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let chatter = "duration_s = 0.008\nrate_hz = 25000\n[whisker]\npreset = \"rat-c1\"\n\
+                   [base]\nmotion = \"whisking\"\namplitude_deg = 1\nfrequency_hz = 15\n\
+                   [[object]]\ndistance_m = 0.02\nangle_deg = 0.5\n\
+                   [model]\ngeometry = \"exact\"\nelements = 400\nsubsteps = 4\n\
+                   [output]\nplot = false\n";
     let dir = temp_dir();
     let dir = dir.path();
-    for (undamped, warned) in [(true, true), (false, false)] {
+    for (name, text, warned) in [
+        ("1 deg, 400 segments", chatter, true),
+        ("damped", &damped, false),
+    ] {
         let exp = dir.join("exp.toml");
-        std::fs::write(&exp, short(undamped)).unwrap();
+        std::fs::write(&exp, text).unwrap();
         let out = dir.join("out");
         let run = vibrissa(&[
             "simulate",
@@ -209,7 +217,7 @@ fn contacts_that_chatter_are_warned_of() {
             run.stderr
                 .contains("contacts last less than two output samples"),
             warned,
-            "undamped {undamped}: {}",
+            "{name}: {}",
             run.stderr
         );
     }
