@@ -631,7 +631,10 @@ fn energy_created(mut exp: crate::simulate::Experiment) -> (f64, usize) {
 /// No energy is created through hard contacts, bounces and a slip-off, undamped (ζ = 0), within
 /// 10⁻³ of the largest energy at every sample:
 /// - rat C1 whisking 20° against a pole at 2.6 cm met at 10° (`examples/whisking-pole-exact.toml`,
-///   100 segments, 25 kHz) over 0.25 s (1350 contacts, measured −6·10⁻⁹): before the energy check
+///   100 segments, 25 kHz) over 0.25 s (185 contacts, measured −2.3·10⁻⁸; 1350 and −6·10⁻⁹ before
+///   the Newton matrix held the centripetal terms: the undamped bounces are chaotic, and with
+///   that round-off the run also stopped at 0.192 s until the step fell back to the mass matrix
+///   alone, `Run::step`): before the energy check
 ///   and the onset gap of `runner.rs` this run stopped at 0.073 s, one step after a converged step
 ///   had raised the energy 10⁷-fold, and before a foot cycling between a node and the inside of its
 ///   own segment was locked (`LOCK_AFTER`), at 0.1999 s;
