@@ -186,8 +186,8 @@ fn a_small_turn_of_cos_and_sin_is_their_value_at_the_turned_angle() {
             *t += d;
         }
         kin.update(1.0, &theta, &zero, &zero);
-        for i in 0..n {
-            let (s, c) = theta[i].sin_cos();
+        for (i, t) in theta.iter().enumerate() {
+            let (s, c) = t.sin_cos();
             drift = drift
                 .max((kin.sin[i] - s).abs())
                 .max((kin.cos[i] - c).abs());
