@@ -136,6 +136,15 @@ struct DampingSpec {
     max_modes: usize,
 }
 
+/// Why Newton's iteration of a step found no solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Failure {
+    /// No convergence within [`MAX_NEWTON`] iterations, or a correction that is not finite.
+    Diverged,
+    /// Converged to a state that creates energy ([`ENERGY_TOLERANCE`]).
+    Refused,
+}
+
 /// A state to step again from.
 #[derive(Debug, Clone)]
 struct Saved {
@@ -528,10 +537,11 @@ impl<'a> Run<'a> {
         };
         let forces: Vec<f64> = self.poles.iter().map(|p| p.force).collect();
         // From the extrapolated start; if that fails, from the last accelerations, as without a
-        // trend (the multipliers reset to theirs); if that fails too, with the mass matrix alone
-        // in Newton's matrix (`rates` false: a different path to the step's solution, which
-        // converged in some states of hard-pressed, undamped contacts where the full inertial
-        // derivative did not, and the other way round).
+        // trend (the multipliers reset to theirs); if that does not converge either, with the
+        // mass matrix alone in Newton's matrix (`rates` false: another path to the step's
+        // solution, which converged in some states of hard-pressed, undamped contacts where the
+        // full inertial derivative did not). A solution refused for the energy it creates is not
+        // sought again that way: the same solution would be found.
         if self.trend.is_some() && self.newton(dt, true, true, start).is_ok() {
             return Ok(());
         }
@@ -539,15 +549,16 @@ impl<'a> Run<'a> {
             p.force = *f;
         }
         let result = match self.newton(dt, false, true, start) {
-            Err(_) => {
+            Err(Failure::Diverged) => {
                 for (p, f) in self.poles.iter_mut().zip(&forces) {
                     p.force = *f;
                 }
                 self.newton(dt, false, false, start)
             }
-            ok => ok,
+            other => other,
         };
         match result {
+            Ok(()) => Ok(()),
             Err(_) if dt > MIN_STEP_FRACTION * self.dt => {
                 for (p, f) in self.poles.iter_mut().zip(&forces) {
                     p.force = *f;
@@ -556,7 +567,17 @@ impl<'a> Run<'a> {
                 self.step(0.5 * dt)?;
                 self.step(0.5 * dt)
             }
-            result => result,
+            Err(_) => Err(Error::Numerical {
+                context: "exact simulator",
+                detail: format!(
+                    "Newton's iteration found no solution (converged, creating no energy) at t = {} s, \
+                     even in steps of 1/64: try more elements (a whisker bent hard or slipping off a \
+                     pole needs its tip resolved), more numerical dissipation (model.spectral_radius \
+                     below 0.8, e.g. 0.5), a damping ratio ζ > 0, or more substeps \
+                     (docs/simulator.md, \"Hard-pressed whiskers\")",
+                    self.t + dt
+                ),
+            }),
         }
     }
 
@@ -565,7 +586,13 @@ impl<'a> Run<'a> {
     /// step's start ([`ENERGY_TOLERANCE`]). With `rates`, Newton's matrix holds the inertial
     /// forces' whole derivative ([`Kinematics::include_rates`]), else the mass matrix alone:
     /// the same solution, to the same tolerance.
-    fn newton(&mut self, dt: f64, predict: bool, rates: bool, start: (f64, f64)) -> Result<()> {
+    fn newton(
+        &mut self,
+        dt: f64,
+        predict: bool,
+        rates: bool,
+        start: (f64, f64),
+    ) -> std::result::Result<(), Failure> {
         let Alpha {
             am,
             af,
@@ -653,7 +680,8 @@ impl<'a> Run<'a> {
                 let work = 0.5 * dt * (p0 + p1);
                 let created = e1 - e0 - work;
                 if created > ENERGY_TOLERANCE * (e0 + 0.5 * dt * (p0.abs() + p1.abs())) {
-                    break;
+                    self.unlock();
+                    return Err(Failure::Refused);
                 }
                 self.start_energy = Some((e1, p1));
                 self.t = t1;
@@ -719,16 +747,7 @@ impl<'a> Run<'a> {
             }
         }
         self.unlock();
-        Err(Error::Numerical {
-            context: "exact simulator",
-            detail: format!(
-                "Newton's iteration found no solution (converged, creating no energy) at t = {t1} s, even \
-                 in steps of 1/64: try more elements (a whisker bent hard or slipping off a pole \
-                 needs its tip resolved), more numerical dissipation (model.spectral_radius below \
-                 0.8, e.g. 0.5), a damping ratio ζ > 0, or more substeps (docs/simulator.md, \
-                 \"Hard-pressed whiskers\")"
-            ),
-        })
+        Err(Failure::Diverged)
     }
 
     /// Lets every contact's foot go back to the nearest point ([`LOCK_AFTER`]).

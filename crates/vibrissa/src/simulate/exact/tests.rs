@@ -631,7 +631,7 @@ fn energy_created(mut exp: crate::simulate::Experiment) -> (f64, usize) {
 /// No energy is created through hard contacts, bounces and a slip-off, undamped (ζ = 0), within
 /// 10⁻³ of the largest energy at every sample:
 /// - rat C1 whisking 20° against a pole at 2.6 cm met at 10° (`examples/whisking-pole-exact.toml`,
-///   100 segments, 25 kHz) over 0.25 s (185 contacts, measured −2.3·10⁻⁸; 1350 and −6·10⁻⁹ before
+///   100 segments, 25 kHz) over 0.25 s (174 contacts, measured −2.2·10⁻⁸; 1350 and −6·10⁻⁹ before
 ///   the Newton matrix held the centripetal terms: the undamped bounces are chaotic, and with
 ///   that round-off the run also stopped at 0.192 s until the step fell back to the mass matrix
 ///   alone, `Run::step`): before the energy check
