@@ -53,9 +53,11 @@
 //! nonlinear systems): second order, unconditionally stable, with the high-frequency spectral radius
 //! ρ∞ (`spectral_radius`, 0.8 by default) controlling the numerical dissipation of the modes that
 //! the step cannot resolve. Each step solves the equations of motion at the step's end by Newton's
-//! method on the accelerations; the Newton matrix β′M(θ) + K + (geometric terms) is solved in O(n)
-//! by an articulated-body sweep, each active contact adds a rank-one term and the modal damping a
-//! low-rank one (Woodbury). A step is accepted only if the iteration converges to a state that
+//! method on the accelerations; the Newton matrix β′M(θ) + K + (geometric terms), M(θ) with the
+//! centripetal terms of the step's θ̇(θ) (`Kinematics::include_rates`), is solved in O(n) by an
+//! articulated-body sweep, each active contact adds a rank-one term and the modal damping a
+//! low-rank one (Woodbury); where that iteration does not converge, it is tried again with the mass
+//! matrix alone before the step is halved. A step is accepted only if the iteration converges to a state that
 //! creates no energy (beyond 1 % of the step's start energy and work: another root of the step's
 //! equations, far from the start, is refused); a refused step is taken again as two half steps,
 //! down to 1/64 of the output step. A held contact keeps the small gap left by its located onset
