@@ -216,7 +216,8 @@ pub struct Linker {
     seed: SeedLine,
     known: Vec<Known>,
     /// The pad's common motion (δu, δθ) found between the last two frames: the prediction of the
-    /// next one.
+    /// next one. Zero before the second frame and after a frame without a pair, so that the first
+    /// transition of a pad that is already moving fast can still alias (docs/video.md).
     last_motion: (f64, f64),
 }
 
