@@ -369,47 +369,35 @@ impl Linker {
                 (c <= gate).then_some(c)
             }
         };
-        // The median motion of an assignment's pairs, None without a pair.
-        let motion_of = |mt: &[Option<usize>]| -> Option<(f64, f64)> {
-            let (mut us, mut ts): (Vec<f64>, Vec<f64>) = mt
-                .iter()
-                .enumerate()
-                .filter_map(|(a, j)| j.map(|j| pair(a, j)))
-                .map(|(u, t, _)| (u, t))
-                .unzip();
-            (!us.is_empty()).then(|| (median(&mut us), median(&mut ts)))
-        };
-        // A change of the pad's motion costs as one whisker's motion would (at most the gate).
-        // Without it, a pad of whiskers at a regular spacing is ambiguous: a shift by one spacing
-        // less pairs each whisker with its neighbour's detection as well, and when one whisker at
-        // each end goes undetected (one leaving the line, one entering) as many are left out. That
-        // alias won on a rendered whisking pad (8 frames a cycle) and on a real recording standing
-        // still (test_video2 of WhiskiWrap, one whisker detected of three): every name passed to a
-        // neighbour.
-        let change = |du: f64, dt: f64| tangent_distance(du - pu, wrap(dt - pt), ell).min(gate);
-        // Each candidate (one pair's motion, noisy) is refined once to the median motion of the
-        // pairs it assigns, and the candidates compared there: between a motion and its alias both
-        // assignments fit their own pairs to the noise, and what is left to tell them apart is the
-        // change of motion.
-        let mut best: Option<(f64, (f64, f64))> = None;
+        let mut best: Option<(f64, Vec<Option<usize>>)> = None;
         for &(du, dt) in &candidates {
-            let (mt, _) = order_matching(n, m, linear(du, dt), gate);
-            let Some((ru, rt)) = motion_of(&mt) else {
-                continue;
-            };
-            let (_, total) = order_matching(n, m, linear(ru, rt), gate);
-            let total = total + change(ru, rt);
+            let (mt, total) = order_matching(n, m, linear(du, dt), gate);
+            // A change of the pad's motion costs as one whisker's motion would (at most the gate).
+            // Without it, a pad of whiskers at a regular spacing is ambiguous: a shift by one
+            // spacing less pairs each whisker with its neighbour's detection as well, and when one
+            // whisker at each end goes undetected (one leaving the line, one entering) as many are
+            // left out. That alias won on a rendered whisking pad (8 frames a cycle) and on a real
+            // recording standing still (test_video2 of WhiskiWrap, one whisker detected of three):
+            // every name passed to a neighbour.
+            let change = tangent_distance(du - pu, wrap(dt - pt), ell).min(gate);
+            let total = total + change;
             if best.as_ref().is_none_or(|b| total < b.0) {
-                best = Some((total, (ru, rt)));
+                best = Some((total, mt));
             }
         }
-        let Some((_, (bu, bt))) = best else {
+        let Some((_, first)) = best else {
             return (vec![None; n], None);
         };
-        let first = order_matching(n, m, linear(bu, bt), gate).0;
-        let Some((du, dt)) = motion_of(&first) else {
+        let (mut us, mut ts): (Vec<f64>, Vec<f64>) = first
+            .iter()
+            .enumerate()
+            .filter_map(|(a, j)| j.map(|j| pair(a, j)))
+            .map(|(u, t, _)| (u, t))
+            .unzip();
+        if us.is_empty() {
             return (first, None);
-        };
+        }
+        let (du, dt) = (median(&mut us), median(&mut ts));
         // Pass 2: the curves themselves under the common motion.
         let curve_cost = |a: usize, j: usize| {
             let d = &det[di[j]];
