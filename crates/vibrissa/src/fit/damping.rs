@@ -140,7 +140,7 @@ pub fn fit_damping(time: &[f64], torque: &[f64]) -> Result<DampingFit> {
         amplitude.value = -amplitude.value;
         phase.value += PI;
     }
-    phase.value = wrap_phase(phase.value);
+    phase.value = crate::numeric::angle::wrap(phase.value);
     Ok(DampingFit {
         zeta: est(1, "zeta"),
         omega: est(2, "omega_rad_per_s"),
@@ -155,15 +155,6 @@ pub fn fit_damping(time: &[f64], torque: &[f64]) -> Result<DampingFit> {
         dof,
         evaluations: report.number_of_evaluations,
     })
-}
-
-/// An angle in (−π, π].
-fn wrap_phase(phi: f64) -> f64 {
-    let mut p = phi.rem_euclid(2.0 * PI);
-    if p > PI {
-        p -= 2.0 * PI;
-    }
-    p
 }
 
 struct Guess {

@@ -20,6 +20,7 @@
 
 use super::TraceOptions;
 use super::ridge::{Jet, Kernel};
+use crate::numeric::angle::wrap;
 use crate::track::{Frame, Roi};
 
 /// A followed centre line: ridge points about one step apart from the base, their tangent angles
@@ -105,6 +106,34 @@ pub(crate) struct Follower<'a> {
     /// false for a start already found as a line point (a pad's detections, `pad`, where the
     /// neighbours 4–5 px away stand where the surroundings are measured).
     pub check_start: bool,
+    /// cos(`opt.max_normal_deg`), the strict check's bound on the Hessian's normal (computed once
+    /// rather than at every step).
+    min_normal_cos: f64,
+}
+
+impl<'a> Follower<'a> {
+    /// A follower on `frame` with no jet evaluated yet.
+    pub(crate) fn new(
+        kernel: &'a mut Kernel,
+        frame: &'a Frame,
+        roi: &'a Roi,
+        mask: Option<&'a super::Mask>,
+        opt: &'a TraceOptions,
+        sign: f64,
+        check_start: bool,
+    ) -> Self {
+        Follower {
+            kernel,
+            frame,
+            roi,
+            mask,
+            opt,
+            sign,
+            memo: None,
+            check_start,
+            min_normal_cos: opt.max_normal_deg.to_radians().cos(),
+        }
+    }
 }
 
 impl Follower<'_> {
@@ -130,7 +159,18 @@ impl Follower<'_> {
 
     /// Newton across the line from (x, y) along the normal of `theta`, within `reach` px.
     fn correct(&mut self, x: f64, y: f64, theta: f64, reach: f64, strict: bool) -> Step {
-        let (nx, ny) = normal(theta);
+        self.correct_along(x, y, normal(theta), reach, strict)
+    }
+
+    /// [`Follower::correct`] along the unit normal (nx, ny) (image axes) of the tangent.
+    fn correct_along(
+        &mut self,
+        x: f64,
+        y: f64,
+        (nx, ny): (f64, f64),
+        reach: f64,
+        strict: bool,
+    ) -> Step {
         let (mut qx, mut qy) = (x, y);
         let mut off = 0.0;
         let mut last = None;
@@ -164,7 +204,7 @@ impl Follower<'_> {
         }
         if strict {
             let cos = (ex * nx + ey * ny).abs();
-            if cos < self.opt.max_normal_deg.to_radians().cos() {
+            if cos < self.min_normal_cos {
                 return Step::Refused;
             }
             if l2.abs() > self.opt.max_anisotropy * l1.abs() {
@@ -195,7 +235,7 @@ impl Follower<'_> {
         let (_, _, (ex, ey)) = j.eigen();
         // Tangent on the screen ⟂ the normal: image normal (ex, ey) → screen (ex, −ey).
         let t = (-ey).atan2(ex) + std::f64::consts::FRAC_PI_2;
-        let d = |a: f64| (a - hint).sin().atan2((a - hint).cos()).abs();
+        let d = |a: f64| wrap(a - hint).abs();
         let best = if d(t) <= d(t + std::f64::consts::PI) {
             t
         } else {
@@ -256,7 +296,7 @@ impl Follower<'_> {
             let turn = match prev {
                 Some(p) if i + 1 < p.theta.len() => {
                     let t = p.theta[i + 1] - p.theta[i];
-                    t.sin().atan2(t.cos())
+                    wrap(t)
                 }
                 _ => kappa * h,
             };
@@ -264,6 +304,7 @@ impl Follower<'_> {
             let (tx, ty) = unit(mid);
             let (qx, qy) = (px + h * tx, py + h * ty);
             let pred_theta = theta + turn;
+            let pred_normal = normal(pred_theta);
             let reach = if gap_from.is_some() {
                 opt.recover_reach_px
             } else {
@@ -281,14 +322,14 @@ impl Follower<'_> {
             // step later at worst, still far outside the ~7 px where its pull starts.
             let skip = calm && gap_from.is_none() && !tolerate;
             let crowded = if c.x.len() > settle && !skip {
-                let (crowded, quiet) = self.crowded(qx, qy, pred_theta);
+                let (crowded, quiet) = self.crowded(qx, qy, pred_normal);
                 calm = quiet;
                 crowded
             } else {
                 calm = false;
                 false
             };
-            let step = self.correct(qx, qy, pred_theta, reach, true);
+            let step = self.correct_along(qx, qy, pred_normal, reach, true);
             gap_crowded = (gap_crowded && gap_from.is_some()) || crowded;
             if !crowded {
                 tolerate = false;
@@ -325,12 +366,12 @@ impl Follower<'_> {
             // Tangent: the chord over the last m good steps, advanced to its end by the curvature.
             let m = n.min(opt.chord_steps);
             let chord = (-(c.y[n] - c.y[n - m])).atan2(c.x[n] - c.x[n - m]);
-            let chord = theta + (chord - theta).sin().atan2((chord - theta).cos());
+            let chord = theta + wrap(chord - theta);
             if good && gap_from.is_none() {
                 if n >= 2 * m && m > 0 {
                     let back = (-(c.y[n - m] - c.y[n - 2 * m])).atan2(c.x[n - m] - c.x[n - 2 * m]);
                     let d = chord - back;
-                    let k = d.sin().atan2(d.cos()) / (m as f64 * h);
+                    let k = wrap(d) / (m as f64 * h);
                     kappa = k.clamp(-opt.max_curvature_per_px, opt.max_curvature_per_px);
                 }
                 theta = chord + kappa * 0.5 * m as f64 * h;
@@ -351,7 +392,7 @@ impl Follower<'_> {
                         let turn = match prev {
                             Some(p) if n < p.theta.len() => {
                                 let t = p.theta[n] - p.theta[n - 1];
-                                t.sin().atan2(t.cos())
+                                wrap(t)
                             }
                             _ => kappa * h,
                         };
@@ -372,7 +413,7 @@ impl Follower<'_> {
                     let b = n + 1 - k;
                     let ((fx, fy), (lx, ly)) = (pending[0], pending[k - 1]);
                     let ch = (-(ly - fy)).atan2(lx - fx);
-                    let ch = c.theta[b] + (ch - c.theta[b]).sin().atan2((ch - c.theta[b]).cos());
+                    let ch = c.theta[b] + wrap(ch - c.theta[b]);
                     let half = 0.5 * (k - 1) as f64 * h;
                     let at_b = ch - kappa * half;
                     if (at_b - c.theta[b]).abs() <= opt.max_recover_turn_deg.to_radians() {
@@ -428,14 +469,13 @@ impl Follower<'_> {
 
     /// Whether another line lies beside the predicted point (x, y), and whether the line is calm
     /// there: no bump over half the threshold (what lets the next step skip the check,
-    /// `follow`). Across the normal of `theta`, on each side, the smoothed levels at d₁ = 3σ + 1,
+    /// `follow`). Across the unit normal (nx, ny), on each side, the smoothed levels at d₁ = 3σ + 1,
     /// d₂ = 5σ + 1 and d₃ = 7σ + 1 px, out of the line's own blurred profile: on any background
     /// that varies linearly across the line (a gradient, the edge of a vignette or of the face seen
     /// from afar) the middle one is the mean of the other two, while a neighbour's blurred profile
     /// 2–15 px away bends them. Crowded when |I(d₂) − ½(I(d₁) + I(d₃))| exceeds `max_asymmetry` of
     /// the line's contrast over I(±d₁).
-    fn crowded(&mut self, x: f64, y: f64, theta: f64) -> (bool, bool) {
-        let (nx, ny) = normal(theta);
+    fn crowded(&mut self, x: f64, y: f64, (nx, ny): (f64, f64)) -> (bool, bool) {
         let s = self.kernel.sigma();
         let Some(on) = self.jet(x, y) else {
             return (false, false);

@@ -39,6 +39,7 @@
 use super::follow::Curve;
 use super::pad::{Detection, SeedLine};
 use crate::error::{Error, Result};
+use crate::numeric::angle::wrap;
 
 /// How detections are linked from frame to frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -162,10 +163,6 @@ fn tangent_distance(a: f64, b: f64, ell: f64) -> f64 {
     (a * a + a * b * ell + b * b * ell * ell / 3.0)
         .max(0.0)
         .sqrt()
-}
-
-fn wrap(a: f64) -> f64 {
-    a.sin().atan2(a.cos())
 }
 
 /// The points of `c` within `arc` (pixels of arc) of point `k`.

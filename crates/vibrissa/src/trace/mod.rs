@@ -522,16 +522,15 @@ impl<'a> Chain<'a> {
         let (now, later) = frames.split_at(k);
         let (out_now, out_later) = out.split_at_mut(k);
         for (frame, slot) in now.iter().zip(out_now) {
-            let mut f = Follower {
-                kernel: &mut self.kernel,
+            let mut f = Follower::new(
+                &mut self.kernel,
                 frame,
-                roi: self.roi,
-                mask: self.mask,
-                opt: self.opt,
-                sign: self.sign,
-                memo: None,
-                check_start: true,
-            };
+                self.roi,
+                self.mask,
+                self.opt,
+                self.sign,
+                true,
+            );
             let curve = trace_one(&mut f, self.seed, self.dir, self.prev.as_ref(), self.anchor);
             *slot = measure_curve(curve.as_ref(), self.opt);
             *self.prev = curve.filter(|c| c.x.len() > 1);

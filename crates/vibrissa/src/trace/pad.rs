@@ -283,16 +283,7 @@ fn halves(
         .map(|s| s.0)
         .filter(|s| s.is_finite())
         .fold(0.0f64, f64::max);
-    let mut f = Follower {
-        kernel: &mut kernel,
-        frame,
-        roi,
-        mask,
-        opt,
-        sign,
-        memo: None,
-        check_start: false,
-    };
+    let mut f = Follower::new(&mut kernel, frame, roi, mask, opt, sign, false);
     let reach = 3.0 * opt.sigma_px + 1.0;
     let mut found: Vec<(f64, f64, f64, f64, f64)> = Vec::new();
     for i in 0..n {
@@ -434,7 +425,7 @@ pub fn detect(
                 curve: c,
                 crossing: k,
                 u: h.u,
-                theta: theta.sin().atan2(theta.cos()),
+                theta: crate::numeric::angle::wrap(theta),
                 strength: h.strength,
             })
         })

@@ -44,13 +44,12 @@ impl Jet {
             (mean - r, mean + r)
         };
         // (b, l1 − a) or (l1 − c, b), whichever is longer, is an eigenvector of l1.
+        // (Squared lengths and a square root rather than `hypot`, whose guard against overflow
+        // costs more than the rest of this function: image levels are nowhere near overflow.)
         let (v1, v2) = ((b, l1 - a), (l1 - c, b));
-        let v = if v1.0.hypot(v1.1) >= v2.0.hypot(v2.1) {
-            v1
-        } else {
-            v2
-        };
-        let n = v.0.hypot(v.1);
+        let (n1, n2) = (v1.0 * v1.0 + v1.1 * v1.1, v2.0 * v2.0 + v2.1 * v2.1);
+        let (v, n) = if n1 >= n2 { (v1, n1) } else { (v2, n2) };
+        let n = n.sqrt();
         if n == 0.0 {
             (l1, l2, (1.0, 0.0))
         } else {
@@ -127,7 +126,13 @@ impl Kernel {
         match &self.taps {
             Some(taps) => {
                 let f = c - (start + self.radius) as f64;
-                let g0 = norm * (-0.5 * f * f / s2).exp();
+                // The common factor norm·exp(−f²/2σ²) of every tap cancels in the smoothing's
+                // normalisation below: the level alone leaves it out (one exponential fewer).
+                let g0 = if derivatives {
+                    norm * (-0.5 * f * f / s2).exp()
+                } else {
+                    1.0
+                };
                 let up = (f / s2).exp();
                 let down = 1.0 / up;
                 let mut e = g0;
@@ -183,7 +188,7 @@ impl Kernel {
         if !(x.is_finite() && y.is_finite()) {
             return None;
         }
-        let (cx, cy) = (x.round() as i64, y.round() as i64);
+        let (cx, cy) = (round(x), round(y));
         let r = self.radius;
         let (x0, y0) = (cx - r, cy - r);
         if x0 < roi.x0 as i64
@@ -266,16 +271,16 @@ impl Kernel {
         let n = self.wx[0].len();
         let r = self.radius as usize;
         let s2 = self.sigma * self.sigma;
-        let norm = 1.0 / ((2.0 * std::f64::consts::PI).sqrt() * self.sigma);
         // Lane l < N: the x axis of point l; N + l: its y axis; the lanes past 2N are unused.
         let mut f = [0.0f64; AXES];
         for (l, (&(x, y), &(x0, y0))) in points.iter().zip(starts).enumerate() {
             f[l] = x - (x0 + self.radius) as f64;
             f[N + l] = y - (y0 + self.radius) as f64;
         }
-        let (mut g0, mut up, mut down) = ([0.0f64; AXES], [0.0f64; AXES], [0.0f64; AXES]);
+        // As in `weights` without derivatives: the common factor of the taps left out.
+        let g0 = [1.0f64; AXES];
+        let (mut up, mut down) = ([0.0f64; AXES], [0.0f64; AXES]);
         for l in 0..2 * N {
-            g0[l] = norm * (-0.5 * f[l] * f[l] / s2).exp();
             up[l] = (f[l] / s2).exp();
             down[l] = 1.0 / up[l];
         }
@@ -494,6 +499,26 @@ const LANES: usize = 16;
 /// (four AVX2 registers of f64 per tap).
 const AXES: usize = 16;
 
+/// `x.round() as i64` (half away from zero) for |x| < 2⁶³, without the call to libm's `round`
+/// that baseline x86-64 (no SSE4.1) makes: the truncation and the fraction x − trunc(x) are exact.
+#[inline(always)]
+fn round(x: f64) -> i64 {
+    // From 2⁵² on every f64 is an integer (and the cast saturates far out); NaN gives 0 below,
+    // as the cast.
+    if x.abs() >= 4_503_599_627_370_496.0 {
+        return x as i64;
+    }
+    let t = x as i64;
+    let f = x - t as f64;
+    if f >= 0.5 {
+        t + 1
+    } else if f <= -0.5 {
+        t - 1
+    } else {
+        t
+    }
+}
+
 /// Whether the CPU has AVX2 (never on other architectures).
 fn has_avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
@@ -531,6 +556,35 @@ fn jet_of_columns(wx: &[Vec<f64>; 3], c0: &[f64], c1: &[f64], c2: &[f64], orders
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn round_is_the_standard_rounding() {
+        let mut x = -40.0f64;
+        while x < 40.0 {
+            for v in [
+                x,
+                x + 0.5,
+                -(x + 0.5),
+                x + 0.5 - 1e-15,
+                x.next_up(),
+                x.next_down(),
+            ] {
+                assert_eq!(round(v), v.round() as i64, "{v}");
+            }
+            x += 0.037;
+        }
+        for v in [
+            0.49999999999999994,
+            -0.49999999999999994,
+            2.5,
+            -2.5,
+            1e300,
+            -1e300,
+            4.6e15,
+        ] {
+            assert_eq!(round(v), v.round() as i64, "{v}");
+        }
+    }
 
     #[test]
     fn derivatives_of_a_quadratic_image() {
