@@ -4,6 +4,7 @@ itself for an .mp4) and whiskers traced in them (against a rendered pad's true c
 import math
 import shutil
 import subprocess
+import warnings
 
 import numpy as np
 import pytest
@@ -147,10 +148,19 @@ def test_a_face_mask_ends_the_traces_at_its_edge(tmp_path, cli):
     mask = np.zeros((140, 200), dtype=bool)
     mask[:, 80:] = True
     assert np.nanmax(vibrissa.trace(v, [(14, 40)]).x_px) > 150
-    end = np.nanmax(vibrissa.trace(v, [(14, 40)], mask=mask).x_px)
+    # Masking more than half the frame (here 120 of 200 columns) is warned of, as by `trace --mask`.
+    with pytest.warns(UserWarning, match="60 % of the frame.*inverted"):
+        end = np.nanmax(vibrissa.trace(v, [(14, 40)], mask=mask).x_px)
     assert 77 < end < 79.5, end
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a smaller mask: no warning
+        small = mask.copy()
+        small[:, :150] = False
+        assert np.nanmax(vibrissa.trace(v, [(14, 40)], mask=small).x_px) < 149.5
     # Any nonzero value masks; the seed-line mode stops there too.
-    p = vibrissa.trace(v, seed_line=[(40, 10), (40, 130)], mask=mask.astype(np.float32) * 0.5)
+    with pytest.warns(UserWarning, match="inverted"):
+        p = vibrissa.trace(v, seed_line=[(40, 10), (40, 130)],
+                           mask=mask.astype(np.float32) * 0.5)
     assert 77 < np.nanmax(p.x_px) < 79.5
     with pytest.raises(ValueError, match="mask"):
         vibrissa.trace(v, [(14, 40)], mask=mask[:, :100])

@@ -10,6 +10,7 @@ coordinates with x to the right and y down.
 from __future__ import annotations
 
 import os
+import warnings
 from dataclasses import dataclass, field
 from typing import Dict, Iterator, Optional, Sequence, Tuple, Union
 
@@ -314,7 +315,8 @@ def trace(video, bases: Optional[Sequence[Tuple[float, float]]] = None, *,
     range. With ``whisker`` (and a pixel size, from ``pixel_size`` or the header) the base torque
     EI(s)·(κ − κ_ref) at the measuring arc (Eq. 2), κ_ref the mean over the ``reference`` frames.
     ``mask`` (an array of the frames' (height, width), nonzero where masked) is a face mask, as
-    ``trace --mask``: no whisker is traced onto a masked pixel, and no base may be masked.
+    ``trace --mask``: no whisker is traced onto a masked pixel, and no base may be masked (a
+    ``UserWarning`` when it covers more than half the frame: is it inverted?).
 
     The whole-pad mode (``vibrissa trace --seed-line``): with ``seed_line`` = [(x0, y0), (x1, y1),
     …], a polyline drawn across the pad 10–30 px from the face, every whisker crossing it is found
@@ -354,6 +356,11 @@ def trace(video, bases: Optional[Sequence[Tuple[float, float]]] = None, *,
     at_list = [float(a) for a in np.atleast_1d(np.asarray(at, dtype=np.float64))]
     pts = _points(bases, "bases")
     line = None if seed_line is None else _points(seed_line, "seed_line")
+    if mask is not None:
+        mask = np.asarray(mask) != 0
+        if mask.size and mask.mean() > 0.5:
+            warnings.warn(f"mask covers {100 * mask.mean():.0f} % of the frame: masked pixels are "
+                          "the nonzero ones (the face); is it inverted?", stacklevel=2)
     d = v._v.trace(pts, None if directions is None else [float(a) for a in directions],
                    polarity, float(sigma), float(spacing), at_list, float(window),
                    None if min_contrast is None else float(min_contrast),
@@ -361,8 +368,7 @@ def trace(video, bases: Optional[Sequence[Tuple[float, float]]] = None, *,
                    start, stop, None if whisker is None else _whisker(whisker),
                    None if pixel_size is None else float(pixel_size), ref, line,
                    None if max_motion is None else float(max_motion),
-                   None if mask is None else np.ascontiguousarray(np.asarray(mask) != 0,
-                                                                  dtype=np.uint8))
+                   None if mask is None else np.ascontiguousarray(mask, dtype=np.uint8))
     settings = {"source": v.path, "sigma_px": sigma, "spacing_px": spacing, "at_px": at_list,
                 "window_px": window, "polarity": d.get("polarity"), "reference": list(ref)}
     if line is not None:
