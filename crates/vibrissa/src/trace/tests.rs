@@ -201,8 +201,10 @@ fn a_crossing_whisker_is_never_taken() {
 
 #[test]
 #[ignore = "fails: two tips that meet at 6° and end together (arc 150 of both) are one line in the \
-            image; in 4 of 6 frames one trace runs on along the other's tip (up to 6 px off, 4 % \
-            too long)"]
+            image; in all 6 frames (2026-12-17) the second trace bridges 40-54 px beside the \
+            converging neighbour and runs on along the other's tip (up to 6 px off, 3-4 % too \
+            long), and the first stops at 83 % of its length with its last points, measured with \
+            the neighbour's pull, 0.65-0.88 px off"]
 fn whiskers_whose_tips_merge_are_not_swapped() {
     // Two whiskers 40° apart at the base, bending toward each other until they meet at their tips
     // nearly tangentially: each trace may stop before the merge, but never runs onto the other.
