@@ -969,7 +969,17 @@ fn exact_detection_section(
     let fs = p.map_rate;
     s.title = "Beyond the paper: detection times with exact geometry".into();
     s.paragraphs.push(format!(
-        "τ_M and τ_M̃ of rat C1 whisking at {} Hz, {:.0}° ({} Hz; the detectors of Fig. 10) on {nc}          contacts ε = {}–{} × {np} phases φ_c/φ0 = {}–{} — coarser than Fig. 10's grid because the          exact simulator costs about 0.1 s per cell — from the paper's modal engine and from the          exact-geometry engine (`map --engine exact`, {} segments: large deflections, the object a          fixed pole where the rigid whisker meets it at φ_c, sliding frictionless contact, unilateral          with bounces) for a straight whisker and a curved one, y = a·x² with a = {} /m (within the          range of parabolic fits of rat whiskers, Towal et al. 2011, Quist & Hartmann 2012; a value          from that range, not a measurement of C1). The shift is exact − modal on the cells both          detect; one sample is {:.3} ms. The shift mixes two effects: the whole whisker with          unilateral contacts (which the fem engine alone already shows, docs/simulator.md) and the          geometry.",
+        "τ_M and τ_M̃ of rat C1 whisking at {} Hz, {:.0}° ({} Hz; the detectors of Fig. 10) on {nc} \
+         contacts ε = {}–{} × {np} phases φ_c/φ0 = {}–{} — coarser than Fig. 10's grid because the \
+         exact simulator costs about 0.1 s per cell — from the paper's modal engine and from the \
+         exact-geometry engine (`map --engine exact`, {} segments: large deflections, the object a \
+         fixed pole where the rigid whisker meets it at φ_c, sliding frictionless contact, unilateral \
+         with bounces) for a straight whisker and a curved one, y = a·x² with a = {} /m (within the \
+         range of parabolic fits of rat whiskers, Towal et al. 2011, Quist & Hartmann 2012; a value \
+         from that range, not a measurement of C1, and not checked against those papers' tables). \
+         The shift is exact − modal on the cells both detect; one sample is {:.3} ms. The shift \
+         mixes two effects: the whole whisker with unilateral contacts (which the fem engine alone \
+         already shows, docs/simulator.md) and the geometry.",
         p.whisking.frequency,
         p.whisking.amplitude.to_degrees(),
         fs,
