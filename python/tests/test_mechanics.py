@@ -3,6 +3,7 @@ invariants of the linear model that do not come from vibrissa's own output."""
 
 import math
 import pathlib
+import warnings
 
 import numpy as np
 import pytest
@@ -108,6 +109,23 @@ def test_simulate_takes_a_file_or_the_same_keys():
                                            "contact_force_N"]
     with pytest.raises(ValueError, match="duraton_s|unknown field"):
         vibrissa.simulate({**keys, "duraton_s": 1})
+
+
+def test_contacts_that_chatter_are_warned_of():
+    # As `vibrissa simulate` warns (the rule is the library's `simulate::chatter_warning`): 1° of
+    # whisking against a pole met at 0.5°, 400 segments, the default ρ∞ (docs/simulator.md, "1°
+    # whisking": from the first onset at 5.6 ms the pressed contact is let go and met again at
+    # every step). The run above, one impact, does not warn.
+    keys = {"duration_s": 0.008, "rate_hz": 25000, "whisker": {"preset": "rat-c1"},
+            "base": {"motion": "whisking", "amplitude_deg": 1, "frequency_hz": 15},
+            "object": [{"distance_m": 0.02, "angle_deg": 0.5}],
+            "model": {"geometry": "exact", "elements": 400, "substeps": 4}}
+    with pytest.warns(UserWarning, match="contacts last less than two output samples"):
+        run = vibrissa.simulate(keys)
+    assert sum(e.kind == "contact" for e in run.events) >= 20
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        vibrissa.simulate(ROOT / "examples" / "fixed-shock-fast.toml")
 
 
 def test_detect_is_the_threshold_crossing_numpy_and_scipy_find():

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import warnings
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Union
 
@@ -100,6 +101,9 @@ def simulate(experiment: Union[str, os.PathLike, Dict[str, Any]], *,
         d = _core.simulate_experiment(keys_json=keys, origin=where)
     else:
         d = _core.simulate_experiment(path=os.fspath(experiment))
+    warning = d.pop("warning")
+    if warning is not None:
+        warnings.warn(warning, stacklevel=2)
     forces = d.pop("contact_force_N")
     length = len(d["time_s"])
     force = np.vstack(forces) if forces else np.zeros((0, length))

@@ -5,7 +5,7 @@ use crate::whisker::py_dict;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::path::PathBuf;
-use vibrissa::simulate::{EventKind, simulate};
+use vibrissa::simulate::{EventKind, chatter_warning, simulate};
 use vibrissa_io::experiment_toml::{parse_experiment, read_experiment};
 
 /// Runs an experiment given as a TOML file (`path`) or as the keys of one, in JSON (`keys_json`,
@@ -51,6 +51,9 @@ fn simulate_experiment<'py>(
     let exp = file.experiment;
     let sim = py.detach(|| simulate(&exp)).map_err(lib_err)?;
     let d = py_dict(py)?;
+    // The CLI's chatter warning (`simulate::chatter_warning`), raised as a Python warning by the
+    // wrapper.
+    d.set_item("warning", chatter_warning(&sim.events, exp.rate))?;
     d.set_item("time_s", arr(py, sim.time))?;
     d.set_item("angle_rad", arr(py, sim.angle))?;
     d.set_item("torque_Nm", arr(py, sim.torque))?;

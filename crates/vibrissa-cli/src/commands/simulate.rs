@@ -36,14 +36,8 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     }
     let sim = simulate(exp)?;
     // Fewer than two samples per contact, for most of many contacts: the events are not the physics.
-    let (brief, all) = vibrissa::simulate::brief_contacts(&sim.events, 2.0 / exp.rate);
-    if all >= 20 && 2 * brief > all {
-        eprintln!(
-            "warning: {brief} of the {all} contacts last less than two output samples (touched \
-             and let go again at once): the event list and the contact force are not meaningful \
-             here (docs/simulator.md, \"1° whisking\"; with geometry = \"exact\" and 400 \
-             segments or more, set model.spectral_radius = 0.5)"
-        );
+    if let Some(w) = vibrissa::simulate::chatter_warning(&sim.events, exp.rate) {
+        eprintln!("warning: {w}");
     }
     std::fs::create_dir_all(&a.out)?;
     // One force column per object or pole (`[[pole]]` entries leave `exp.objects` empty).

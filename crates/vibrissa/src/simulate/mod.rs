@@ -207,8 +207,9 @@ pub struct Event {
 }
 
 /// How many contacts in `events` last less than `min_duration` (s) — touched and let go again at
-/// once, as a contact that chatters does (docs/simulator.md, "1° whisking": the exact engine at 400
-/// segments with the default ρ∞) — and how many contacts there are: (brief, all). A contact lasts
+/// once, as a contact that chatters does (docs/simulator.md, "1° whisking": the exact engine at 260
+/// segments or more with the default ρ∞, in that case) — and how many contacts there are: (brief,
+/// all). A contact lasts
 /// from its onset to the next detachment of the same object; one never let go is not brief.
 pub fn brief_contacts(events: &[Event], min_duration: f64) -> (usize, usize) {
     let mut all = 0;
@@ -226,6 +227,22 @@ pub fn brief_contacts(events: &[Event], min_duration: f64) -> (usize, usize) {
         }
     }
     (brief, all)
+}
+
+/// The warning a front end prints when most of many contacts chatter: 20 contacts or more, over half
+/// of them lasting less than two output samples at `rate` (Hz) ([`brief_contacts`]), or None. Then
+/// the event list and the sampled contact force are not the physics: docs/simulator.md, "1°
+/// whisking" (the exact engine with the default ρ∞ chattered from 260 segments on in that case).
+pub fn chatter_warning(events: &[Event], rate: f64) -> Option<String> {
+    let (brief, all) = brief_contacts(events, 2.0 / rate);
+    (all >= 20 && 2 * brief > all).then(|| {
+        format!(
+            "{brief} of the {all} contacts last less than two output samples (touched and let go \
+             again at once): the event list and the contact force are not meaningful here \
+             (docs/simulator.md, \"1° whisking\"; with geometry = \"exact\" and more than about \
+             250 segments, set model.spectral_radius = 0.5)"
+        )
+    })
 }
 
 /// Profiles U(s, t) at the snapshot times.

@@ -593,3 +593,38 @@ fn brief_contacts_are_those_let_go_within_the_duration() {
     assert_eq!(brief_contacts(&events, 40e-6), (1, 4));
     assert_eq!(brief_contacts(&[], 1.0), (0, 0));
 }
+
+/// The chatter warning: at least 20 contacts, more than half of them shorter than two samples.
+#[test]
+fn chatter_is_warned_of_when_most_of_many_contacts_are_brief() {
+    let ev = |kind, time| Event {
+        kind,
+        object: 0,
+        time,
+        angle: 0.0,
+        distance: 0.0,
+        contact: 0.0,
+        position: 0.0,
+        energy_change: 0.0,
+    };
+    // `n` contacts of which `brief` last 30 µs and the others 1 ms, at 25 kHz (two samples: 80 µs).
+    let run = |n: usize, brief: usize| -> Vec<Event> {
+        (0..n)
+            .flat_map(|i| {
+                let t = i as f64 * 0.01;
+                let d = if i < brief { 30e-6 } else { 1e-3 };
+                [ev(EventKind::Contact, t), ev(EventKind::Detach, t + d)]
+            })
+            .collect()
+    };
+    let w = chatter_warning(&run(20, 11), 25e3).unwrap();
+    assert!(
+        w.starts_with("11 of the 20 contacts") && w.contains("spectral_radius"),
+        "{w}"
+    );
+    assert!(chatter_warning(&run(20, 10), 25e3).is_none()); // half, not most
+    assert!(chatter_warning(&run(19, 19), 25e3).is_none()); // too few to say
+    // "Brief" is in samples: at 1.5 kHz two samples are 1.33 ms, and the 1 ms contacts are brief.
+    assert!(chatter_warning(&run(20, 0), 25e3).is_none());
+    assert!(chatter_warning(&run(20, 0), 1.5e3).is_some());
+}

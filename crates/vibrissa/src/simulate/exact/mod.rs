@@ -98,9 +98,10 @@ pub struct ExactOptions {
     pub rest: RestShape,
     /// The poles; `None` takes them from the experiment's objects ([`Pole::from_object`]).
     pub poles: Option<Vec<Pole>>,
-    /// High-frequency spectral radius ρ∞ of the generalized-α method, in [0, 1]. With 400 segments
-    /// or more, 0.5: at 0.8 the chain's highest modes, rung by a plastic impact, make a pressed
-    /// contact let go and touch again at every step (docs/simulator.md, 1° whisking).
+    /// High-frequency spectral radius ρ∞ of the generalized-α method, in [0, 1]. With more than
+    /// about 250 segments, 0.5: at 0.8 the chain's highest modes, rung by a plastic impact, make a
+    /// pressed contact let go and touch again at every step (docs/simulator.md, 1° whisking: from
+    /// 260 segments on in that case).
     pub spectral_radius: f64,
     /// Time steps per output sample; `None`: the fewest that keep the step ≤ [`MAX_STEP`].
     pub substeps: Option<usize>,
