@@ -114,8 +114,9 @@ impl Kernel {
 
     /// g, g', g'' (or g alone, `derivatives` false) at the taps around `c`, the first tap at
     /// `start` = round(c) − radius. The Gaussian of tap m = k − radius, at d = m − f from c
-    /// (f = c − round(c)), is factored as exp(−f²/2σ²)·exp(f/σ²)^m·exp(−m²/2σ²): three
-    /// exponentials per evaluation instead of one per tap (equal to a few ulp).
+    /// (f = c − round(c)), is factored as exp(−f²/2σ²)·exp(f/σ²)^m·exp(−m²/2σ²): two
+    /// exponentials per axis instead of one per tap, and one for the level alone (equal to a few
+    /// ulp; test `factored_taps_are_the_per_tap_definition`).
     #[inline(always)]
     fn weights(&self, w: &mut [Vec<f64>; 3], start: i64, c: f64, derivatives: bool) {
         let sigma = self.sigma;
@@ -581,6 +582,7 @@ mod tests {
             1e300,
             -1e300,
             4.6e15,
+            f64::NAN,
         ] {
             assert_eq!(round(v), v.round() as i64, "{v}");
         }
@@ -620,32 +622,63 @@ mod tests {
         assert!(k.jet(&f, &roi, 2.0, 20.0).is_none());
     }
 
-    /// The jet by the definition: every tap's Gaussian and derivatives from its own exponential,
-    /// normalised as `weights` says, summed over the window in the plain double loop.
+    /// The taps around `c` by the definition: every tap's Gaussian and derivatives from its own
+    /// exponential, normalised as `weights` says (the first tap and the three weights).
+    fn reference_taps(sigma: f64, c: f64) -> (i64, [Vec<f64>; 3]) {
+        let r = (4.0 * sigma).ceil().max(1.0) as i64;
+        let start = c.round() as i64 - r;
+        let s2 = sigma * sigma;
+        let mut w = [Vec::new(), Vec::new(), Vec::new()];
+        for k in 0..(2 * r + 1) {
+            let d = (start + k) as f64 - c;
+            let g = (-0.5 * d * d / s2).exp() / ((2.0 * std::f64::consts::PI).sqrt() * sigma);
+            w[0].push(g);
+            w[1].push(g * d / s2);
+            w[2].push(g * (d * d / s2 - 1.0) / s2);
+        }
+        let n = w[0].len() as f64;
+        let s0: f64 = w[0].iter().sum();
+        w[0].iter_mut().for_each(|v| *v /= s0);
+        for wd in w.iter_mut().skip(1) {
+            let m = wd.iter().sum::<f64>() / n;
+            wd.iter_mut().for_each(|v| *v -= m);
+        }
+        (start, w)
+    }
+
+    #[test]
+    fn factored_taps_are_the_per_tap_definition() {
+        // The factorisation exp(−f²/2σ²)·exp(f/σ²)^m·exp(−m²/2σ²) against one exponential per
+        // tap, with and without the common factor that the level leaves out; σ from the smallest
+        // useful to a wide one, and a tiny σ whose factorisation would overflow.
+        for sigma in [0.04, 0.5, 1.0, 1.5, 2.7, 6.0] {
+            let k = Kernel::new(sigma);
+            let scale = 1.0 / sigma.min(1.0).powi(2);
+            for c in [30.0, 29.5, 31.49, 30.37, 28.81, 31.5, 30.4999] {
+                let (start, e) = reference_taps(sigma, c);
+                let n = e[0].len();
+                for derivatives in [true, false] {
+                    let mut w = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+                    k.weights(&mut w, start, c, derivatives);
+                    let orders = if derivatives { 3 } else { 1 };
+                    for (got, want) in w.iter().zip(&e).take(orders) {
+                        for (a, b) in got.iter().zip(want) {
+                            assert!(
+                                (a - b).abs() <= 1e-13 * scale,
+                                "σ {sigma} at {c}: {a} vs {b}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The jet by the definition: the taps of `reference_taps` summed over the window in the plain
+    /// double loop.
     #[allow(clippy::needless_range_loop)]
     fn reference_jet(f: &Frame, sigma: f64, x: f64, y: f64) -> Jet {
-        let r = (4.0 * sigma).ceil().max(1.0) as i64;
-        let taps = |c: f64| {
-            let start = c.round() as i64 - r;
-            let s2 = sigma * sigma;
-            let mut w = [Vec::new(), Vec::new(), Vec::new()];
-            for k in 0..(2 * r + 1) {
-                let d = (start + k) as f64 - c;
-                let g = (-0.5 * d * d / s2).exp() / ((2.0 * std::f64::consts::PI).sqrt() * sigma);
-                w[0].push(g);
-                w[1].push(g * d / s2);
-                w[2].push(g * (d * d / s2 - 1.0) / s2);
-            }
-            let n = w[0].len() as f64;
-            let s0: f64 = w[0].iter().sum();
-            w[0].iter_mut().for_each(|v| *v /= s0);
-            for wd in w.iter_mut().skip(1) {
-                let m = wd.iter().sum::<f64>() / n;
-                wd.iter_mut().for_each(|v| *v -= m);
-            }
-            (start, w)
-        };
-        let ((sx, wx), (sy, wy)) = (taps(x), taps(y));
+        let ((sx, wx), (sy, wy)) = (reference_taps(sigma, x), reference_taps(sigma, y));
         let mut j = Jet::default();
         for a in 0..wy[0].len() {
             for b in 0..wx[0].len() {
