@@ -209,8 +209,8 @@ pub struct Event {
 /// How many contacts in `events` last less than `min_duration` (s) — touched and let go again at
 /// once, as a contact that chatters does (docs/simulator.md, "1° whisking": the exact engine at 260
 /// segments or more with the default ρ∞, in that case) — and how many contacts there are: (brief,
-/// all). A contact lasts
-/// from its onset to the next detachment of the same object; one never let go is not brief.
+/// all). A contact lasts from its onset to the next detachment of the same object; one never let go
+/// is not brief.
 pub fn brief_contacts(events: &[Event], min_duration: f64) -> (usize, usize) {
     let mut all = 0;
     let mut brief = 0;
