@@ -565,11 +565,9 @@ fn a_prepared_model_is_reused_and_checked() {
     assert!(simulate_prepared(&prep_stiff, &same_profile).is_ok());
 }
 
-/// Brief contacts counted by their definition: onset to the same object's next detachment, two
-/// objects interleaved, one contact never let go.
-#[test]
-fn brief_contacts_are_those_let_go_within_the_duration() {
-    let ev = |kind, object, time| Event {
+/// An event of `kind` on `object` at `time`, its other fields 0 (for the event-list tests).
+fn event(kind: EventKind, object: usize, time: f64) -> Event {
+    Event {
         kind,
         object,
         time,
@@ -578,7 +576,14 @@ fn brief_contacts_are_those_let_go_within_the_duration() {
         contact: 0.0,
         position: 0.0,
         energy_change: 0.0,
-    };
+    }
+}
+
+/// Brief contacts counted by their definition: onset to the same object's next detachment, two
+/// objects interleaved, one contact never let go.
+#[test]
+fn brief_contacts_are_those_let_go_within_the_duration() {
+    let ev = event;
     use EventKind::{Contact, Detach};
     let events = [
         ev(Contact, 0, 1.0),
@@ -597,16 +602,7 @@ fn brief_contacts_are_those_let_go_within_the_duration() {
 /// The chatter warning: at least 20 contacts, more than half of them shorter than two samples.
 #[test]
 fn chatter_is_warned_of_when_most_of_many_contacts_are_brief() {
-    let ev = |kind, time| Event {
-        kind,
-        object: 0,
-        time,
-        angle: 0.0,
-        distance: 0.0,
-        contact: 0.0,
-        position: 0.0,
-        energy_change: 0.0,
-    };
+    let ev = |kind, time| event(kind, 0, time);
     // `n` contacts of which `brief` last 30 µs and the others 1 ms, at 25 kHz (two samples: 80 µs).
     let run = |n: usize, brief: usize| -> Vec<Event> {
         (0..n)
