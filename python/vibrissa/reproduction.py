@@ -32,8 +32,8 @@ class Report:
 def reproduce(out_dir: Union[str, os.PathLike] = "report", *, only: Optional[Sequence[str]] = None,
               quick: bool = False) -> Report:
     """Regenerates the paper's figures (all, or the names in ``only``: table2, fig4d, fig5e,
-    fig6ab, fig6cd, fig7, fig8, fig9, fig10, validity) into ``out_dir``; ``quick`` uses coarse sweeps and
-    fewer modes (the report says so). The same files, byte for byte, as ``vibrissa reproduce``.
+    fig6ab, fig6cd, fig7, fig8, fig9, fig10, validity, fig10-exact) into ``out_dir``; ``quick``
+    uses coarse sweeps and fewer modes (the report says so). The same files, byte for byte, as ``vibrissa reproduce``.
 
     >>> import tempfile, vibrissa
     >>> r = vibrissa.reproduce(tempfile.mkdtemp(), only=["table2"], quick=True)

@@ -19,7 +19,7 @@ pub struct Args {
     #[arg(long, default_value = "report", value_name = "DIR")]
     out: PathBuf,
     /// Only these figures, a comma list of table2, fig4d, fig5e, fig6ab, fig6cd, fig7, fig8, fig9,
-    /// fig10, validity (default: all).
+    /// fig10, validity, fig10-exact (default: all).
     #[arg(long, value_name = "LIST")]
     only: Option<String>,
     /// Coarse sweeps and fewer modes (a few seconds in a debug build).
