@@ -2,13 +2,15 @@
 //! in 640×480 8-bit frames under the paper's noise, a batch of 64 frames traced in order (each from
 //! the previous frame's curves), in parallel over the whiskers. Rendering and decoding are excluded.
 //! Per frame too (the tracer on a stream), five whiskers and one. Threads: `RAYON_NUM_THREADS`.
+//! And the ridge kernel alone: a jet, and the six levels of a step's neighbour check.
 //! Run: `cargo bench -p vibrissa --bench trace`.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use vibrissa::render::{Camera, CurvatureLaw, PadRenderer, PadScene, PadWhisker, WhiskerShape};
+use vibrissa::trace::ridge::Kernel;
 use vibrissa::trace::{Seed, TraceOptions, Tracer};
-use vibrissa::track::Frame;
+use vibrissa::track::{Frame, Roi};
 
 const BATCH: u64 = 64;
 
@@ -90,6 +92,40 @@ fn bench(c: &mut Criterion) {
         let mut t = Tracer::new(&seeds[..1], TraceOptions::default(), 640, 480).unwrap();
         t.trace(&frames[0]).unwrap();
         b.iter(|| black_box(t.trace(black_box(&frames[1])).unwrap()))
+    });
+    g.finish();
+
+    // The ridge kernel alone (σ 1.5 px, 13 × 13 taps), at points along the first whisker of
+    // frame 0: a jet (what places each point) and six levels at once (the neighbour check of a
+    // step, `follow::crowded`): the two evaluations that take most of a trace.
+    let roi = Roi::new(0, 0, 640, 480, 640, 480).unwrap();
+    let along: Vec<(f64, f64)> = (0..64)
+        .map(|i| {
+            let a = 10f64.to_radians();
+            (
+                120.0 + 3.3 * i as f64 * a.cos(),
+                100.0 - 3.3 * i as f64 * a.sin() + 0.37,
+            )
+        })
+        .collect();
+    let mut g = c.benchmark_group("ridge");
+    g.throughput(Throughput::Elements(along.len() as u64));
+    g.bench_function("jet_64_points", |b| {
+        let mut k = Kernel::new(1.5);
+        b.iter(|| {
+            for &(x, y) in &along {
+                black_box(k.jet(&frames[0], &roi, black_box(x), y));
+            }
+        })
+    });
+    g.bench_function("levels_6_at_64_points", |b| {
+        let mut k = Kernel::new(1.5);
+        b.iter(|| {
+            for &(x, y) in &along {
+                let p = [5.5, 8.5, 11.5, -5.5, -8.5, -11.5].map(|d| (x, y + d));
+                black_box(k.levels(&frames[0], &roi, black_box(p)));
+            }
+        })
     });
     g.finish();
 }

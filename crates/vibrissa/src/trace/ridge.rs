@@ -70,6 +70,10 @@ pub struct Kernel {
     taps: Option<Vec<f64>>,
     /// The window's columns weighed down the rows by g, g', g'' (vertical pass, one per column).
     cols: [Vec<f64>; 3],
+    /// The smoothing's vertical weights in f32 and the columns they weigh, for the levels
+    /// ([`Kernel::level`]).
+    wy32: Vec<f32>,
+    cols32: Vec<f32>,
     /// The CPU has AVX2: the evaluation is also compiled for it ([`Kernel::eval_avx2`]).
     avx2: bool,
 }
@@ -98,6 +102,8 @@ impl Kernel {
             wy: [z(), z(), z()],
             taps,
             cols: [z(), z(), z()],
+            wy32: vec![0.0; n],
+            cols32: vec![0.0; n],
             avx2: has_avx2(),
         }
     }
@@ -205,14 +211,17 @@ impl Kernel {
     /// The derivatives of the smoothed `frame` at (x, y), or None when the window leaves `roi`.
     pub fn jet(&mut self, frame: &Frame, roi: &Roi, x: f64, y: f64) -> Option<Jet> {
         let (x0, y0) = self.window(roi, x, y)?;
-        Some(self.eval(frame, x0, y0, x, y, true))
+        Some(self.eval(frame, x0, y0, x, y))
     }
 
-    /// The smoothed level of `frame` at (x, y) alone (the `i` of [`Kernel::jet`], a third of the
-    /// work), or None when the window leaves `roi`.
+    /// The smoothed level of `frame` at (x, y) alone, or None when the window leaves `roi`: the
+    /// `i` of [`Kernel::jet`] to within (n + 2)·2⁻²⁴ of the window's largest pixel (n taps), its
+    /// vertical pass being summed in f32 (eight AVX2 lanes where the jet has four; exact pixels,
+    /// the weights rounded to f32). What the neighbour and contrast checks compare to thresholds
+    /// of whole grey levels; the jet, which places the points, stays in f64.
     pub fn level(&mut self, frame: &Frame, roi: &Roi, x: f64, y: f64) -> Option<f64> {
         let (x0, y0) = self.window(roi, x, y)?;
-        Some(self.eval(frame, x0, y0, x, y, false).i)
+        Some(self.level_from(frame, x0, y0, x, y))
     }
 
     /// The smoothed levels of `frame` at `N` ≤ 8 points at once (each the [`Kernel::level`] there,
@@ -233,7 +242,7 @@ impl Kernel {
         if N > AXES / 2 || self.wx[0].len() > LANES || self.taps.is_none() {
             let mut out = [0.0; N];
             for (o, (&(x, y), &(x0, y0))) in out.iter_mut().zip(points.iter().zip(&starts)) {
-                *o = self.eval(frame, x0, y0, x, y, false).i;
+                *o = self.level_from(frame, x0, y0, x, y);
             }
             return Some(out);
         }
@@ -317,27 +326,119 @@ impl Kernel {
         for (l, (o, &(x0, y0))) in out.iter_mut().zip(starts).enumerate() {
             for (k, row) in w[..n].iter().enumerate() {
                 self.wx[0][k] = row[l] * sum[l];
-                self.wy[0][k] = row[N + l] * sum[N + l];
+                self.wy32[k] = (row[N + l] * sum[N + l]) as f32;
             }
-            let (x0, y0) = (x0 as usize, y0 as usize);
-            *o = match frame.pixels() {
-                Pixels::U8(p) => self.convolve(p, frame.width(), x0, y0, 1),
-                Pixels::U16(p) => self.convolve(p, frame.width(), x0, y0, 1),
-            }
-            .i;
+            *o = self.smooth(frame, x0 as usize, y0 as usize);
         }
         out
     }
 
-    /// The jet (or the level alone, `derivatives` false) at (x, y), whose window starts at (x0, y0),
-    /// through the AVX2 build of the same code where the CPU has it.
-    fn eval(&mut self, frame: &Frame, x0: i64, y0: i64, x: f64, y: f64, derivatives: bool) -> Jet {
+    /// The level at (x, y), whose window starts at (x0, y0), through the AVX2 build of the same
+    /// code where the CPU has it ([`Kernel::level`]).
+    fn level_from(&mut self, frame: &Frame, x0: i64, y0: i64, x: f64, y: f64) -> f64 {
         #[cfg(target_arch = "x86_64")]
         if self.avx2 {
             // SAFETY: `avx2` is set only when the CPU reports AVX2 (`has_avx2`).
-            return unsafe { self.eval_avx2(frame, x0, y0, x, y, derivatives) };
+            return unsafe { self.level_avx2(frame, x0, y0, x, y) };
         }
-        self.eval_inline(frame, x0, y0, x, y, derivatives)
+        self.level_inline(frame, x0, y0, x, y)
+    }
+
+    /// [`Kernel::level_inline`] compiled for AVX2 (see [`Kernel::eval_avx2`]).
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn level_avx2(&mut self, frame: &Frame, x0: i64, y0: i64, x: f64, y: f64) -> f64 {
+        self.level_inline(frame, x0, y0, x, y)
+    }
+
+    #[inline(always)]
+    fn level_inline(&mut self, frame: &Frame, x0: i64, y0: i64, x: f64, y: f64) -> f64 {
+        let mut wx = std::mem::take(&mut self.wx);
+        let mut wy = std::mem::take(&mut self.wy);
+        self.weights(&mut wx, x0, x, false);
+        self.weights(&mut wy, y0, y, false);
+        for (a, &b) in self.wy32.iter_mut().zip(&wy[0]) {
+            *a = b as f32;
+        }
+        self.wx = wx;
+        self.wy = wy;
+        self.smooth(frame, x0 as usize, y0 as usize)
+    }
+
+    /// The smoothing over the window from (x0, y0) by `wx[0]` across and `wy32` down: each
+    /// column's f32 sum Σⱼ wⱼ·Iⱼ added row after row from 0 (every row read `LANES` wide where the
+    /// window fits the lanes, as [`Kernel::convolve_lanes`]; the same operations, column by column,
+    /// in the general loop), then the f64 sum across the columns.
+    #[inline(always)]
+    fn smooth(&mut self, frame: &Frame, x0: usize, y0: usize) -> f64 {
+        match frame.pixels() {
+            Pixels::U8(p) => self.smooth_pixels(p, frame.width(), x0, y0),
+            Pixels::U16(p) => self.smooth_pixels(p, frame.width(), x0, y0),
+        }
+    }
+
+    #[inline(always)]
+    fn smooth_pixels<T: Sample>(&mut self, p: &[T], width: usize, x0: usize, y0: usize) -> f64 {
+        let n = self.wx[0].len();
+        if n <= LANES && (y0 + n - 1) * width + x0 + LANES <= p.len() {
+            self.smooth_lanes(p, width, x0, y0)
+        } else {
+            self.smooth_any(p, width, x0, y0)
+        }
+    }
+
+    /// [`Kernel::smooth`] for windows of at most `LANES` columns.
+    #[inline(always)]
+    fn smooth_lanes<T: Sample>(&self, p: &[T], width: usize, x0: usize, y0: usize) -> f64 {
+        let n = self.wx[0].len();
+        let mut c = [0.0f32; LANES];
+        for j in 0..n {
+            let start = (y0 + j) * width + x0;
+            let Some(row) = p.get(start..start + LANES) else {
+                // Unreachable: the caller checked the last row.
+                break;
+            };
+            let mut v = [0.0f32; LANES];
+            for (v, s) in v.iter_mut().zip(row) {
+                *v = s.value() as f32;
+            }
+            let a = self.wy32[j];
+            for k in 0..LANES {
+                c[k] += a * v[k];
+            }
+        }
+        across(&self.wx[0], &c)
+    }
+
+    /// [`Kernel::smooth`] for any window.
+    #[inline(always)]
+    fn smooth_any<T: Sample>(&mut self, p: &[T], width: usize, x0: usize, y0: usize) -> f64 {
+        let n = self.wx[0].len();
+        let mut c = std::mem::take(&mut self.cols32);
+        c.fill(0.0);
+        for (j, &a) in self.wy32.iter().enumerate() {
+            let row = &p[(y0 + j) * width + x0..(y0 + j) * width + x0 + n];
+            for (c, s) in c.iter_mut().zip(row) {
+                *c += a * s.value() as f32;
+            }
+        }
+        let out = across(&self.wx[0], &c);
+        self.cols32 = c;
+        out
+    }
+
+    /// The jet at (x, y), whose window starts at (x0, y0), through the AVX2 build of the same code
+    /// where the CPU has it.
+    fn eval(&mut self, frame: &Frame, x0: i64, y0: i64, x: f64, y: f64) -> Jet {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is set only when the CPU reports AVX2 (`has_avx2`).
+            return unsafe { self.eval_avx2(frame, x0, y0, x, y) };
+        }
+        self.eval_inline(frame, x0, y0, x, y)
     }
 
     /// [`Kernel::eval_inline`] compiled for AVX2: four f64 lanes instead of baseline x86-64's two.
@@ -350,101 +451,61 @@ impl Kernel {
     /// The CPU must have AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    unsafe fn eval_avx2(
-        &mut self,
-        frame: &Frame,
-        x0: i64,
-        y0: i64,
-        x: f64,
-        y: f64,
-        derivatives: bool,
-    ) -> Jet {
-        self.eval_inline(frame, x0, y0, x, y, derivatives)
+    unsafe fn eval_avx2(&mut self, frame: &Frame, x0: i64, y0: i64, x: f64, y: f64) -> Jet {
+        self.eval_inline(frame, x0, y0, x, y)
     }
 
     #[inline(always)]
-    fn eval_inline(
-        &mut self,
-        frame: &Frame,
-        x0: i64,
-        y0: i64,
-        x: f64,
-        y: f64,
-        derivatives: bool,
-    ) -> Jet {
+    fn eval_inline(&mut self, frame: &Frame, x0: i64, y0: i64, x: f64, y: f64) -> Jet {
         let mut wx = std::mem::take(&mut self.wx);
         let mut wy = std::mem::take(&mut self.wy);
-        self.weights(&mut wx, x0, x, derivatives);
-        self.weights(&mut wy, y0, y, derivatives);
+        self.weights(&mut wx, x0, x, true);
+        self.weights(&mut wy, y0, y, true);
         self.wx = wx;
         self.wy = wy;
-        let orders = if derivatives { 3 } else { 1 };
         let (x0, y0) = (x0 as usize, y0 as usize);
         match frame.pixels() {
-            Pixels::U8(p) => self.convolve(p, frame.width(), x0, y0, orders),
-            Pixels::U16(p) => self.convolve(p, frame.width(), x0, y0, orders),
+            Pixels::U8(p) => self.convolve(p, frame.width(), x0, y0),
+            Pixels::U16(p) => self.convolve(p, frame.width(), x0, y0),
         }
     }
 
     /// The separable convolution over the window from (x0, y0): down each column by the vertical
-    /// weights first (`orders` of them: g, g', g''), the columns side by side so that the inner loop
-    /// runs along a row of pixels, then across by the horizontal weights.
+    /// weights first (g, g', g''), the columns side by side so that the inner loop runs along a row
+    /// of pixels, then across by the horizontal weights.
     #[inline(always)]
-    fn convolve<T: Sample>(
-        &mut self,
-        p: &[T],
-        width: usize,
-        x0: usize,
-        y0: usize,
-        orders: usize,
-    ) -> Jet {
+    fn convolve<T: Sample>(&mut self, p: &[T], width: usize, x0: usize, y0: usize) -> Jet {
         let n = self.wx[0].len();
         // The window's last row read LANES wide must stay inside the frame's buffer.
         if n <= LANES && (y0 + n - 1) * width + x0 + LANES <= p.len() {
-            self.convolve_lanes(p, width, x0, y0, orders)
+            self.convolve_lanes(p, width, x0, y0)
         } else {
-            self.convolve_any(p, width, x0, y0, orders)
+            self.convolve_any(p, width, x0, y0)
         }
     }
 
     /// [`Kernel::convolve`] for any window.
     #[inline(always)]
-    fn convolve_any<T: Sample>(
-        &mut self,
-        p: &[T],
-        width: usize,
-        x0: usize,
-        y0: usize,
-        orders: usize,
-    ) -> Jet {
+    fn convolve_any<T: Sample>(&mut self, p: &[T], width: usize, x0: usize, y0: usize) -> Jet {
         let n = self.wx[0].len();
         let [c0, c1, c2] = &mut self.cols;
         let (c0, c1, c2) = (&mut c0[..n], &mut c1[..n], &mut c2[..n]);
         c0.fill(0.0);
-        if orders == 3 {
-            c1.fill(0.0);
-            c2.fill(0.0);
-        }
+        c1.fill(0.0);
+        c2.fill(0.0);
         let [v0, v1, v2] = &self.wy;
         for j in 0..n {
             let row = &p[(y0 + j) * width + x0..(y0 + j) * width + x0 + n];
             let (a0, a1, a2) = (v0[j], v1[j], v2[j]);
-            if orders == 3 {
-                for (((c0, c1), c2), v) in
-                    c0.iter_mut().zip(c1.iter_mut()).zip(c2.iter_mut()).zip(row)
-                {
-                    let v = v.value() as f64;
-                    *c0 += a0 * v;
-                    *c1 += a1 * v;
-                    *c2 += a2 * v;
-                }
-            } else {
-                for (c0, v) in c0.iter_mut().zip(row) {
-                    *c0 += a0 * v.value() as f64;
-                }
+            for (((c0, c1), c2), v) in c0.iter_mut().zip(c1.iter_mut()).zip(c2.iter_mut()).zip(row)
+            {
+                let v = v.value() as f64;
+                *c0 += a0 * v;
+                *c1 += a1 * v;
+                *c2 += a2 * v;
             }
         }
-        jet_of_columns(&self.wx, c0, c1, c2, orders)
+        jet_of_columns(&self.wx, c0, c1, c2)
     }
 
     /// [`Kernel::convolve`] for windows of at most `LANES` columns (σ ≤ 1.5 px: 13): the columns'
@@ -453,14 +514,7 @@ impl Kernel {
     /// order as the general loop: each column's sum is Σⱼ wⱼ·Iⱼ added row after row from 0, the
     /// dot products across the columns are the same sequential sums.
     #[inline(always)]
-    fn convolve_lanes<T: Sample>(
-        &self,
-        p: &[T],
-        width: usize,
-        x0: usize,
-        y0: usize,
-        orders: usize,
-    ) -> Jet {
+    fn convolve_lanes<T: Sample>(&self, p: &[T], width: usize, x0: usize, y0: usize) -> Jet {
         let n = self.wx[0].len();
         let [v0, v1, v2] = &self.wy;
         let (mut c0, mut c1, mut c2) = ([0.0f64; LANES], [0.0f64; LANES], [0.0f64; LANES]);
@@ -474,21 +528,14 @@ impl Kernel {
             for (v, s) in v.iter_mut().zip(row) {
                 *v = s.value() as f64;
             }
-            let a0 = v0[j];
-            if orders == 3 {
-                let (a1, a2) = (v1[j], v2[j]);
-                for k in 0..LANES {
-                    c0[k] += a0 * v[k];
-                    c1[k] += a1 * v[k];
-                    c2[k] += a2 * v[k];
-                }
-            } else {
-                for k in 0..LANES {
-                    c0[k] += a0 * v[k];
-                }
+            let (a0, a1, a2) = (v0[j], v1[j], v2[j]);
+            for k in 0..LANES {
+                c0[k] += a0 * v[k];
+                c1[k] += a1 * v[k];
+                c2[k] += a2 * v[k];
             }
         }
-        jet_of_columns(&self.wx, &c0[..n], &c1[..n], &c2[..n], orders)
+        jet_of_columns(&self.wx, &c0[..n], &c1[..n], &c2[..n])
     }
 }
 
@@ -532,25 +579,25 @@ fn has_avx2() -> bool {
     }
 }
 
+/// The level from the window's columns weighed down the rows (`c`, f32; the columns past the
+/// weights `w` are not used), across them by `w`: the sequential f64 sum.
+#[inline(always)]
+fn across(w: &[f64], c: &[f32]) -> f64 {
+    w.iter().zip(c).map(|(w, &c)| w * c as f64).sum::<f64>()
+}
+
 /// The jet from the window's columns weighed down the rows by g, g', g'' (`c0`, `c1`, `c2`),
-/// across them by the horizontal weights `wx`: all six orders, or (`orders` 1) the level alone.
-fn jet_of_columns(wx: &[Vec<f64>; 3], c0: &[f64], c1: &[f64], c2: &[f64], orders: usize) -> Jet {
+/// across them by the horizontal weights `wx`.
+fn jet_of_columns(wx: &[Vec<f64>; 3], c0: &[f64], c1: &[f64], c2: &[f64]) -> Jet {
     let [w0, w1, w2] = wx;
     let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-    if orders == 3 {
-        Jet {
-            i: dot(w0, c0),
-            ix: dot(w1, c0),
-            ixx: dot(w2, c0),
-            iy: dot(w0, c1),
-            ixy: dot(w1, c1),
-            iyy: dot(w0, c2),
-        }
-    } else {
-        Jet {
-            i: dot(w0, c0),
-            ..Jet::default()
-        }
+    Jet {
+        i: dot(w0, c0),
+        ix: dot(w1, c0),
+        ixx: dot(w2, c0),
+        iy: dot(w0, c1),
+        ixy: dot(w1, c1),
+        iyy: dot(w0, c2),
     }
 }
 
@@ -729,8 +776,13 @@ mod tests {
                         "σ {sigma} at {x},{y}: {j:?} vs {e:?}"
                     );
                 }
-                // The level alone is the jet's.
-                assert!((k.level(&f, &roi, x, y).unwrap() - e.i).abs() <= 1e-11 * 255.0);
+                // The level alone is the jet's, to the f32 pass's bound: each column's sum of n
+                // weighed pixels (weights summing to 1) and the weights' own rounding, ≤ (n + 2)
+                // units of 2⁻²⁴ of the largest pixel.
+                let n = k.wx[0].len() as f64;
+                let bound = (n + 2.0) * f32::EPSILON as f64 / 2.0 * 255.0 + 1e-11 * 255.0;
+                let l = k.level(&f, &roi, x, y).unwrap();
+                assert!((l - e.i).abs() <= bound, "σ {sigma}: {l} vs {}", e.i);
             }
         }
     }
@@ -767,10 +819,21 @@ mod tests {
                         k.weights(&mut wy, y0, y, derivatives);
                         k.wx = wx;
                         k.wy = wy;
-                        let (x0, y0, o) = (x0 as usize, y0 as usize, 1 + 2 * derivatives as usize);
-                        match f.pixels() {
-                            Pixels::U8(p) => k.convolve_any(p, w, x0, y0, o),
-                            Pixels::U16(p) => k.convolve_any(p, w, x0, y0, o),
+                        for (a, &b) in k.wy32.iter_mut().zip(&k.wy[0]) {
+                            *a = b as f32;
+                        }
+                        let (x0, y0) = (x0 as usize, y0 as usize);
+                        match (f.pixels(), derivatives) {
+                            (Pixels::U8(p), true) => k.convolve_any(p, w, x0, y0),
+                            (Pixels::U16(p), true) => k.convolve_any(p, w, x0, y0),
+                            (Pixels::U8(p), false) => Jet {
+                                i: k.smooth_any(p, w, x0, y0),
+                                ..Jet::default()
+                            },
+                            (Pixels::U16(p), false) => Jet {
+                                i: k.smooth_any(p, w, x0, y0),
+                                ..Jet::default()
+                            },
                         }
                     };
                     let (jet, level) = (general(&mut k, true), general(&mut k, false).i);
