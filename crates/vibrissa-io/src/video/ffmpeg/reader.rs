@@ -183,8 +183,8 @@ fn metadata(p: &Probe, counted: bool) -> VideoMetadata {
     m.comment = p.comment.clone();
     if !p.pix_fmt.starts_with("gray") {
         m.notes.push(format!(
-            "the {} stream is read as grey {pix_fmt} (FFmpeg's conversion: the luma of a YUV \
-             stream)",
+            "the {} stream is read as {bits}-bit grey (FFmpeg's conversion to {pix_fmt}: the \
+             luma of a YUV stream, a weighted sum of an RGB one)",
             p.pix_fmt
         ));
         m.color_type = Some(p.pix_fmt.clone());
