@@ -494,9 +494,14 @@ where
                     }
                 }
                 for run in runs.into_iter().filter(|r| !r.is_empty()) {
-                    let a = chart
-                        .draw_series(LineSeries::new(run, color.stroke_width(2)))
-                        .map_err(err)?;
+                    // Segment by segment: plotters strokes a polyline wider than 1 px with
+                    // mitred joins, and at a one-sample spike the mitre's tip lies far past the
+                    // point, over the title and out of the image (plotters-rs/plotters#549).
+                    // Separate segments have no joins.
+                    let segments = run.windows(2).map(|pair| {
+                        PathElement::new(vec![pair[0], pair[1]], color.stroke_width(2))
+                    });
+                    let a = chart.draw_series(segments).map_err(err)?;
                     if !labelled {
                         a.label(s.name.as_str()).legend(legend);
                         labelled = true;
@@ -736,6 +741,34 @@ mod tests {
         assert!(save_line_plot(&d.join("bad.png"), &bad).is_err());
         // An empty plot still draws.
         save_line_plot(&d.join("empty.svg"), &LinePlot::new("", "x (s)", "y (m)")).unwrap();
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[test]
+    fn sharp_spikes_stay_inside_the_plot() {
+        // A traced base angle with one-frame spikes (frames 515 and 990 of a real recording):
+        // plotters strokes a polyline wider than 1 px with mitred joins, whose tip at a turn this
+        // sharp lies far past the point (plotters-rs/plotters#549) and ran over the title and out
+        // of the image. The margins (15 px above the title, 15 px at the bottom) stay white.
+        let x: Vec<f64> = (0..1800).map(|i| i as f64).collect();
+        let mut y: Vec<f64> = x.iter().map(|f| 5.0 * (f / 40.0).sin()).collect();
+        y[515] = -40.3;
+        y[990] = 26.5;
+        let p = LinePlot::new("Base angle", "frame", "base angle (deg)").with(Series::line(
+            "whisker 0",
+            x,
+            y,
+        ));
+        let d = dir("spike");
+        let png = d.join("spike.png");
+        save_line_plot(&png, &p).unwrap();
+        let img = image::open(&png).unwrap().to_rgb8();
+        let (w, h) = img.dimensions();
+        for row in (0..12).chain(h - 12..h) {
+            for col in 0..w {
+                assert_eq!(img.get_pixel(col, row).0, [255, 255, 255], "({col}, {row})");
+            }
+        }
         std::fs::remove_dir_all(&d).unwrap();
     }
 
