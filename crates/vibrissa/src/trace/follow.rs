@@ -17,6 +17,13 @@
 //! their tangents. A gap longer than `max_gap_px` ends the trace at the last good point, unless a
 //! neighbour was seen in it (a dense pad, a whisker running alongside): then the stretch is traced
 //! again from the last good point, with the neighbour's pull.
+//!
+//! Merges: a neighbour that comes onto the line nearly tangentially (two tips that meet) leaves one
+//! ridge where both lie, and the line found after the gap may be either whisker. A crossing passes
+//! the neighbour from one side of the line to the other; a merge shows it on one side only, seen
+//! approaching from clearly apart to within 2σ + 1 px, where two blurred lines become one ridge
+//! (`neighbour_distance`, `Meeting`). Then the trace ends at the last good point rather than run on
+//! along the other whisker.
 
 use super::TraceOptions;
 use super::ridge::{Jet, Kernel};
@@ -76,6 +83,81 @@ fn unit(theta: f64) -> (f64, f64) {
 /// Left normal on the screen of the tangent at `theta`, in image axes.
 fn normal(theta: f64) -> (f64, f64) {
     (-theta.sin(), -theta.cos())
+}
+
+/// On which sides of the line a neighbour was seen (`Follower::crowded`): left and right of the
+/// tangent on the screen.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Sides {
+    left: bool,
+    right: bool,
+}
+
+impl Sides {
+    const NONE: Sides = Sides {
+        left: false,
+        right: false,
+    };
+
+    fn any(self) -> bool {
+        self.left || self.right
+    }
+
+    /// On one side only.
+    fn one(self) -> bool {
+        self.left != self.right
+    }
+
+    fn or(self, o: Sides) -> Sides {
+        Sides {
+            left: self.left || o.left,
+            right: self.right || o.right,
+        }
+    }
+}
+
+/// What was seen of a neighbour beside a gap (`Follower::follow`): whether it came onto the line
+/// from clearly apart, seen approaching, rather than one already close where the gap began (near
+/// the base of a pad, whose whiskers leave the face side by side and fan out) or a bump that is no
+/// ridge of its own (a shadow, the face's edge: no second maximum at all).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Meeting {
+    /// Its distance across the line when first seen in the gap (pixels).
+    first: Option<f64>,
+    /// The least distance it was seen at (pixels).
+    closest: Option<f64>,
+    /// Where it was last seen (pixels).
+    last: Option<f64>,
+    /// First seen `margin` or more beyond `merge`, then closer than `merge`, or seen within
+    /// `merge + margin` and then no longer apart from the line.
+    met: bool,
+}
+
+impl Meeting {
+    /// One sighting: the neighbour's distance, None where no second ridge was found; `jump`, the
+    /// most its distance may change from one sighting to the next (one step at 45°): a greater
+    /// change is another line (farther or nearer), seen from here as a first sighting.
+    fn see(&mut self, d: Option<f64>, merge: f64, margin: f64, jump: f64) {
+        let other = matches!((d, self.last), (Some(d), Some(l)) if (d - l).abs() > jump);
+        if d.is_some() {
+            self.last = d;
+        }
+        let Some(first) = self.first.filter(|_| !other) else {
+            self.first = d;
+            self.closest = d;
+            return;
+        };
+        if first < merge + margin {
+            return;
+        }
+        match d {
+            Some(d) => {
+                self.closest = Some(self.closest.map_or(d, |c| c.min(d)));
+                self.met |= d < merge;
+            }
+            None => self.met |= self.closest.is_some_and(|c| c < merge + margin),
+        }
+    }
 }
 
 /// Why a point was refused.
@@ -280,8 +362,12 @@ impl Follower<'_> {
         // A neighbour has lain beside the line for longer than a gap: its pull is tolerated (the
         // points are measured, slightly biased) until the line stands alone again.
         let mut tolerate = false;
-        // A neighbour was seen during the gap in progress.
+        // A neighbour was seen during the gap in progress, and on which sides.
         let mut gap_crowded = false;
+        let mut gap_sides = Sides::NONE;
+        // A neighbour seen on one side in the gap: how far it was first seen, and whether it met the
+        // line after (`neighbour_distance`, `Meeting`).
+        let mut gap_near = Meeting::default();
         // The last good point from which a crowded gap was traced again (once each).
         let mut retraced: Option<usize> = None;
         // The last neighbour check found the line calm (`crowded`): the next step skips it.
@@ -321,16 +407,23 @@ impl Follower<'_> {
             // a gap is being bridged or a neighbour's pull tolerated. A neighbour is then seen one
             // step later at worst, still far outside the ~7 px where its pull starts.
             let skip = calm && gap_from.is_none() && !tolerate;
-            let crowded = if c.x.len() > settle && !skip {
-                let (crowded, quiet) = self.crowded(qx, qy, pred_normal);
+            let beside = if c.x.len() > settle && !skip {
+                let (sides, quiet) = self.crowded(qx, qy, pred_normal);
                 calm = quiet;
-                crowded
+                sides
             } else {
                 calm = false;
-                false
+                Sides::NONE
             };
+            let crowded = beside.any();
             let step = self.correct_along(qx, qy, pred_normal, reach, true);
             gap_crowded = (gap_crowded && gap_from.is_some()) || crowded;
+            gap_sides = if gap_from.is_some() {
+                gap_sides.or(beside)
+            } else {
+                gap_near = Meeting::default();
+                beside
+            };
             if !crowded {
                 tolerate = false;
             }
@@ -338,6 +431,14 @@ impl Follower<'_> {
                 Step::Line(_, _, s) => s >= opt.min_strength * reference && (!crowded || tolerate),
                 _ => false,
             };
+            // Where the neighbour beside a gap (or the gap it opens) lies, to tell a merge.
+            // (Not once the gap has seen both sides, a crossing, nor once the neighbour has met
+            // the line: the measurement costs three steps' neighbour checks.)
+            if beside.one() && gap_sides.one() && (gap_from.is_some() || !good) && !gap_near.met {
+                let d = self.neighbour_distance(qx, qy, pred_normal, beside.left);
+                let margin = 2.0 * self.kernel.sigma();
+                gap_near.see(d, self.merge_px(), margin, h);
+            }
             if let (true, Step::Line(x, y, s), None) = (good, step, gap_from) {
                 c.x.push(x);
                 c.y.push(y);
@@ -416,7 +517,19 @@ impl Follower<'_> {
                     let ch = c.theta[b] + wrap(ch - c.theta[b]);
                     let half = 0.5 * (k - 1) as f64 * h;
                     let at_b = ch - kappa * half;
-                    if (at_b - c.theta[b]).abs() <= opt.max_recover_turn_deg.to_radians() {
+                    let continues =
+                        (at_b - c.theta[b]).abs() <= opt.max_recover_turn_deg.to_radians();
+                    if continues && gap_sides.one() && gap_near.met {
+                        // A neighbour seen on one side only, coming onto the line, then one line:
+                        // the two have merged (a crossing passes from one side to the other), and
+                        // which whisker goes on cannot be told. The trace ends at the last good
+                        // point.
+                        c.x.truncate(g + 1);
+                        c.y.truncate(g + 1);
+                        c.theta.truncate(g + 1);
+                        return Some(c);
+                    }
+                    if continues {
                         for (j, &(x, y)) in pending.iter().enumerate() {
                             c.x[b + j] = x;
                             c.y[b + j] = y;
@@ -475,10 +588,10 @@ impl Follower<'_> {
     /// from afar) the middle one is the mean of the other two, while a neighbour's blurred profile
     /// 2–15 px away bends them. Crowded when |I(d₂) − ½(I(d₁) + I(d₃))| exceeds `max_asymmetry` of
     /// the line's contrast over I(±d₁).
-    fn crowded(&mut self, x: f64, y: f64, (nx, ny): (f64, f64)) -> (bool, bool) {
+    fn crowded(&mut self, x: f64, y: f64, (nx, ny): (f64, f64)) -> (Sides, bool) {
         let s = self.kernel.sigma();
         let Some(on) = self.jet(x, y) else {
-            return (false, false);
+            return (Sides::NONE, false);
         };
         let at = |d: f64| (x + d * nx, y + d * ny);
         let mut points = [(0.0, 0.0); 6];
@@ -488,7 +601,7 @@ impl Follower<'_> {
             points[3 * k + 2] = at(side * (7.0 * s + 1.0));
         }
         let Some(l) = self.kernel.levels(self.frame, self.roi, points) else {
-            return (false, false);
+            return (Sides::NONE, false);
         };
         let bumps = [l[1] - 0.5 * (l[0] + l[2]), l[4] - 0.5 * (l[3] + l[5])];
         let near = [l[0], l[3]];
@@ -496,11 +609,71 @@ impl Follower<'_> {
         // check goes on at every step).
         let contrast = -self.sign * (on.i - 0.5 * (near[0] + near[1]));
         if contrast < 0.5 * self.opt.min_contrast {
-            return (false, false);
+            return (Sides::NONE, false);
         }
         let bump = bumps[0].abs().max(bumps[1].abs());
         let limit = self.opt.max_asymmetry * contrast;
-        (bump > limit, bump <= 0.5 * limit)
+        let sides = Sides {
+            left: bumps[0].abs() > limit,
+            right: bumps[1].abs() > limit,
+        };
+        (sides, bump <= 0.5 * limit)
+    }
+
+    /// The distance under which a neighbour beside the line has met it (2σ + 1 px): two blurred
+    /// lines this close are one ridge, or nearly, and which goes on past the meeting cannot be told.
+    fn merge_px(&self) -> f64 {
+        2.0 * self.kernel.sigma() + 1.0
+    }
+
+    /// How far across the unit normal (nx, ny) (to its left on the screen if `left`, else to its
+    /// right) the nearest other line lies: the first maximum of the whisker's signed level beyond the
+    /// dip between the two lines, on levels 1 px apart (eight at a time, `Kernel::levels`) out to
+    /// 10σ + 1 px, past the `crowded` check's reach, refined by the parabola through the three
+    /// levels about it (the blurred profiles are ≥ 2σ wide). None when there is no such maximum:
+    /// the two blurred profiles are one (the lines have met), or no line is there.
+    fn neighbour_distance(
+        &mut self,
+        x: f64,
+        y: f64,
+        (nx, ny): (f64, f64),
+        left: bool,
+    ) -> Option<f64> {
+        const BATCH: usize = 8;
+        let side = if left { 1.0 } else { -1.0 };
+        let reach = 10.0 * self.kernel.sigma() + 1.0;
+        // −sign × level: largest on a line of either polarity.
+        let mut u: Vec<f64> = Vec::with_capacity(3 * BATCH);
+        // The point may lie off the ridge (coasting): past the line's own maximum, down into the
+        // dip, then up to the neighbour's maximum.
+        let (mut fallen, mut rising) = (false, false);
+        let mut i = 1;
+        while (u.len() as f64) < reach {
+            let base = u.len();
+            let points: [(f64, f64); BATCH] = std::array::from_fn(|k| {
+                let d = side * (base + k) as f64;
+                (x + d * nx, y + d * ny)
+            });
+            let l = self.kernel.levels(self.frame, self.roi, points)?;
+            u.extend(l.iter().map(|l| -self.sign * l));
+            while i < u.len() {
+                let (last, now) = (u[i - 1], u[i]);
+                if rising && now < last {
+                    let before = u[i - 2];
+                    let curv = before - 2.0 * last + now;
+                    let shift = if curv < 0.0 {
+                        (0.5 * (before - now) / curv).clamp(-1.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    return Some((i - 1) as f64 + shift);
+                }
+                fallen |= now < last;
+                rising = fallen && now > last;
+                i += 1;
+            }
+        }
+        None
     }
 
     /// The contrast of the line at (x, y) across the normal of `theta`: the smoothed level on it
