@@ -134,8 +134,15 @@ struct Meeting {
 }
 
 impl Meeting {
+    /// Whether a sighting can still change the outcome: not met yet, and not first seen within
+    /// `apart` (`merge + margin` of [`Meeting::see`]), too close to come onto the line from apart
+    /// (where only another line seen farther could restart it; not looked for).
+    fn open(&self, apart: f64) -> bool {
+        !self.met && self.first.is_none_or(|f| f >= apart)
+    }
+
     /// One sighting: the neighbour's distance, None where no second ridge was found; `jump`, the
-    /// most its distance may change from one sighting to the next (one step at 45°): a greater
+    /// most its distance may change from one sighting to the next (two steps at 45°): a greater
     /// change is another line (farther or nearer), seen from here as a first sighting.
     fn see(&mut self, d: Option<f64>, merge: f64, margin: f64, jump: f64) {
         let other = matches!((d, self.last), (Some(d), Some(l)) if (d - l).abs() > jump);
@@ -431,13 +438,20 @@ impl Follower<'_> {
                 Step::Line(_, _, s) => s >= opt.min_strength * reference && (!crowded || tolerate),
                 _ => false,
             };
-            // Where the neighbour beside a gap (or the gap it opens) lies, to tell a merge.
-            // (Not once the gap has seen both sides, a crossing, nor once the neighbour has met
-            // the line: the measurement costs three steps' neighbour checks.)
-            if beside.one() && gap_sides.one() && (gap_from.is_some() || !good) && !gap_near.met {
+            // Where the neighbour beside a gap (or the gap it opens) lies, to tell a merge: at the
+            // gap's first step, then every other step (the measurement costs about three steps'
+            // neighbour checks; a neighbour coming in at up to 45° moves by 2 px between two), and
+            // not once the gap has seen both sides (a crossing), nor once the meeting is decided.
+            let opening = gap_from.is_none() && !good;
+            let every_other = gap_from.is_some_and(|g| (c.x.len() - g) % 2 == 0);
+            let (merge, margin) = (self.merge_px(), 2.0 * self.kernel.sigma());
+            if beside.one()
+                && gap_sides.one()
+                && (opening || every_other)
+                && gap_near.open(merge + margin)
+            {
                 let d = self.neighbour_distance(qx, qy, pred_normal, beside.left);
-                let margin = 2.0 * self.kernel.sigma();
-                gap_near.see(d, self.merge_px(), margin, h);
+                gap_near.see(d, merge, margin, 2.0 * h);
             }
             if let (true, Step::Line(x, y, s), None) = (good, step, gap_from) {
                 c.x.push(x);
