@@ -61,13 +61,19 @@ fn bench(c: &mut Criterion) {
             f
         })
         .collect();
+    // Each base 3 px into its whisker along the base tangent: from the rendered base itself, the
+    // whisker's square-cut, blurred end, the trace ended after ~10 px in a third of the frames
+    // (measured 2026-12-17: 93–125 of 320 per whisker), and the benchmark timed that.
     let seeds: Vec<Seed> = r
         .shapes(0)
         .iter()
-        .map(|s| Seed {
-            base_x: s.base_x,
-            base_y: s.base_y,
-            direction_deg: Some(s.angle_deg),
+        .map(|s| {
+            let a = s.angle_deg.to_radians();
+            Seed {
+                base_x: s.base_x + 3.0 * a.cos(),
+                base_y: s.base_y - 3.0 * a.sin(),
+                direction_deg: Some(s.angle_deg),
+            }
         })
         .collect();
     let mut g = c.benchmark_group("trace");
