@@ -116,6 +116,31 @@ impl Sides {
     }
 }
 
+/// What the neighbour check saw beside the line (`Follower::crowded`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Beside {
+    /// The sides on which a neighbour's bump exceeds the threshold.
+    sides: Sides,
+    /// No bump over half the threshold: the next step may skip the check (`Follower::follow`).
+    calm: bool,
+    /// The line's contrast over the levels 3σ + 1 px to either side is under half `min_contrast`
+    /// (past the tip, or no line here): nothing is taken as crowded, nor calm.
+    faded: bool,
+}
+
+impl Beside {
+    /// Nothing measured: the window left the region (or the mask).
+    const UNSEEN: Beside = Beside {
+        sides: Sides::NONE,
+        calm: false,
+        faded: false,
+    };
+    const FADED: Beside = Beside {
+        faded: true,
+        ..Beside::UNSEEN
+    };
+}
+
 /// What was seen of a neighbour beside a gap (`Follower::follow`): whether it came onto the line
 /// from clearly apart, seen approaching, rather than one already close where the gap began (near
 /// the base of a pad, whose whiskers leave the face side by side and fan out) or a bump that is no
@@ -379,6 +404,9 @@ impl Follower<'_> {
         let mut retraced: Option<usize> = None;
         // The last neighbour check found the line calm (`crowded`): the next step skips it.
         let mut calm = false;
+        // The last neighbour check found no contrast left (past the tip): the next one measures
+        // the contrast first.
+        let mut faded = false;
         // Enough trace behind to coast on before a neighbour may stop the measurement.
         let settle = 2 * opt.chord_steps;
         let max_steps = (opt.max_length_px / h).ceil() as usize;
@@ -415,15 +443,25 @@ impl Follower<'_> {
             // step later at worst, still far outside the ~7 px where its pull starts.
             let skip = calm && gap_from.is_none() && !tolerate;
             let beside = if c.x.len() > settle && !skip {
-                let (sides, quiet) = self.crowded(qx, qy, pred_normal);
-                calm = quiet;
-                sides
+                let b = self.crowded(qx, qy, pred_normal, faded);
+                calm = b.calm;
+                faded = b.faded;
+                b.sides
             } else {
                 calm = false;
+                faded = false;
                 Sides::NONE
             };
             let crowded = beside.any();
-            let step = self.correct_along(qx, qy, pred_normal, reach, true);
+            // A crowded point is refused whatever the correction finds (`good` below): no Newton.
+            // (The check has evaluated the jet at the point, so it is inside the region; a later
+            // Newton point leaving it would have been an `Edge` rather than a refusal, met by the
+            // gap's next steps instead.)
+            let step = if crowded && !tolerate {
+                Step::Refused
+            } else {
+                self.correct_along(qx, qy, pred_normal, reach, true)
+            };
             gap_crowded = (gap_crowded && gap_from.is_some()) || crowded;
             gap_sides = if gap_from.is_some() {
                 gap_sides.or(beside)
@@ -602,36 +640,66 @@ impl Follower<'_> {
     /// from afar) the middle one is the mean of the other two, while a neighbour's blurred profile
     /// 2–15 px away bends them. Crowded when |I(d₂) − ½(I(d₁) + I(d₃))| exceeds `max_asymmetry` of
     /// the line's contrast over I(±d₁).
-    fn crowded(&mut self, x: f64, y: f64, (nx, ny): (f64, f64)) -> (Sides, bool) {
+    ///
+    /// `near_first`: measure the contrast (two levels) before the bumps (four more), which it makes
+    /// unneeded where it has faded; for a step after one past the tip, where the six levels at once
+    /// would mostly be wasted. The levels, and so the outcome, are the same either way
+    /// (`Kernel::levels` gives each level's bits).
+    fn crowded(&mut self, x: f64, y: f64, (nx, ny): (f64, f64), near_first: bool) -> Beside {
         let s = self.kernel.sigma();
         let Some(on) = self.jet(x, y) else {
-            return (Sides::NONE, false);
+            return Beside::UNSEEN;
         };
         let at = |d: f64| (x + d * nx, y + d * ny);
-        let mut points = [(0.0, 0.0); 6];
-        for (k, side) in [1.0, -1.0].into_iter().enumerate() {
-            points[3 * k] = at(side * (3.0 * s + 1.0));
-            points[3 * k + 1] = at(side * (5.0 * s + 1.0));
-            points[3 * k + 2] = at(side * (7.0 * s + 1.0));
-        }
-        let Some(l) = self.kernel.levels(self.frame, self.roi, points) else {
-            return (Sides::NONE, false);
-        };
-        let bumps = [l[1] - 0.5 * (l[0] + l[2]), l[4] - 0.5 * (l[3] + l[5])];
-        let near = [l[0], l[3]];
+        let near = [at(3.0 * s + 1.0), at(-(3.0 * s + 1.0))];
+        let far = [
+            at(5.0 * s + 1.0),
+            at(7.0 * s + 1.0),
+            at(-(5.0 * s + 1.0)),
+            at(-(7.0 * s + 1.0)),
+        ];
         // Past the tip (no contrast left) there is nothing to protect: not crowded (nor calm: the
         // check goes on at every step).
-        let contrast = -self.sign * (on.i - 0.5 * (near[0] + near[1]));
-        if contrast < 0.5 * self.opt.min_contrast {
-            return (Sides::NONE, false);
+        let faded =
+            |l0: f64, l3: f64| -self.sign * (on.i - 0.5 * (l0 + l3)) < 0.5 * self.opt.min_contrast;
+        let l = if near_first {
+            let Some([l0, l3]) = self.kernel.levels(self.frame, self.roi, near) else {
+                return Beside::UNSEEN;
+            };
+            if faded(l0, l3) {
+                return Beside::FADED;
+            }
+            let Some([l1, l2, l4, l5]) = self.kernel.levels(self.frame, self.roi, far) else {
+                return Beside::UNSEEN;
+            };
+            [l0, l1, l2, l3, l4, l5]
+        } else {
+            let [n0, n1] = near;
+            let [f0, f1, f2, f3] = far;
+            let Some(l) = self
+                .kernel
+                .levels(self.frame, self.roi, [n0, f0, f1, n1, f2, f3])
+            else {
+                return Beside::UNSEEN;
+            };
+            l
+        };
+        if faded(l[0], l[3]) {
+            return Beside::FADED;
         }
+        let contrast = -self.sign * (on.i - 0.5 * (l[0] + l[3]));
+        let bumps = [l[1] - 0.5 * (l[0] + l[2]), l[4] - 0.5 * (l[3] + l[5])];
         let bump = bumps[0].abs().max(bumps[1].abs());
         let limit = self.opt.max_asymmetry * contrast;
         let sides = Sides {
             left: bumps[0].abs() > limit,
             right: bumps[1].abs() > limit,
         };
-        (sides, bump <= 0.5 * limit)
+        Beside {
+            sides,
+            calm: bump <= 0.5 * limit,
+            faded: false,
+        }
     }
 
     /// The distance under which a neighbour beside the line has met it (2σ + 1 px): two blurred
