@@ -878,6 +878,13 @@ mod tests {
                     let one = k.level(&f, &roi, x, y).unwrap();
                     assert_eq!(l.to_bits(), one.to_bits(), "σ {sigma} at {x},{y}");
                 }
+                // Two and four at once (the neighbour check past the tip, `follow::crowded`):
+                // the same bits as all six.
+                let [a, b, c, d, e, g] = points;
+                let two = k.levels(&f, &roi, [a, d]).unwrap();
+                let four = k.levels(&f, &roi, [b, c, e, g]).unwrap();
+                let split = [two[0], four[0], four[1], two[1], four[2], four[3]];
+                assert_eq!(split.map(f64::to_bits), all.map(f64::to_bits), "σ {sigma}");
             }
             // One window outside the region: None, as `level` there.
             let mut out = points;
