@@ -135,6 +135,7 @@ impl Beside {
         calm: false,
         faded: false,
     };
+    /// No contrast left: past the tip, or no line here.
     const FADED: Beside = Beside {
         faded: true,
         ..Beside::UNSEEN
