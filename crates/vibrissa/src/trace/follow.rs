@@ -529,6 +529,17 @@ impl Follower<'_> {
                     kappa = k.clamp(-opt.max_curvature_per_px, opt.max_curvature_per_px);
                 }
                 theta = chord + kappa * 0.5 * m as f64 * h;
+                // The first point's tangent is the Hessian's line direction there, not the 1 px
+                // chord from the base: by a blurred end (a whisker's cut end) the two points are
+                // biased across the line by ~0.1 px, the chord off by degrees, and the next frame
+                // predicts its first turns from these tangents: from the cut ends of a rendered
+                // pad, a third of the whisking frames were refused at the second point and ended
+                // at ~10 px (none now).
+                if m == 1
+                    && let Some(t) = self.base_direction(c.x[n], c.y[n], theta)
+                {
+                    theta = t;
+                }
             } else {
                 theta = pred_theta;
             }

@@ -294,6 +294,33 @@ fn whisking_is_followed_from_frame_to_frame() {
 }
 
 #[test]
+fn a_whisker_seeded_at_its_cut_end_is_traced_whole_while_it_whisks() {
+    // The rendered base is the whisker's square-cut, blurred end. Its first two ridge points are
+    // biased across the line there, and the 1 px chord between them was the first tangent, off by
+    // degrees; the next frame predicted its first turns from it, and in a third of the whisking
+    // frames its second point was refused and the trace ended at ~10 px. Every frame whole now.
+    let mut s = scene(
+        true,
+        vec![shape(40.0, 160.0, 10.0, 320.0, -0.002)],
+        460,
+        220,
+    );
+    s.fps = 1000.0;
+    s.whiskers[0].amplitude_deg = 8.0;
+    s.whiskers[0].frequency_hz = 20.0;
+    s.whiskers[0].curvature_amplitude_per_px = 0.0005;
+    let (out, r) = run(s, 24, TraceOptions::default());
+    for (j, frame) in out.iter().enumerate() {
+        let line = &r.truth(j as u64).unwrap().centerlines[0];
+        let (rms, _, frac) = errors(&frame[0], line);
+        assert!(
+            rms <= 0.05 && frac >= 0.95,
+            "frame {j}: rms {rms} length {frac}"
+        );
+    }
+}
+
+#[test]
 fn a_missing_whisker_is_lost_not_guessed() {
     // A base where no whisker is: NaN length, angle and curvature, flagged lost; the other whisker
     // is traced as usual. A whisker shorter than the curvature interval has a NaN curvature.
