@@ -63,7 +63,9 @@ fn bench(c: &mut Criterion) {
         .collect();
     // Each base 3 px into its whisker along the base tangent: from the rendered base itself, the
     // whisker's square-cut, blurred end, the trace ended after ~10 px in a third of the frames
-    // (measured 2026-12-17: 93–125 of 320 per whisker), and the benchmark timed that.
+    // (measured 2026-12-17: 93–125 of 320 per whisker), and the benchmark timed that. (Mended
+    // since: the first point's tangent, `trace::follow`; from the cut ends every trace is whole now.
+    // The seeds stay 3 px in, so that the figures of docs/performance.md compare.)
     let seeds: Vec<Seed> = r
         .shapes(0)
         .iter()
