@@ -95,6 +95,29 @@ fn run(scene: PadScene, frames: u64, options: TraceOptions) -> (Vec<Vec<Traced>>
     (tracer.trace_batch(&fs).unwrap(), r)
 }
 
+/// Renders `shapes` in a `width` × `height` scene of each polarity, traces `frames` frames, and
+/// calls `check(dark, frame, whisker, trace, true centre lines of the frame)` for every trace.
+fn each_trace(
+    shapes: &[WhiskerShape],
+    (width, height): (usize, usize),
+    frames: u64,
+    mut check: impl FnMut(bool, usize, usize, &Traced, &[Centerline]),
+) {
+    for dark in [false, true] {
+        let (out, r) = run(
+            scene(dark, shapes.to_vec(), width, height),
+            frames,
+            TraceOptions::default(),
+        );
+        for (j, frame) in out.iter().enumerate() {
+            let truth = r.truth(j as u64).unwrap();
+            for (k, t) in frame.iter().enumerate() {
+                check(dark, j, k, t, &truth.centerlines);
+            }
+        }
+    }
+}
+
 #[test]
 fn curved_whiskers_at_any_angle_both_polarities() {
     // Three curved, tapered whiskers at −35°, 20° and 100°, under the paper's noise: the traced
@@ -105,40 +128,30 @@ fn curved_whiskers_at_any_angle_both_polarities() {
         shape(25.0, 120.0, 20.0, 140.0, -0.004),
         shape(185.0, 160.0, 95.0, 60.0, 0.008),
     ];
-    for dark in [false, true] {
-        let (out, r) = run(
-            scene(dark, shapes.clone(), 200, 170),
-            2,
-            TraceOptions::default(),
+    each_trace(&shapes, (200, 170), 2, |dark, j, k, t, lines| {
+        let line = &lines[k];
+        let (rms, worst, frac) = errors(t, line);
+        eprintln!(
+            "dark {dark} frame {j} whisker {k}: rms {rms:.4} worst {worst:.3} length {frac:.3} \
+             angle {:.3} κ {:.5}",
+            t.angle_deg, t.curvature_per_px
         );
-        for (j, frame) in out.iter().enumerate() {
-            let truth = r.truth(j as u64).unwrap();
-            for (k, t) in frame.iter().enumerate() {
-                let line = &truth.centerlines[k];
-                let (rms, worst, frac) = errors(t, line);
-                eprintln!(
-                    "dark {dark} frame {j} whisker {k}: rms {rms:.4} worst {worst:.3} length {frac:.3} \
-                     angle {:.3} κ {:.5}",
-                    t.angle_deg, t.curvature_per_px
-                );
-                assert!(!t.lost);
-                assert!(rms <= 0.05, "rms {rms}");
-                assert!((0.95..=1.03).contains(&frac), "length fraction {frac}");
-                // The base is cut square in the render: its blurred end biases the first pixels (~0.5°).
-                assert!(
-                    (t.angle_deg - shapes[k].angle_deg).abs() < 1.0,
-                    "{}",
-                    t.angle_deg
-                );
-                let kt = line.mean_curvature(5.0, 55.0);
-                assert!(
-                    (t.curvature_per_px - kt).abs() < 0.1 * kt.abs(),
-                    "κ {} vs {kt}",
-                    t.curvature_per_px
-                );
-            }
-        }
-    }
+        assert!(!t.lost);
+        assert!(rms <= 0.05, "rms {rms}");
+        assert!((0.95..=1.03).contains(&frac), "length fraction {frac}");
+        // The base is cut square in the render: its blurred end biases the first pixels (~0.5°).
+        assert!(
+            (t.angle_deg - shapes[k].angle_deg).abs() < 1.0,
+            "{}",
+            t.angle_deg
+        );
+        let kt = line.mean_curvature(5.0, 55.0);
+        assert!(
+            (t.curvature_per_px - kt).abs() < 0.1 * kt.abs(),
+            "κ {} vs {kt}",
+            t.curvature_per_px
+        );
+    });
 }
 
 /// Each trace against its own true centre line, over `frames` frames of both polarities: RMS and
@@ -149,24 +162,14 @@ fn crossing_errors(
     frames: u64,
 ) -> Vec<(bool, u64, usize, f64, f64, f64, f64)> {
     let mut rows = Vec::new();
-    for dark in [false, true] {
-        let (out, r) = run(
-            scene(dark, shapes.to_vec(), width, 170),
-            frames,
-            TraceOptions::default(),
+    each_trace(shapes, (width, 170), frames, |dark, j, k, t, lines| {
+        let (rms, worst, frac) = errors(t, &lines[k]);
+        eprintln!(
+            "dark {dark} frame {j} whisker {k}: rms {rms:.4} worst {worst:.3} length {frac:.3} bridged {}",
+            t.bridged_px
         );
-        for (j, frame) in out.iter().enumerate() {
-            let truth = r.truth(j as u64).unwrap();
-            for (k, t) in frame.iter().enumerate() {
-                let (rms, worst, frac) = errors(t, &truth.centerlines[k]);
-                eprintln!(
-                    "dark {dark} frame {j} whisker {k}: rms {rms:.4} worst {worst:.3} length {frac:.3} bridged {}",
-                    t.bridged_px
-                );
-                rows.push((dark, j as u64, k, rms, worst, frac, t.bridged_px));
-            }
-        }
-    }
+        rows.push((dark, j as u64, k, rms, worst, frac, t.bridged_px));
+    });
     rows
 }
 
@@ -227,44 +230,34 @@ fn whiskers_whose_tips_merge_are_not_swapped() {
         shape(15.0, 120.0, 25.0, 150.0, -0.002),
         shape(15.0, 150.0, 5.0, 120.0, 0.001),
     ];
-    for dark in [false, true] {
-        let (out, r) = run(
-            scene(dark, shapes.clone(), 190, 170),
-            3,
-            TraceOptions::default(),
+    each_trace(&shapes, (190, 170), 3, |dark, j, k, t, lines| {
+        let own = &lines[k];
+        let (rms, worst, frac) = errors(t, own);
+        eprintln!(
+            "dark {dark} frame {j} whisker {k}: rms {rms:.4} worst {worst:.3} length {frac:.3} bridged {}",
+            t.bridged_px
         );
-        for (j, frame) in out.iter().enumerate() {
-            let truth = r.truth(j as u64).unwrap();
-            for (k, t) in frame.iter().enumerate() {
-                let own = &truth.centerlines[k];
-                let (rms, worst, frac) = errors(t, own);
-                eprintln!(
-                    "dark {dark} frame {j} whisker {k}: rms {rms:.4} worst {worst:.3} length {frac:.3} bridged {}",
-                    t.bridged_px
-                );
-                assert!(
-                    !t.lost && frac >= 0.5,
-                    "whisker {k}: length fraction {frac}"
-                );
-                assert!(frac <= 1.03, "whisker {k}: length fraction {frac}");
-                assert!(worst < 1.0, "whisker {k} left its line by {worst} px");
-                assert!(rms <= 0.15, "whisker {k}: rms {rms}");
-                for (&x, &y) in t.x.iter().zip(&t.y) {
-                    let mine = distance_to(own, x, y);
-                    for (m, other) in truth.centerlines.iter().enumerate() {
-                        if m != k {
-                            let theirs = distance_to(other, x, y);
-                            assert!(
-                                mine < theirs,
-                                "whisker {k}: ({x:.1}, {y:.1}) {mine:.2} px from its line, \
-                                 {theirs:.2} px from whisker {m}'s"
-                            );
-                        }
-                    }
+        assert!(
+            !t.lost && frac >= 0.5,
+            "whisker {k}: length fraction {frac}"
+        );
+        assert!(frac <= 1.03, "whisker {k}: length fraction {frac}");
+        assert!(worst < 1.0, "whisker {k} left its line by {worst} px");
+        assert!(rms <= 0.15, "whisker {k}: rms {rms}");
+        for (&x, &y) in t.x.iter().zip(&t.y) {
+            let mine = distance_to(own, x, y);
+            for (m, other) in lines.iter().enumerate() {
+                if m != k {
+                    let theirs = distance_to(other, x, y);
+                    assert!(
+                        mine < theirs,
+                        "whisker {k}: ({x:.1}, {y:.1}) {mine:.2} px from its line, \
+                         {theirs:.2} px from whisker {m}'s"
+                    );
                 }
             }
         }
-    }
+    });
 }
 
 #[test]
